@@ -1,0 +1,2 @@
+add_library(haul_bench INTERFACE)
+add_library(haul::bench ALIAS haul_bench)

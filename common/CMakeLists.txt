@@ -1,0 +1,13 @@
+add_library(haul_common
+  src/se2.cc
+  src/clock.cc
+  src/yaml_config.cc
+)
+add_library(haul::common ALIAS haul_common)
+target_include_directories(haul_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(haul_common PRIVATE yaml-cpp)
+haul_warnings(haul_common)
+
+haul_add_test(common_se2_test SOURCES test/se2_test.cc LIBS haul::common)
+haul_add_test(common_clock_test SOURCES test/clock_test.cc LIBS haul::common)
+haul_add_test(common_yaml_config_test SOURCES test/yaml_config_test.cc LIBS haul::common)

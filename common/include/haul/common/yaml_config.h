@@ -1,0 +1,92 @@
+#pragma once
+// Reading configuration files with errors a person can act on.
+//
+// Every error names the file, the key path and the bad value, e.g.
+//   team.yaml: robots[2].wheel_radius_m: expected a positive number, got -0.03
+// A YamlNode is a cheap view (it shares the parsed document); copy it freely.
+
+#include <cstdint>
+#include <initializer_list>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace YAML {
+class Node;
+}
+
+namespace haul {
+
+// Thrown for any problem in a configuration or scenario file.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class YamlNode {
+ public:
+  // Parses a file. Throws ConfigError for a missing or unreadable file, an empty file, or a
+  // YAML syntax error (with line and column). The root must be a map.
+  static YamlNode LoadFile(const std::string& file_path);
+  // Parses text; `source_name` stands in for the file name in messages.
+  static YamlNode LoadString(const std::string& text, const std::string& source_name);
+
+  const std::string& source() const { return source_; }
+  // "robots[2].wheel_radius_m"; empty at the root.
+  const std::string& key_path() const { return key_path_; }
+
+  bool IsMap() const;
+  bool IsSequence() const;
+  bool IsScalar() const;
+  bool IsNull() const;
+  bool Has(const std::string& key) const;
+
+  // Throws unless this node is a map whose keys are all in `allowed`; also rejects keys
+  // that appear twice.
+  void ExpectKeys(std::initializer_list<const char*> allowed) const;
+  void ExpectMap() const;
+  void ExpectSequence() const;
+
+  // The child at `key`; throws "missing required key" when absent.
+  YamlNode Child(const std::string& key) const;
+  std::optional<YamlNode> OptionalChild(const std::string& key) const;
+  // Elements of a sequence node (throws unless a sequence).
+  std::vector<YamlNode> Elements() const;
+
+  // Scalar conversions of this node. Numbers must be finite (NaN and inf are rejected).
+  double AsNumber() const;
+  double AsPositiveNumber() const;
+  double AsNonNegativeNumber() const;
+  int64_t AsInteger() const;
+  bool AsBool() const;
+  std::string AsString() const;  // non-empty string
+  std::vector<double> AsNumbers(size_t expected_count) const;
+
+  // Shorthands for a child of a map.
+  double Number(const std::string& key) const { return Child(key).AsNumber(); }
+  double PositiveNumber(const std::string& key) const { return Child(key).AsPositiveNumber(); }
+  double NumberOr(const std::string& key, double fallback) const;
+  double PositiveNumberOr(const std::string& key, double fallback) const;
+  double NonNegativeNumberOr(const std::string& key, double fallback) const;
+  int64_t IntegerOr(const std::string& key, int64_t fallback) const;
+  bool BoolOr(const std::string& key, bool fallback) const;
+  std::string String(const std::string& key) const { return Child(key).AsString(); }
+  std::string StringOr(const std::string& key, const std::string& fallback) const;
+
+  // The raw text of a scalar, or "a map" / "a sequence" / "null": what goes after "got".
+  std::string Describe() const;
+  // Throws ConfigError("<source>: <key_path>: <what>").
+  [[noreturn]] void Fail(const std::string& what) const;
+
+ private:
+  YamlNode(std::shared_ptr<const YAML::Node> node, std::string source, std::string key_path);
+  std::string ChildPath(const std::string& key) const;
+
+  std::shared_ptr<const YAML::Node> node_;
+  std::string source_;
+  std::string key_path_;
+};
+
+}  // namespace haul
