@@ -2,10 +2,11 @@ add_library(haul_common
   src/se2.cc
   src/clock.cc
   src/yaml_config.cc
+  src/dds.cc
 )
 add_library(haul::common ALIAS haul_common)
 target_include_directories(haul_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(haul_common PRIVATE yaml-cpp)
+target_link_libraries(haul_common PRIVATE yaml-cpp fastrtps fastcdr)
 haul_warnings(haul_common)
 
 haul_add_test(common_se2_test SOURCES test/se2_test.cc LIBS haul::common)

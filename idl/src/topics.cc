@@ -1,0 +1,270 @@
+#include "haul/idl/topics.h"
+
+#include <mutex>
+
+#include "mocap.h"
+#include "mocapPubSubTypes.h"
+#include "plan.h"
+#include "planPubSubTypes.h"
+#include "robot.h"
+#include "robotPubSubTypes.h"
+
+namespace haul::msg {
+namespace {
+
+namespace w = haul::wire;
+
+w::Stamp ToWireStamp(int64_t ns) {
+  w::Stamp s;
+  s.time_ns(ns);
+  return s;
+}
+
+w::Pose2D ToWire(const Pose2& p) {
+  w::Pose2D out;
+  out.x_m(p.x_m);
+  out.y_m(p.y_m);
+  out.yaw_rad(p.yaw_rad);
+  return out;
+}
+
+Pose2 FromWire(const w::Pose2D& p) { return {p.x_m(), p.y_m(), p.yaw_rad()}; }
+
+// One specialisation per message: wire type, PubSubType, default names, conversions.
+template <class Message>
+struct Traits;
+
+template <>
+struct Traits<RobotCommand> {
+  using Wire = w::RobotCommand;
+  using PubSub = w::RobotCommandPubSubType;
+  static constexpr const char* kTopic = kRobotCommandTopic;
+  static constexpr const char* kProfile = "robot_command";
+
+  static void ToWire(const RobotCommand& m, Wire& out) {
+    out.robot_id(m.robot_id);
+    out.sequence_number(m.sequence_number);
+    out.created_at(ToWireStamp(m.created_at_ns));
+    out.mode(static_cast<w::RobotMode>(m.mode));
+    w::Twist2D t;
+    t.linear_mps(m.twist.linear_mps);
+    t.angular_radps(m.twist.angular_radps);
+    out.twist(t);
+    out.target_heading_rad(m.target_heading_rad);
+    out.expires_ns(m.expires_ns);
+  }
+  static RobotCommand FromWire(const Wire& in) {
+    RobotCommand m;
+    m.robot_id = in.robot_id();
+    m.sequence_number = in.sequence_number();
+    m.created_at_ns = in.created_at().time_ns();
+    m.mode = static_cast<RobotMode>(static_cast<uint32_t>(in.mode()));
+    m.twist = {in.twist().linear_mps(), in.twist().angular_radps()};
+    m.target_heading_rad = in.target_heading_rad();
+    m.expires_ns = in.expires_ns();
+    return m;
+  }
+};
+
+template <>
+struct Traits<RobotStatus> {
+  using Wire = w::RobotStatus;
+  using PubSub = w::RobotStatusPubSubType;
+  static constexpr const char* kTopic = kRobotStatusTopic;
+  static constexpr const char* kProfile = "robot_status";
+
+  static void ToWire(const RobotStatus& m, Wire& out) {
+    out.robot_id(m.robot_id);
+    out.created_at(ToWireStamp(m.created_at_ns));
+    out.state(static_cast<w::RobotAgentState>(m.state));
+    out.fault_bits(m.fault_bits);
+    out.left_wheel_radps(m.left_wheel_radps);
+    out.right_wheel_radps(m.right_wheel_radps);
+    out.odom_pose(msg::ToWire(m.odom_pose));
+    out.last_command_sequence(m.last_command_sequence);
+    out.command_age_ns(m.command_age_ns);
+  }
+  static RobotStatus FromWire(const Wire& in) {
+    RobotStatus m;
+    m.robot_id = in.robot_id();
+    m.created_at_ns = in.created_at().time_ns();
+    m.state = static_cast<AgentState>(static_cast<uint32_t>(in.state()));
+    m.fault_bits = in.fault_bits();
+    m.left_wheel_radps = in.left_wheel_radps();
+    m.right_wheel_radps = in.right_wheel_radps();
+    m.odom_pose = msg::FromWire(in.odom_pose());
+    m.last_command_sequence = in.last_command_sequence();
+    m.command_age_ns = in.command_age_ns();
+    return m;
+  }
+};
+
+template <>
+struct Traits<MocapFrame> {
+  using Wire = w::MocapFrame;
+  using PubSub = w::MocapFramePubSubType;
+  static constexpr const char* kTopic = kMocapFrameTopic;
+  static constexpr const char* kProfile = "mocap_frame";
+
+  static void ToWire(const MocapFrame& m, Wire& out) {
+    out.frame_number(m.frame_number);
+    out.capture_time(ToWireStamp(m.capture_time_ns));
+    out.received_time(ToWireStamp(m.received_time_ns));
+    std::vector<w::MocapRigidBody> bodies(m.bodies.size());
+    for (size_t i = 0; i < m.bodies.size(); ++i) {
+      const MocapRigidBody& b = m.bodies[i];
+      w::MocapRigidBody& o = bodies[i];
+      o.id(b.id);
+      o.name(b.name);
+      o.x_m(b.x_m), o.y_m(b.y_m), o.z_m(b.z_m);
+      o.qx(b.qx), o.qy(b.qy), o.qz(b.qz), o.qw(b.qw);
+      o.mean_marker_error_m(b.mean_marker_error_m);
+      o.tracking_valid(b.tracking_valid);
+    }
+    out.bodies(std::move(bodies));
+  }
+  static MocapFrame FromWire(const Wire& in) {
+    MocapFrame m;
+    m.frame_number = in.frame_number();
+    m.capture_time_ns = in.capture_time().time_ns();
+    m.received_time_ns = in.received_time().time_ns();
+    for (const w::MocapRigidBody& b : in.bodies()) {
+      m.bodies.push_back({b.id(), b.name(), b.x_m(), b.y_m(), b.z_m(), b.qx(), b.qy(), b.qz(),
+                          b.qw(), b.mean_marker_error_m(), b.tracking_valid()});
+    }
+    return m;
+  }
+};
+
+template <>
+struct Traits<PlanStatus> {
+  using Wire = w::PlanStatus;
+  using PubSub = w::PlanStatusPubSubType;
+  static constexpr const char* kTopic = kPlanStatusTopic;
+  static constexpr const char* kProfile = "plan_status";
+
+  static void ToWire(const PlanStatus& m, Wire& out) {
+    out.created_at(ToWireStamp(m.created_at_ns));
+    out.step(m.step);
+    out.total_steps(m.total_steps);
+    out.measured_pose(msg::ToWire(m.measured_pose));
+    std::vector<w::Pose2D> poses;
+    poses.reserve(m.horizon_poses.size());
+    for (const Pose2& p : m.horizon_poses) poses.push_back(msg::ToWire(p));
+    out.horizon_poses(std::move(poses));
+    out.solve_time_ms(m.solve_time_ms);
+    out.tick_time_ms(m.tick_time_ms);
+    out.iterations(m.iterations);
+    out.final_cost(m.final_cost);
+    out.termination(static_cast<w::PlanTermination>(m.termination));
+    out.distance_to_goal_m(m.distance_to_goal_m);
+    out.detail(m.detail);
+  }
+  static PlanStatus FromWire(const Wire& in) {
+    PlanStatus m;
+    m.created_at_ns = in.created_at().time_ns();
+    m.step = in.step();
+    m.total_steps = in.total_steps();
+    m.measured_pose = msg::FromWire(in.measured_pose());
+    for (const w::Pose2D& p : in.horizon_poses()) m.horizon_poses.push_back(msg::FromWire(p));
+    m.solve_time_ms = in.solve_time_ms();
+    m.tick_time_ms = in.tick_time_ms();
+    m.iterations = in.iterations();
+    m.final_cost = in.final_cost();
+    m.termination = static_cast<PlanTermination>(static_cast<uint32_t>(in.termination()));
+    m.distance_to_goal_m = in.distance_to_goal_m();
+    m.detail = in.detail();
+    return m;
+  }
+};
+
+template <class Message>
+std::string TopicName(const TopicOptions& o) {
+  return o.topic.empty() ? Traits<Message>::kTopic : o.topic;
+}
+
+template <class Message>
+std::string ProfileName(const TopicOptions& o, const char* suffix) {
+  return o.qos_profile.empty() ? std::string(Traits<Message>::kProfile) + suffix : o.qos_profile;
+}
+
+}  // namespace
+
+template <class Message>
+struct Publisher<Message>::Impl {
+  std::mutex mutex;
+  typename Traits<Message>::Wire sample;
+  std::unique_ptr<dds::RawWriter> writer;
+};
+
+template <class Message>
+Publisher<Message>::Publisher(dds::Participant& participant, const TopicOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->writer = std::make_unique<dds::RawWriter>(
+      participant,
+      dds::WriterOptions{TopicName<Message>(options), ProfileName<Message>(options, "_writer")},
+      std::make_unique<typename Traits<Message>::PubSub>());
+}
+
+template <class Message>
+Publisher<Message>::~Publisher() = default;
+
+template <class Message>
+bool Publisher<Message>::Publish(const Message& message) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  Traits<Message>::ToWire(message, impl_->sample);
+  return impl_->writer->Write(&impl_->sample);
+}
+
+template <class Message>
+int Publisher<Message>::MatchedReaders() const {
+  return impl_->writer->MatchedReaders();
+}
+
+template <class Message>
+bool Publisher<Message>::AssertLiveliness() {
+  return impl_->writer->AssertLiveliness();
+}
+
+template <class Message>
+std::string Publisher<Message>::QosSummary() const {
+  return impl_->writer->QosSummary();
+}
+
+template <class Message>
+Subscriber<Message>::Subscriber(dds::Participant& participant, OnMessage on_message,
+                                const TopicOptions& options, const dds::ReaderEvents& events) {
+  using Wire = typename Traits<Message>::Wire;
+  reader_ = std::make_unique<dds::RawReader>(
+      participant,
+      dds::ReaderOptions{TopicName<Message>(options), ProfileName<Message>(options, "_reader"),
+                         events},
+      std::make_unique<typename Traits<Message>::PubSub>(),
+      [on_message = std::move(on_message)](const void* sample) {
+        on_message(Traits<Message>::FromWire(*static_cast<const Wire*>(sample)));
+      });
+}
+
+template <class Message>
+Subscriber<Message>::~Subscriber() = default;
+
+template <class Message>
+int Subscriber<Message>::MatchedWriters() const {
+  return reader_->MatchedWriters();
+}
+
+template <class Message>
+std::string Subscriber<Message>::QosSummary() const {
+  return reader_->QosSummary();
+}
+
+template class Publisher<RobotCommand>;
+template class Publisher<RobotStatus>;
+template class Publisher<MocapFrame>;
+template class Publisher<PlanStatus>;
+template class Subscriber<RobotCommand>;
+template class Subscriber<RobotStatus>;
+template class Subscriber<MocapFrame>;
+template class Subscriber<PlanStatus>;
+
+}  // namespace haul::msg

@@ -1,0 +1,153 @@
+// In-process round trips of every message through Fast DDS, with haul's XML profiles loaded.
+#include "haul/idl/topics.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace haul::msg {
+namespace {
+
+dds::ParticipantOptions Options() {
+  dds::ParticipantOptions o;
+  o.profiles_file = HAUL_DDS_PROFILES_FILE;
+  // A domain of its own so a concurrently running test cannot interfere.
+  o.domain_id = 17;
+  return o;
+}
+
+template <class M>
+class Inbox {
+ public:
+  void Put(const M& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    items_.push_back(m);
+    cv_.notify_all();
+  }
+  // Waits until `count` messages arrived or the timeout passed.
+  std::vector<M> WaitFor(size_t count, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait_for(lock, timeout, [&] { return items_.size() >= count; });
+    return items_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::vector<M> items_;
+};
+
+template <class Pub, class Sub>
+bool WaitForMatch(const Pub& pub, const Sub& sub) {
+  for (int i = 0; i < 200; ++i) {
+    if (pub.MatchedReaders() > 0 && sub.MatchedWriters() > 0) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+TEST(Topics, ProfilesFromTheXmlFileAreApplied) {
+  dds::Participant participant(Options());
+  Publisher<RobotCommand> commands(participant);
+  EXPECT_EQ(commands.QosSummary(),
+            "reliable, keep_last 1, deadline 0.1 s, liveliness manual_by_topic lease 0.5 s");
+  Subscriber<MocapFrame> mocap(participant, [](const MocapFrame&) {});
+  EXPECT_EQ(mocap.QosSummary(),
+            "best_effort, keep_last 1, deadline 0.05 s, liveliness manual_by_topic lease 0.25 s");
+}
+
+TEST(Topics, RobotCommandArrivesFieldForField) {
+  dds::Participant a(Options()), b(Options());
+  Inbox<RobotCommand> inbox;
+  Subscriber<RobotCommand> sub(b, [&](const RobotCommand& c) { inbox.Put(c); });
+  Publisher<RobotCommand> pub(a);
+  ASSERT_TRUE(WaitForMatch(pub, sub));
+  RobotCommand c;
+  c.robot_id = 4;
+  c.sequence_number = 99;
+  c.created_at_ns = 123456789;
+  c.mode = RobotMode::kPivot;
+  c.twist = {0.0, -0.7};
+  c.target_heading_rad = 1.25;
+  c.expires_ns = 223456789;
+  ASSERT_TRUE(pub.Publish(c));
+  const auto got = inbox.WaitFor(1, std::chrono::seconds(5));
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].robot_id, 4u);
+  EXPECT_EQ(got[0].sequence_number, 99u);
+  EXPECT_EQ(got[0].created_at_ns, 123456789);
+  EXPECT_EQ(got[0].mode, RobotMode::kPivot);
+  EXPECT_DOUBLE_EQ(got[0].twist.angular_radps, -0.7);
+  EXPECT_DOUBLE_EQ(got[0].target_heading_rad, 1.25);
+  EXPECT_EQ(got[0].expires_ns, 223456789);
+}
+
+TEST(Topics, MocapFrameAndPlanStatusCarryTheirSequences) {
+  dds::Participant a(Options()), b(Options());
+  Inbox<MocapFrame> frames;
+  Inbox<PlanStatus> plans;
+  Subscriber<MocapFrame> frame_sub(b, [&](const MocapFrame& f) { frames.Put(f); });
+  Subscriber<PlanStatus> plan_sub(b, [&](const PlanStatus& p) { plans.Put(p); });
+  Publisher<MocapFrame> frame_pub(a);
+  Publisher<PlanStatus> plan_pub(a);
+  ASSERT_TRUE(WaitForMatch(frame_pub, frame_sub));
+  ASSERT_TRUE(WaitForMatch(plan_pub, plan_sub));
+
+  MocapFrame f;
+  f.frame_number = 7;
+  f.bodies.push_back({1, "payload", 1.0, 2.0, 0.1, 0.0, 0.0, 0.7071, 0.7071, 0.0005, true});
+  f.bodies.push_back({2, "robot1", -1.0, 0.5, 0.1, 0.0, 0.0, 0.0, 1.0, 0.001, false});
+  PlanStatus p;
+  p.step = 3;
+  p.total_steps = 20;
+  p.horizon_poses = {{0, 0, 0}, {0.45, 0.1, 0.2}};
+  p.termination = PlanTermination::kConverged;
+  p.detail = "ok";
+  // Best effort: publish until one arrives.
+  for (int i = 0; i < 50 && frames.WaitFor(1, std::chrono::milliseconds(20)).empty(); ++i) {
+    frame_pub.Publish(f);
+  }
+  plan_pub.Publish(p);
+  const auto got_frames = frames.WaitFor(1, std::chrono::seconds(5));
+  const auto got_plans = plans.WaitFor(1, std::chrono::seconds(5));
+  ASSERT_FALSE(got_frames.empty());
+  ASSERT_EQ(got_frames[0].bodies.size(), 2u);
+  EXPECT_EQ(got_frames[0].bodies[0].name, "payload");
+  EXPECT_DOUBLE_EQ(got_frames[0].bodies[0].qz, 0.7071);
+  EXPECT_TRUE(got_frames[0].bodies[0].tracking_valid);
+  EXPECT_FALSE(got_frames[0].bodies[1].tracking_valid);
+  ASSERT_EQ(got_plans.size(), 1u);
+  ASSERT_EQ(got_plans[0].horizon_poses.size(), 2u);
+  EXPECT_DOUBLE_EQ(got_plans[0].horizon_poses[1].yaw_rad, 0.2);
+  EXPECT_EQ(got_plans[0].termination, PlanTermination::kConverged);
+  EXPECT_EQ(got_plans[0].detail, "ok");
+}
+
+TEST(Participant, MissingProfilesFileIsNamed) {
+  dds::ParticipantOptions o = Options();
+  o.profiles_file = "/nonexistent/haul_profiles.xml";
+  try {
+    dds::Participant p(o);
+    FAIL() << "expected an error";
+  } catch (const dds::DdsError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/haul_profiles.xml: cannot open DDS profiles file");
+  }
+}
+
+TEST(Participant, UnknownQosProfileIsNamed) {
+  dds::Participant p(Options());
+  try {
+    Publisher<RobotCommand> pub(p, TopicOptions{"", "no_such_profile"});
+    FAIL() << "expected an error";
+  } catch (const dds::DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("from profile 'no_such_profile'"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace haul::msg
