@@ -1,0 +1,165 @@
+#include "factors.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace haul::planner::internal {
+namespace {
+
+std::array<double, 3> Inverse(const std::array<double, 3>& sigmas) {
+  return {1.0 / sigmas[0], 1.0 / sigmas[1], 1.0 / sigmas[2]};
+}
+
+// Writes S * [R^T 0; 0 1] * sign into a row-major 3x3 Jacobian.
+void WriteRotatedIdentity(double c, double s, const std::array<double, 3>& inv_sigma, double sign,
+                          double* J) {
+  J[0] = sign * inv_sigma[0] * c;
+  J[1] = sign * inv_sigma[0] * s;
+  J[2] = 0.0;
+  J[3] = -sign * inv_sigma[1] * s;
+  J[4] = sign * inv_sigma[1] * c;
+  J[5] = 0.0;
+  J[6] = 0.0;
+  J[7] = 0.0;
+  J[8] = sign * inv_sigma[2];
+}
+
+}  // namespace
+
+void PosePriorCost::Set(const Pose2& target_W, const std::array<double, 3>& sigmas) {
+  target_W_ = target_W;
+  cos_ = std::cos(target_W.yaw_rad);
+  sin_ = std::sin(target_W.yaw_rad);
+  inv_sigma_ = Inverse(sigmas);
+}
+
+bool PosePriorCost::Evaluate(double const* const* parameters, double* residuals,
+                             double** jacobians) const {
+  const double* C = parameters[0];
+  const double dx = C[0] - target_W_.x_m;
+  const double dy = C[1] - target_W_.y_m;
+  residuals[0] = inv_sigma_[0] * (cos_ * dx + sin_ * dy);
+  residuals[1] = inv_sigma_[1] * (-sin_ * dx + cos_ * dy);
+  residuals[2] = inv_sigma_[2] * WrapAngle(C[2] - target_W_.yaw_rad);
+  if (jacobians != nullptr && jacobians[0] != nullptr) {
+    WriteRotatedIdentity(cos_, sin_, inv_sigma_, 1.0, jacobians[0]);
+  }
+  return true;
+}
+
+void SpeedCost::Set(const std::array<double, 3>& reference, double frame_yaw_rad,
+                    const std::array<double, 3>& sigmas, const Limits& limits) {
+  reference_ = reference;
+  cos_ = std::cos(frame_yaw_rad);
+  sin_ = std::sin(frame_yaw_rad);
+  inv_sigma_ = Inverse(sigmas);
+  limits_ = limits;
+}
+
+bool SpeedCost::Evaluate(double const* const* parameters, double* residuals,
+                         double** jacobians) const {
+  const double* U = parameters[0];
+  const double dx = U[0] - reference_[0];
+  const double dy = U[1] - reference_[1];
+  residuals[0] = inv_sigma_[0] * (cos_ * dx + sin_ * dy);
+  residuals[1] = inv_sigma_[1] * (-sin_ * dx + cos_ * dy);
+  residuals[2] = inv_sigma_[2] * (U[2] - reference_[2]);
+  const double inv_limit = 1.0 / limits_.sigma;
+  const double speed = std::hypot(U[0], U[1]);
+  const double speed_excess = speed - limits_.max_speed_mps;
+  const double rate_excess = std::abs(U[2]) - limits_.max_yaw_rate_radps;
+  residuals[3] = speed_excess > 0.0 ? inv_limit * speed_excess : 0.0;
+  residuals[4] = rate_excess > 0.0 ? inv_limit * rate_excess : 0.0;
+  if (jacobians == nullptr || jacobians[0] == nullptr) return true;
+  double* J = jacobians[0];
+  std::fill(J, J + 15, 0.0);
+  WriteRotatedIdentity(cos_, sin_, inv_sigma_, 1.0, J);
+  // speed > max_speed_mps > 0 inside the hinge, so the division is safe.
+  if (speed_excess > 0.0) {
+    J[9] = inv_limit * U[0] / speed;
+    J[10] = inv_limit * U[1] / speed;
+  }
+  if (rate_excess > 0.0) J[14] = inv_limit * (U[2] > 0.0 ? 1.0 : -1.0);
+  return true;
+}
+
+void MotionCost::Set(double dt_s, double frame_yaw_rad, const std::array<double, 3>& sigmas) {
+  dt_s_ = dt_s;
+  cos_ = std::cos(frame_yaw_rad);
+  sin_ = std::sin(frame_yaw_rad);
+  inv_sigma_ = Inverse(sigmas);
+}
+
+bool MotionCost::Evaluate(double const* const* parameters, double* residuals,
+                          double** jacobians) const {
+  const double* C0 = parameters[0];
+  const double* U = parameters[1];
+  const double* C1 = parameters[2];
+  const double ex = C1[0] - C0[0] - dt_s_ * U[0];
+  const double ey = C1[1] - C0[1] - dt_s_ * U[1];
+  residuals[0] = inv_sigma_[0] * (cos_ * ex + sin_ * ey);
+  residuals[1] = inv_sigma_[1] * (-sin_ * ex + cos_ * ey);
+  residuals[2] = inv_sigma_[2] * WrapAngle(C1[2] - C0[2] - dt_s_ * U[2]);
+  if (jacobians == nullptr) return true;
+  if (jacobians[0] != nullptr) WriteRotatedIdentity(cos_, sin_, inv_sigma_, -1.0, jacobians[0]);
+  if (jacobians[1] != nullptr) {
+    WriteRotatedIdentity(cos_, sin_, inv_sigma_, -dt_s_, jacobians[1]);
+  }
+  if (jacobians[2] != nullptr) WriteRotatedIdentity(cos_, sin_, inv_sigma_, 1.0, jacobians[2]);
+  return true;
+}
+
+double SegmentDistance(const Vec2& a, const Vec2& b, const Vec2& o, double* t) {
+  const double ux = b.x_m - a.x_m;
+  const double uy = b.y_m - a.y_m;
+  const double length_sq = ux * ux + uy * uy;
+  double s = 0.0;
+  if (length_sq > 0.0) {
+    s = ((o.x_m - a.x_m) * ux + (o.y_m - a.y_m) * uy) / length_sq;
+    s = std::clamp(s, 0.0, 1.0);
+  }
+  if (t != nullptr) *t = s;
+  return std::hypot(o.x_m - (a.x_m + s * ux), o.y_m - (a.y_m + s * uy));
+}
+
+void ObstacleSegmentCost::Set(const Vec2& center_W, double safety_radius_m, double sigma) {
+  center_W_ = center_W;
+  radius_m_ = safety_radius_m;
+  inv_sigma_ = 1.0 / sigma;
+}
+
+bool ObstacleSegmentCost::Evaluate(double const* const* parameters, double* residuals,
+                                   double** jacobians) const {
+  const Vec2 a{parameters[0][0], parameters[0][1]};
+  const Vec2 b{parameters[1][0], parameters[1][1]};
+  double t = 0.0;
+  const double d = SegmentDistance(a, b, center_W_, &t);
+  const bool inside = d < radius_m_;
+  residuals[0] = inside ? inv_sigma_ * (1.0 - d / radius_m_) : 0.0;
+  if (jacobians == nullptr) return true;
+  // Envelope theorem: with the closest point q = a + t (b - a), dd/da = -(1 - t) n and
+  // dd/db = -t n, where n is the unit vector from q to the obstacle centre.
+  double nx = 0.0, ny = 0.0;
+  if (inside && d > 1e-12) {
+    nx = (center_W_.x_m - (a.x_m + t * (b.x_m - a.x_m))) / d;
+    ny = (center_W_.y_m - (a.y_m + t * (b.y_m - a.y_m))) / d;
+  } else if (inside) {
+    const double length = Distance(a, b);
+    if (length > 1e-12) {
+      nx = -(b.y_m - a.y_m) / length;
+      ny = (b.x_m - a.x_m) / length;
+    }
+  }
+  // r = (1 - d / R) / sigma  =>  dr/dd = -1 / (R sigma).
+  const double scale = inv_sigma_ / radius_m_;
+  const double weights[2] = {1.0 - t, t};
+  for (int i = 0; i < 2; ++i) {
+    if (jacobians[i] == nullptr) continue;
+    jacobians[i][0] = scale * weights[i] * nx;
+    jacobians[i][1] = scale * weights[i] * ny;
+    jacobians[i][2] = 0.0;
+  }
+  return true;
+}
+
+}  // namespace haul::planner::internal

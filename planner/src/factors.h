@@ -1,0 +1,91 @@
+#pragma once
+// Ceres cost functions of the centroid problem, with analytic Jacobians (internal header).
+//
+// Parameter blocks: a pose is double[3] = (x_m, y_m, yaw_rad) in W; a control is double[3] =
+// (vx_mps, vy_mps, yaw_rate_radps) in W. Translational residuals are rotated into a fixed
+// "residual frame" (the reference heading of the step), which makes every cost invariant to a
+// rotation of the whole scenario even when the x and y sigmas differ.
+
+#include <ceres/sized_cost_function.h>
+
+#include <array>
+
+#include "haul/common/se2.h"
+
+namespace haul::planner::internal {
+
+// r = S * [R(frame)^T (p - p_target); wrap(yaw - yaw_target)]. Used for the state and terminal
+// priors (the target's heading is the residual frame).
+class PosePriorCost final : public ceres::SizedCostFunction<3, 3> {
+ public:
+  PosePriorCost() = default;
+  void Set(const Pose2& target_W, const std::array<double, 3>& sigmas);
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  Pose2 target_W_;
+  double cos_ = 1.0, sin_ = 0.0;
+  std::array<double, 3> inv_sigma_ = {1.0, 1.0, 1.0};
+};
+
+// The speed factor: a prior toward the reference control plus hinges that enforce the speed
+// limits. r[0..1] = R^T (v - v_ref) / s_xy, r[2] = (w - w_ref) / s_w,
+// r[3] = max(0, |v| - v_max) / s_limit, r[4] = max(0, |w| - w_max) / s_limit.
+class SpeedCost final : public ceres::SizedCostFunction<5, 3> {
+ public:
+  struct Limits {
+    double max_speed_mps = 0.25;
+    double max_yaw_rate_radps = 0.5;
+    double sigma = 1e-3;
+  };
+  SpeedCost() = default;
+  void Set(const std::array<double, 3>& reference, double frame_yaw_rad,
+           const std::array<double, 3>& sigmas, const Limits& limits);
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  std::array<double, 3> reference_ = {0.0, 0.0, 0.0};
+  double cos_ = 1.0, sin_ = 0.0;
+  std::array<double, 3> inv_sigma_ = {1.0, 1.0, 1.0};
+  Limits limits_;
+};
+
+// Motion model between C_n, U_n and C_{n+1}:
+// r = S * [R^T (p1 - p0 - dt v); wrap(yaw1 - yaw0 - dt w)].
+class MotionCost final : public ceres::SizedCostFunction<3, 3, 3, 3> {
+ public:
+  MotionCost() = default;
+  void Set(double dt_s, double frame_yaw_rad, const std::array<double, 3>& sigmas);
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  double dt_s_ = 1.0;
+  double cos_ = 1.0, sin_ = 0.0;
+  std::array<double, 3> inv_sigma_ = {1.0, 1.0, 1.0};
+};
+
+// Obstacle factor on the segment from C_n to C_{n+1}: r = max(0, 1 - d / R) / sigma, where d is
+// the distance from the obstacle centre to the segment, so the clearance is checked at both
+// waypoints and everywhere between them. At d = 0 the gradient direction is the segment's
+// normal (or zero for a degenerate segment): no division by zero.
+class ObstacleSegmentCost final : public ceres::SizedCostFunction<1, 3, 3> {
+ public:
+  ObstacleSegmentCost() = default;
+  void Set(const Vec2& center_W, double safety_radius_m, double sigma);
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  Vec2 center_W_;
+  double radius_m_ = 1.0;
+  double inv_sigma_ = 1.0;
+};
+
+// Closest-point distance from `o` to the segment [a, b]; `t` receives the segment parameter of
+// the closest point in [0, 1].
+double SegmentDistance(const Vec2& a, const Vec2& b, const Vec2& o, double* t);
+
+}  // namespace haul::planner::internal

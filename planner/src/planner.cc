@@ -1,0 +1,246 @@
+#include "haul/planner/planner.h"
+
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include "factors.h"
+
+namespace haul::planner {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+ceres::Solver::Options MakeCeresOptions(const SolverOptions& in) {
+  ceres::Solver::Options out;
+  out.minimizer_type = ceres::TRUST_REGION;
+  out.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  switch (in.linear_solver) {
+    case LinearSolver::kSparseNormalCholeskySuiteSparse:
+      out.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      out.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+      break;
+    case LinearSolver::kSparseNormalCholeskyEigen:
+      out.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      out.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+      break;
+    case LinearSolver::kDenseNormalCholesky:
+      out.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+      break;
+    case LinearSolver::kDenseQr:
+      out.linear_solver_type = ceres::DENSE_QR;
+      break;
+  }
+  out.max_num_iterations = in.max_iterations;
+  out.function_tolerance = in.function_tolerance;
+  out.gradient_tolerance = in.gradient_tolerance;
+  out.parameter_tolerance = in.parameter_tolerance;
+  out.max_solver_time_in_seconds = in.time_budget_s;
+  out.num_threads = in.num_threads;
+  out.logging_type = ceres::SILENT;
+  out.minimizer_progress_to_stdout = false;
+  return out;
+}
+
+}  // namespace
+
+bool FactorGraphOptions::IsValid(std::string* error) const {
+  return problem.IsValid(error) && solver.IsValid(error);
+}
+
+struct FactorGraphPlanner::Impl {
+  explicit Impl(const FactorGraphOptions& o)
+      : options(o), ceres_options(MakeCeresOptions(o.solver)) {}
+
+  void Reset(const Task& new_task);
+  int Steps() const { return task.steps; }
+  double* PoseBlock(int n) { return &poses[3 * static_cast<size_t>(n)]; }
+  double* ControlBlock(int n) { return &controls[3 * static_cast<size_t>(n)]; }
+  Pose2 PoseAt(int n) const {
+    const double* p = &poses[3 * static_cast<size_t>(n)];
+    return {p[0], p[1], p[2]};
+  }
+  double SafetyRadius(const Obstacle& o) const {
+    return options.problem.system_radius_m + options.problem.safety_margin_m + o.radius_m;
+  }
+  bool ObstacleActive(int n, const Obstacle& o) const;
+  void AddStepTerms(ceres::Problem* problem, int n, double dt_s,
+                    const std::array<double, 3>& reference_control, SolveSummary* summary);
+  void AddStatePriors(ceres::Problem* problem, int first);
+  PlanResult Extract(int first, const SolveSummary& summary) const;
+
+  FactorGraphOptions options;
+  ceres::Solver::Options ceres_options;
+  Task task;
+  std::vector<Pose2> reference;
+  std::vector<std::array<double, 3>> reference_controls;
+  std::vector<double> poses;     // 3 (N + 1): the warm start and, after a solve, the solution
+  std::vector<double> controls;  // 3 N
+  std::vector<Pose2> prior_targets;
+  // Cost functions are owned here and re-targeted each solve, so a step allocates no functors.
+  std::vector<internal::PosePriorCost> pose_priors;
+  std::vector<internal::SpeedCost> speed_costs;
+  std::vector<internal::MotionCost> motion_costs;
+  std::vector<internal::ObstacleSegmentCost> obstacle_costs;  // N x obstacles
+};
+
+void FactorGraphPlanner::Impl::Reset(const Task& new_task) {
+  std::string error;
+  if (!new_task.IsValid(&error)) throw std::invalid_argument("FactorGraphPlanner: " + error);
+  task = new_task;
+  const int N = task.steps;
+  const double Ts = options.problem.time_step_s;
+  reference = ReferencePath(task);
+  reference_controls.assign(N, {0.0, 0.0, 0.0});
+  poses.assign(3 * static_cast<size_t>(N + 1), 0.0);
+  controls.assign(3 * static_cast<size_t>(N), 0.0);
+  for (int n = 0; n <= N; ++n) {
+    PoseBlock(n)[0] = reference[n].x_m;
+    PoseBlock(n)[1] = reference[n].y_m;
+    PoseBlock(n)[2] = reference[n].yaw_rad;
+  }
+  for (int n = 0; n < N; ++n) {
+    const Pose2& a = reference[n];
+    const Pose2& b = reference[n + 1];
+    reference_controls[n] = {(b.x_m - a.x_m) / Ts, (b.y_m - a.y_m) / Ts,
+                             WrapAngle(b.yaw_rad - a.yaw_rad) / Ts};
+    std::copy(reference_controls[n].begin(), reference_controls[n].end(), ControlBlock(n));
+  }
+  prior_targets = reference;
+  // The cost functions are not copyable: build fresh vectors in place.
+  pose_priors = std::vector<internal::PosePriorCost>(N + 1);
+  speed_costs = std::vector<internal::SpeedCost>(N);
+  motion_costs = std::vector<internal::MotionCost>(N);
+  obstacle_costs =
+      std::vector<internal::ObstacleSegmentCost>(static_cast<size_t>(N) * task.obstacles.size());
+}
+
+bool FactorGraphPlanner::Impl::ObstacleActive(int n, const Obstacle& o) const {
+  const double reach = SafetyRadius(o) + options.problem.activation_margin_m;
+  const double d_estimate =
+      internal::SegmentDistance(Position(PoseAt(n)), Position(PoseAt(n + 1)), o.center_W, nullptr);
+  const double d_reference = internal::SegmentDistance(
+      Position(reference[n]), Position(reference[n + 1]), o.center_W, nullptr);
+  return std::min(d_estimate, d_reference) < reach;
+}
+
+void FactorGraphPlanner::Impl::AddStepTerms(ceres::Problem* problem, int n, double dt_s,
+                                            const std::array<double, 3>& reference_control,
+                                            SolveSummary* summary) {
+  const ProblemOptions& p = options.problem;
+  const double frame_yaw = reference[n].yaw_rad;
+  speed_costs[n].Set(reference_control, frame_yaw, p.noise.control,
+                     {p.max_speed_mps, p.max_yaw_rate_radps, p.noise.speed_limit});
+  problem->AddResidualBlock(&speed_costs[n], nullptr, ControlBlock(n));
+  motion_costs[n].Set(dt_s, frame_yaw, p.noise.motion);
+  problem->AddResidualBlock(&motion_costs[n], nullptr, PoseBlock(n), ControlBlock(n),
+                            PoseBlock(n + 1));
+  for (size_t o = 0; o < task.obstacles.size(); ++o) {
+    const Obstacle& obstacle = task.obstacles[o];
+    if (!ObstacleActive(n, obstacle)) continue;
+    internal::ObstacleSegmentCost& cost = obstacle_costs[n * task.obstacles.size() + o];
+    cost.Set(obstacle.center_W, SafetyRadius(obstacle), p.noise.obstacle);
+    problem->AddResidualBlock(&cost, nullptr, PoseBlock(n), PoseBlock(n + 1));
+    ++summary->active_obstacle_terms;
+  }
+}
+
+void FactorGraphPlanner::Impl::AddStatePriors(ceres::Problem* problem, int first) {
+  const int N = Steps();
+  for (int n = first + 1; n < N; ++n) {
+    pose_priors[n].Set(prior_targets[n], options.problem.noise.state);
+    problem->AddResidualBlock(&pose_priors[n], nullptr, PoseBlock(n));
+  }
+  pose_priors[N].Set(task.goal_W, options.problem.noise.terminal);
+  problem->AddResidualBlock(&pose_priors[N], nullptr, PoseBlock(N));
+}
+
+PlanResult FactorGraphPlanner::Impl::Extract(int first, const SolveSummary& summary) const {
+  PlanResult result;
+  result.summary = summary;
+  for (int n = first; n <= Steps(); ++n) result.poses_W.push_back(PoseAt(n));
+  for (int n = first; n < Steps(); ++n) {
+    const double* u = &controls[3 * static_cast<size_t>(n)];
+    result.controls_W.push_back({u[0], u[1], u[2]});
+  }
+  return result;
+}
+
+FactorGraphPlanner::FactorGraphPlanner(const FactorGraphOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("FactorGraphPlanner: " + error);
+  impl_ = std::make_unique<Impl>(options);
+}
+
+FactorGraphPlanner::~FactorGraphPlanner() = default;
+
+void FactorGraphPlanner::Reset(const Task& task) { impl_->Reset(task); }
+
+PlanResult FactorGraphPlanner::Plan(const PlanRequest& request) {
+  Impl& m = *impl_;
+  if (m.reference.empty()) throw std::logic_error("FactorGraphPlanner: Plan before Reset");
+  const auto setup_start = Clock::now();
+  const int N = m.Steps();
+  const double Ts = m.options.problem.time_step_s;
+  // Past the last step the horizon is the single step N-1 -> N, re-anchored at the measured pose.
+  const bool settling = request.step >= N;
+  const int first = std::clamp(request.step, 0, N - 1);
+  const double first_dt = request.first_interval_s > 0.0 ? request.first_interval_s : Ts;
+  double* C_first = m.PoseBlock(first);
+  C_first[0] = request.measured_W.x_m;
+  C_first[1] = request.measured_W.y_m;
+  C_first[2] = request.measured_W.yaw_rad;
+  if (m.options.prior_to_previous_solution) {
+    for (int n = first + 1; n <= N; ++n) m.prior_targets[n] = m.PoseAt(n);
+  }
+
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  SolveSummary summary;
+  problem.AddParameterBlock(C_first, 3);
+  problem.SetParameterBlockConstant(C_first);
+  for (int n = first; n < N; ++n) {
+    std::array<double, 3> u_ref = m.reference_controls[n];
+    if (settling) {
+      const Pose2 delta{m.task.goal_W.x_m - request.measured_W.x_m,
+                        m.task.goal_W.y_m - request.measured_W.y_m,
+                        WrapAngle(m.task.goal_W.yaw_rad - request.measured_W.yaw_rad)};
+      u_ref = {delta.x_m / first_dt, delta.y_m / first_dt, delta.yaw_rad / first_dt};
+    }
+    m.AddStepTerms(&problem, n, n == first ? first_dt : Ts, u_ref, &summary);
+  }
+  m.AddStatePriors(&problem, first);
+  summary.residual_blocks = problem.NumResidualBlocks();
+  summary.setup_time_s = SecondsSince(setup_start);
+
+  ceres::Solver::Summary ceres_summary;
+  const auto solve_start = Clock::now();
+  ceres::Solve(m.ceres_options, &problem, &ceres_summary);
+  summary.solve_time_s = SecondsSince(solve_start);
+  summary.iterations = static_cast<int>(ceres_summary.iterations.size());
+  summary.initial_cost = ceres_summary.initial_cost;
+  summary.final_cost = ceres_summary.final_cost;
+  summary.termination = ceres::TerminationTypeToString(ceres_summary.termination_type);
+  summary.usable = ceres_summary.IsSolutionUsable();
+  return m.Extract(first, summary);
+}
+
+std::vector<std::string> PlannerMethods() { return {"fg"}; }
+
+std::unique_ptr<Planner> MakePlanner(std::string_view method, const FactorGraphOptions& options) {
+  if (method == "fg") return std::make_unique<FactorGraphPlanner>(options);
+  std::string known;
+  for (const std::string& name : PlannerMethods()) known += (known.empty() ? "" : ", ") + name;
+  throw std::invalid_argument("unknown method '" + std::string(method) + "' (known: " + known +
+                              ")");
+}
+
+}  // namespace haul::planner

@@ -1,0 +1,191 @@
+#include "haul/planner/problem.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace haul::planner {
+namespace {
+
+template <typename T>
+std::string Got(const T& value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+bool Fail(std::string* error, const std::string& message) {
+  if (error != nullptr) *error = message;
+  return false;
+}
+
+bool PositiveFinite(double value) { return std::isfinite(value) && value > 0.0; }
+
+bool CheckSigmas(const std::array<double, 3>& sigmas, const char* name, std::string* error) {
+  for (size_t i = 0; i < sigmas.size(); ++i) {
+    if (!PositiveFinite(sigmas[i])) {
+      return Fail(error, std::string("noise.") + name + "[" + std::to_string(i) +
+                             "] must be a finite number > 0, got " + Got(sigmas[i]));
+    }
+  }
+  return true;
+}
+
+struct PresetRow {
+  Preset preset;
+  const char* name;
+};
+constexpr PresetRow kPresets[] = {{Preset::kPaperTable, "paper-table"},
+                                  {Preset::kReferenceCode, "reference-code"}};
+
+struct SolverRow {
+  LinearSolver solver;
+  const char* name;
+};
+constexpr SolverRow kSolvers[] = {
+    {LinearSolver::kSparseNormalCholeskySuiteSparse, "sparse_normal_cholesky"},
+    {LinearSolver::kSparseNormalCholeskyEigen, "sparse_normal_cholesky_eigen"},
+    {LinearSolver::kDenseNormalCholesky, "dense_normal_cholesky"},
+    {LinearSolver::kDenseQr, "dense_qr"}};
+
+}  // namespace
+
+std::string_view PresetName(Preset preset) {
+  for (const PresetRow& row : kPresets) {
+    if (row.preset == preset) return row.name;
+  }
+  return "?";
+}
+
+Preset PresetFromName(std::string_view name) {
+  std::string known;
+  for (const PresetRow& row : kPresets) {
+    if (name == row.name) return row.preset;
+    known += known.empty() ? row.name : std::string(", ") + row.name;
+  }
+  throw std::invalid_argument("unknown preset '" + std::string(name) + "' (known: " + known + ")");
+}
+
+std::string_view LinearSolverName(LinearSolver solver) {
+  for (const SolverRow& row : kSolvers) {
+    if (row.solver == solver) return row.name;
+  }
+  return "?";
+}
+
+LinearSolver LinearSolverFromName(std::string_view name) {
+  std::string known;
+  for (const SolverRow& row : kSolvers) {
+    if (name == row.name) return row.solver;
+    known += known.empty() ? row.name : std::string(", ") + row.name;
+  }
+  throw std::invalid_argument("unknown linear solver '" + std::string(name) + "' (known: " + known +
+                              ")");
+}
+
+NoiseSigmas PresetNoise(Preset preset) {
+  NoiseSigmas noise;
+  if (preset == Preset::kPaperTable) {
+    // Table II lists variances; sigma = sqrt(variance). The table gives no yaw-rate entry for
+    // the control prior, so it reuses the translational one.
+    const double s_state = std::sqrt(0.1);
+    noise.state = {s_state, s_state, std::sqrt(0.02)};
+    noise.terminal = noise.state;
+    noise.control = {std::sqrt(0.1), std::sqrt(0.1), std::sqrt(0.1)};
+    noise.motion = {std::sqrt(1e-4), std::sqrt(1e-4), std::sqrt(2e-5)};
+    noise.obstacle = std::sqrt(0.01);
+  } else {
+    // The code's GTSAM sigmas. Its motion factor had no yaw row; 1e-3 rad is our choice.
+    noise.state = {1.0, 1.0, 0.2};
+    noise.terminal = {1e-3, 1e-3, 1e-2};
+    noise.control = {1.0, 1.0, 0.01};
+    noise.motion = {1e-3, 1e-3, 1e-3};
+    noise.obstacle = 0.1;
+  }
+  return noise;
+}
+
+SolverOptions PresetSolverOptions(Preset preset) {
+  SolverOptions options;
+  options.max_iterations = 2000;
+  // GTSAM's relative error tolerance maps onto Ceres' function tolerance. GTSAM has no
+  // parameter tolerance, so it stays tight and does not stop the solve early.
+  options.function_tolerance = preset == Preset::kPaperTable ? 1e-2 : 0.1;
+  options.parameter_tolerance = 1e-8;
+  return options;
+}
+
+bool SolverOptions::IsValid(std::string* error) const {
+  if (max_iterations < 1) {
+    return Fail(error, "solver.max_iterations must be >= 1, got " + Got(max_iterations));
+  }
+  if (!PositiveFinite(function_tolerance)) {
+    return Fail(error, "solver.function_tolerance must be > 0, got " + Got(function_tolerance));
+  }
+  if (!PositiveFinite(gradient_tolerance)) {
+    return Fail(error, "solver.gradient_tolerance must be > 0, got " + Got(gradient_tolerance));
+  }
+  if (!PositiveFinite(parameter_tolerance)) {
+    return Fail(error, "solver.parameter_tolerance must be > 0, got " + Got(parameter_tolerance));
+  }
+  if (!PositiveFinite(time_budget_s)) {
+    return Fail(error, "solver.time_budget_s must be > 0, got " + Got(time_budget_s));
+  }
+  if (num_threads < 1) {
+    return Fail(error, "solver.num_threads must be >= 1, got " + Got(num_threads));
+  }
+  return true;
+}
+
+bool ProblemOptions::IsValid(std::string* error) const {
+  const std::pair<const char*, double> positives[] = {
+      {"time_step_s", time_step_s},       {"system_radius_m", system_radius_m},
+      {"max_speed_mps", max_speed_mps},   {"max_yaw_rate_radps", max_yaw_rate_radps},
+      {"noise.obstacle", noise.obstacle}, {"noise.speed_limit", noise.speed_limit}};
+  for (const auto& [name, value] : positives) {
+    if (!PositiveFinite(value)) {
+      return Fail(error, std::string(name) + " must be a finite number > 0, got " + Got(value));
+    }
+  }
+  const std::pair<const char*, double> non_negatives[] = {
+      {"safety_margin_m", safety_margin_m}, {"activation_margin_m", activation_margin_m}};
+  for (const auto& [name, value] : non_negatives) {
+    if (!std::isfinite(value) || value < 0.0) {
+      return Fail(error, std::string(name) + " must be a finite number >= 0, got " + Got(value));
+    }
+  }
+  return CheckSigmas(noise.state, "state", error) &&
+         CheckSigmas(noise.terminal, "terminal", error) &&
+         CheckSigmas(noise.control, "control", error) && CheckSigmas(noise.motion, "motion", error);
+}
+
+bool Task::IsValid(std::string* error) const {
+  if (steps < 1) return Fail(error, "steps must be >= 1, got " + Got(steps));
+  if (!IsFinite(start_W)) return Fail(error, "start must be finite");
+  if (!IsFinite(goal_W)) return Fail(error, "goal must be finite");
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    const Obstacle& o = obstacles[i];
+    if (!std::isfinite(o.center_W.x_m) || !std::isfinite(o.center_W.y_m)) {
+      return Fail(error, "obstacles[" + std::to_string(i) + "] centre must be finite");
+    }
+    if (!std::isfinite(o.radius_m) || o.radius_m < 0.0) {
+      return Fail(error, "obstacles[" + std::to_string(i) + "].radius must be >= 0, got " +
+                             Got(o.radius_m));
+    }
+  }
+  return true;
+}
+
+std::vector<Pose2> ReferencePath(const Task& task) {
+  std::vector<Pose2> path(static_cast<size_t>(task.steps) + 1);
+  const double turn = WrapAngle(task.goal_W.yaw_rad - task.start_W.yaw_rad);
+  for (int i = 0; i <= task.steps; ++i) {
+    const double s = static_cast<double>(i) / task.steps;
+    path[i] = {task.start_W.x_m + s * (task.goal_W.x_m - task.start_W.x_m),
+               task.start_W.y_m + s * (task.goal_W.y_m - task.start_W.y_m),
+               WrapAngle(task.start_W.yaw_rad + s * turn)};
+  }
+  return path;
+}
+
+}  // namespace haul::planner
