@@ -40,8 +40,8 @@ class Participant::Impl {
       LoadProfiles(factory);
       if (factory->get_participant_qos_from_profile(options.participant_profile, qos) !=
           ReturnCode_t::RETCODE_OK) {
-        throw DdsError(profiles_file_ + ": no participant profile '" +
-                       options.participant_profile + "' in this file");
+        throw DdsError(profiles_file_ + ": no participant profile '" + options.participant_profile +
+                       "' in this file");
       }
     }
     if (!options.name.empty()) qos.name(options.name);
@@ -126,9 +126,15 @@ std::string Summarize(const Qos& qos, int depth) {
       << ", keep_last " << depth << ", deadline " << Seconds(qos.deadline().period)
       << ", liveliness ";
   switch (qos.liveliness().kind) {
-    case fdds::AUTOMATIC_LIVELINESS_QOS: out << "automatic"; break;
-    case fdds::MANUAL_BY_PARTICIPANT_LIVELINESS_QOS: out << "manual_by_participant"; break;
-    case fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS: out << "manual_by_topic"; break;
+    case fdds::AUTOMATIC_LIVELINESS_QOS:
+      out << "automatic";
+      break;
+    case fdds::MANUAL_BY_PARTICIPANT_LIVELINESS_QOS:
+      out << "manual_by_participant";
+      break;
+    case fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS:
+      out << "manual_by_topic";
+      break;
   }
   out << " lease " << Seconds(qos.liveliness().lease_duration);
   return out.str();
@@ -143,11 +149,11 @@ class RawWriter::Impl {
       : participant_(participant) {
     fdds::Topic* topic = participant.impl().TopicFor(options.topic, std::move(type));
     if (participant.profiles_file().empty()) {
-      writer_ = participant.impl().publisher()->create_datawriter(topic,
-                                                                  fdds::DATAWRITER_QOS_DEFAULT);
+      writer_ =
+          participant.impl().publisher()->create_datawriter(topic, fdds::DATAWRITER_QOS_DEFAULT);
     } else {
       writer_ = participant.impl().publisher()->create_datawriter_with_profile(topic,
-                                                                              options.qos_profile);
+                                                                               options.qos_profile);
     }
     if (writer_ == nullptr) {
       throw DdsError(ProfileError(participant, "writer", options.qos_profile, options.topic));
@@ -190,8 +196,8 @@ class RawReader::Impl : public fdds::DataReaderListener {
        std::unique_ptr<fdds::TopicDataType> type, OnSample on_sample)
       : participant_(participant), events_(options.events), on_sample_(std::move(on_sample)) {
     fdds::Topic* topic = participant.impl().TopicFor(options.topic, std::move(type));
-    support_ = participant.impl().subscriber()->get_participant()->find_type(
-        topic->get_type_name());
+    support_ =
+        participant.impl().subscriber()->get_participant()->find_type(topic->get_type_name());
     if (participant.profiles_file().empty()) {
       reader_ = participant.impl().subscriber()->create_datareader(
           topic, fdds::DATAREADER_QOS_DEFAULT, this);

@@ -20,8 +20,7 @@ bool IsBlank(const std::string& text) {
 
 }  // namespace
 
-YamlNode::YamlNode(std::shared_ptr<const YAML::Node> node, std::string source,
-                   std::string key_path)
+YamlNode::YamlNode(std::shared_ptr<const YAML::Node> node, std::string source, std::string key_path)
     : node_(std::move(node)), source_(std::move(source)), key_path_(std::move(key_path)) {}
 
 YamlNode YamlNode::LoadString(const std::string& text, const std::string& source_name) {
@@ -173,7 +172,8 @@ bool YamlNode::AsBool() const {
 }
 
 std::string YamlNode::AsString() const {
-  if (!IsScalar() || node_->Scalar().empty()) Fail("expected a non-empty string, got " + Describe());
+  if (!IsScalar() || node_->Scalar().empty())
+    Fail("expected a non-empty string, got " + Describe());
   return node_->Scalar();
 }
 

@@ -24,7 +24,8 @@ TEST(YamlNode, MissingFileIsNamed) {
 
 TEST(YamlNode, EmptyAndCommentOnlyFilesAreRejected) {
   EXPECT_EQ(ErrorOf([] { YamlNode::LoadString("", "a.yaml"); }), "a.yaml: file is empty");
-  EXPECT_EQ(ErrorOf([] { YamlNode::LoadString("# nothing\n", "a.yaml"); }), "a.yaml: file is empty");
+  EXPECT_EQ(ErrorOf([] { YamlNode::LoadString("# nothing\n", "a.yaml"); }),
+            "a.yaml: file is empty");
 }
 
 TEST(YamlNode, SyntaxErrorGivesLineAndColumn) {
@@ -49,7 +50,9 @@ TEST(YamlNode, NumbersAreCheckedWithKeyPathAndValue) {
 
 TEST(YamlNode, UnknownKeysAreRejectedWithTheAllowedList) {
   const YamlNode root = YamlNode::LoadString("a: 1\nwheel_radus_m: 2\n", "t.yaml");
-  EXPECT_EQ(ErrorOf([&] { root.ExpectKeys({"a", "wheel_radius_m"}); }),
+  EXPECT_EQ(ErrorOf([&] {
+              root.ExpectKeys({"a", "wheel_radius_m"});
+            }),
             "t.yaml: wheel_radus_m: unknown key (allowed here: a, wheel_radius_m)");
   EXPECT_EQ(ErrorOf([&] { root.ExpectKeys({"a", "wheel_radus_m"}); }), "(no error)");
 }

@@ -50,7 +50,9 @@ bool Known(AgentState state) { return std::string(ToString(state)) != "unknown";
 const char* ToString(RobotMode mode) { return NameOf(kModeNames, mode); }
 const char* ToString(AgentState state) { return NameOf(kStateNames, state); }
 const char* ToString(PlanTermination t) { return NameOf(kTerminationNames, t); }
-bool FromString(const std::string& text, RobotMode* mode) { return ValueOf(kModeNames, text, mode); }
+bool FromString(const std::string& text, RobotMode* mode) {
+  return ValueOf(kModeNames, text, mode);
+}
 bool FromString(const std::string& text, AgentState* state) {
   return ValueOf(kStateNames, text, state);
 }
@@ -59,7 +61,8 @@ bool FromString(const std::string& text, PlanTermination* t) {
 }
 
 std::string CheckRobotCommand(const RobotCommand& c) {
-  if (!Known(c.mode)) return "mode " + std::to_string(static_cast<uint32_t>(c.mode)) + " is unknown";
+  if (!Known(c.mode))
+    return "mode " + std::to_string(static_cast<uint32_t>(c.mode)) + " is unknown";
   if (!std::isfinite(c.twist.linear_mps)) return "twist.linear_mps is not finite";
   if (!std::isfinite(c.twist.angular_radps)) return "twist.angular_radps is not finite";
   if (!std::isfinite(c.target_heading_rad)) return "target_heading_rad is not finite";
@@ -71,7 +74,8 @@ std::string CheckRobotCommand(const RobotCommand& c) {
 }
 
 std::string CheckRobotStatus(const RobotStatus& s) {
-  if (!Known(s.state)) return "state " + std::to_string(static_cast<uint32_t>(s.state)) + " is unknown";
+  if (!Known(s.state))
+    return "state " + std::to_string(static_cast<uint32_t>(s.state)) + " is unknown";
   if (!std::isfinite(s.left_wheel_radps)) return "left_wheel_radps is not finite";
   if (!std::isfinite(s.right_wheel_radps)) return "right_wheel_radps is not finite";
   if (!IsFinite(s.odom_pose)) return "odom_pose is not finite";

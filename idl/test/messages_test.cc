@@ -40,7 +40,9 @@ RobotCommand GoodCommand() {
   return c;
 }
 
-TEST(CheckRobotCommand, AcceptsAWellFormedCommand) { EXPECT_EQ(CheckRobotCommand(GoodCommand()), ""); }
+TEST(CheckRobotCommand, AcceptsAWellFormedCommand) {
+  EXPECT_EQ(CheckRobotCommand(GoodCommand()), "");
+}
 
 TEST(CheckRobotCommand, NamesTheBadField) {
   RobotCommand c = GoodCommand();

@@ -24,12 +24,18 @@ struct RobotCommand {
   uint64_t sequence_number = 0;
   int64_t created_at_ns = 0;  // wall clock, ns since the Unix epoch
   RobotMode mode = RobotMode::kStop;
-  Twist2 twist;                       // body frame
-  double target_heading_rad = 0.0;    // world frame, for kPivot
-  int64_t expires_ns = 0;             // wall clock; ignore the command after this
+  Twist2 twist;                     // body frame
+  double target_heading_rad = 0.0;  // world frame, for kPivot
+  int64_t expires_ns = 0;           // wall clock; ignore the command after this
 };
 
-enum class AgentState : uint32_t { kStarting = 0, kIdle = 1, kActive = 2, kFault = 3, kStopping = 4 };
+enum class AgentState : uint32_t {
+  kStarting = 0,
+  kIdle = 1,
+  kActive = 2,
+  kFault = 3,
+  kStopping = 4
+};
 
 // Fault bits, as in robot.idl.
 enum FaultBit : uint32_t {

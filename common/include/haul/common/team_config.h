@@ -1,0 +1,84 @@
+#pragma once
+// The team configuration (deploy/config/team.yaml): one schema, one loader, one Validate(),
+// used by every haul process. Field names carry their units; see team.yaml for documentation.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "haul/common/se2.h"
+
+namespace haul {
+
+struct CanConfig {
+  std::string interface = "can0";  // SocketCAN interface (vcan0 in tests)
+  uint32_t left_node_id = 0;       // motor-controller CAN node ids, 0..63 (ODrive CAN Simple)
+  uint32_t right_node_id = 1;
+};
+
+struct RobotConfig {
+  uint32_t id = 0;                  // unique, >= 1
+  std::string mocap_body;           // rigid-body name in the mocap stream
+  std::optional<Vec2> formation_m;  // offset from the payload centroid, payload frame; empty = auto
+  CanConfig can;
+  double wheel_radius_m = 0.033;
+  double wheel_separation_m = 0.287;
+  double gear_ratio = 1.0;  // motor turns per wheel turn
+  int left_direction = 1;   // +1 or -1: sign from wheel-forward to motor-positive
+  int right_direction = -1;
+  double max_wheel_speed_radps = 8.0;  // at the wheel
+  double max_linear_mps = 0.26;
+  double max_angular_radps = 1.82;
+  double cmd_timeout_s = 0.25;  // agent stops the motors when no fresh command arrives
+  std::string ros_namespace;    // optional; for ROS 2 topics
+};
+
+struct Obstacle {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double radius_m = 0.0;  // 0: a point obstacle
+};
+
+struct PlannerSettings {
+  double control_rate_hz = 50.0;
+  int steps = 20;                      // N, waypoints from start to goal
+  double step_time_s = 8.0;            // Ts of the centroid motion model
+  std::string preset = "paper-table";  // noise preset (see bench/scenarios/README.md)
+  Pose2 goal;                          // payload-centroid goal in the world frame
+  double goal_tolerance_m = 0.01;
+  double system_radius_m = 0.5;         // disk covering payload and robots
+  double safety_margin_m = 0.25;        // added to the system radius for the safety bubble
+  double mocap_timeout_s = 0.1;         // planner stops the team when mocap is older than this
+  double formation_tolerance_m = 0.05;  // measured vs configured formation at start
+  double robot_status_timeout_s = 0.3;
+};
+
+struct DdsSettings {
+  uint32_t domain_id = 0;
+  std::string profiles_file = "../dds/haul_profiles.xml";  // relative to the team file
+};
+
+struct TeamConfig {
+  std::string source;  // file it was loaded from (for messages)
+  std::string team_name = "team";
+  std::string payload_mocap_body = "payload";
+  DdsSettings dds;
+  std::vector<RobotConfig> robots;
+  PlannerSettings planner;
+  std::vector<Obstacle> obstacles;
+
+  const RobotConfig* FindRobot(uint32_t id) const;
+};
+
+// Loads and validates a team file. Throws ConfigError naming the file, the key path and the
+// value: "team.yaml: robots[2].wheel_radius_m: expected a positive number, got -0.03".
+// dds.profiles_file is resolved relative to the team file's folder.
+TeamConfig LoadTeamConfig(const std::string& file_path);
+TeamConfig ParseTeamConfig(const std::string& yaml_text, const std::string& source_name);
+
+// Cross-field checks (unique ids, bodies and CAN node ids, sane limits). Throws ConfigError
+// naming `config.source` and the offending key.
+void Validate(const TeamConfig& config);
+
+}  // namespace haul

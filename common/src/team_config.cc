@@ -1,0 +1,207 @@
+#include "haul/common/team_config.h"
+
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "haul/common/yaml_config.h"
+
+namespace haul {
+namespace {
+
+[[noreturn]] void Fail(const TeamConfig& c, const std::string& key, const std::string& what) {
+  throw ConfigError(c.source + ": " + key + ": " + what);
+}
+
+uint32_t NodeId(const YamlNode& n) {
+  const int64_t id = n.AsInteger();
+  if (id < 0 || id > 63) n.Fail("expected a CAN node id in 0..63, got " + n.Describe());
+  return static_cast<uint32_t>(id);
+}
+
+int Direction(const YamlNode& n) {
+  const int64_t d = n.AsInteger();
+  if (d != 1 && d != -1) n.Fail("expected 1 or -1, got " + n.Describe());
+  return static_cast<int>(d);
+}
+
+CanConfig ParseCan(const YamlNode& n) {
+  n.ExpectKeys({"interface", "left_node_id", "right_node_id"});
+  CanConfig c;
+  c.interface = n.StringOr("interface", c.interface);
+  if (n.Has("left_node_id")) c.left_node_id = NodeId(n.Child("left_node_id"));
+  if (n.Has("right_node_id")) c.right_node_id = NodeId(n.Child("right_node_id"));
+  return c;
+}
+
+std::optional<Vec2> ParseFormation(const YamlNode& n) {
+  if (n.IsScalar() && n.AsString() == "auto") return std::nullopt;
+  if (!n.IsMap()) n.Fail("expected 'auto' or {x_m: .., y_m: ..}, got " + n.Describe());
+  n.ExpectKeys({"x_m", "y_m"});
+  return Vec2{n.Number("x_m"), n.Number("y_m")};
+}
+
+RobotConfig ParseRobot(const YamlNode& n) {
+  n.ExpectKeys({"id", "mocap_body", "formation", "can", "wheel_radius_m", "wheel_separation_m",
+                "gear_ratio", "left_direction", "right_direction", "max_wheel_speed_radps",
+                "max_linear_mps", "max_angular_radps", "cmd_timeout_s", "ros_namespace"});
+  RobotConfig r;
+  const YamlNode id = n.Child("id");
+  if (id.AsInteger() < 1 || id.AsInteger() > 65535) {
+    id.Fail("expected a robot id in 1..65535, got " + id.Describe());
+  }
+  r.id = static_cast<uint32_t>(id.AsInteger());
+  r.mocap_body = n.String("mocap_body");
+  r.formation_m = ParseFormation(n.Child("formation"));
+  if (n.Has("can")) r.can = ParseCan(n.Child("can"));
+  r.wheel_radius_m = n.PositiveNumberOr("wheel_radius_m", r.wheel_radius_m);
+  r.wheel_separation_m = n.PositiveNumberOr("wheel_separation_m", r.wheel_separation_m);
+  r.gear_ratio = n.PositiveNumberOr("gear_ratio", r.gear_ratio);
+  if (n.Has("left_direction")) r.left_direction = Direction(n.Child("left_direction"));
+  if (n.Has("right_direction")) r.right_direction = Direction(n.Child("right_direction"));
+  r.max_wheel_speed_radps = n.PositiveNumberOr("max_wheel_speed_radps", r.max_wheel_speed_radps);
+  r.max_linear_mps = n.PositiveNumberOr("max_linear_mps", r.max_linear_mps);
+  r.max_angular_radps = n.PositiveNumberOr("max_angular_radps", r.max_angular_radps);
+  r.cmd_timeout_s = n.PositiveNumberOr("cmd_timeout_s", r.cmd_timeout_s);
+  r.ros_namespace = n.StringOr("ros_namespace", "");
+  return r;
+}
+
+PlannerSettings ParsePlanner(const YamlNode& n) {
+  n.ExpectKeys({"control_rate_hz", "steps", "step_time_s", "preset", "goal", "goal_tolerance_m",
+                "system_radius_m", "safety_margin_m", "mocap_timeout_s", "formation_tolerance_m",
+                "robot_status_timeout_s"});
+  PlannerSettings p;
+  p.control_rate_hz = n.PositiveNumberOr("control_rate_hz", p.control_rate_hz);
+  if (n.Has("steps")) {
+    const YamlNode s = n.Child("steps");
+    if (s.AsInteger() < 1 || s.AsInteger() > 100000) {
+      s.Fail("expected an integer in 1..100000, got " + s.Describe());
+    }
+    p.steps = static_cast<int>(s.AsInteger());
+  }
+  p.step_time_s = n.PositiveNumberOr("step_time_s", p.step_time_s);
+  p.preset = n.StringOr("preset", p.preset);
+  const std::vector<double> g = n.Child("goal").AsNumbers(3);
+  p.goal = {g[0], g[1], WrapAngle(g[2])};
+  p.goal_tolerance_m = n.PositiveNumberOr("goal_tolerance_m", p.goal_tolerance_m);
+  p.system_radius_m = n.PositiveNumberOr("system_radius_m", p.system_radius_m);
+  p.safety_margin_m = n.NonNegativeNumberOr("safety_margin_m", p.safety_margin_m);
+  p.mocap_timeout_s = n.PositiveNumberOr("mocap_timeout_s", p.mocap_timeout_s);
+  p.formation_tolerance_m = n.PositiveNumberOr("formation_tolerance_m", p.formation_tolerance_m);
+  p.robot_status_timeout_s = n.PositiveNumberOr("robot_status_timeout_s", p.robot_status_timeout_s);
+  return p;
+}
+
+Obstacle ParseObstacle(const YamlNode& n) {
+  n.ExpectKeys({"x_m", "y_m", "radius_m"});
+  return {n.Number("x_m"), n.Number("y_m"), n.NonNegativeNumberOr("radius_m", 0.0)};
+}
+
+DdsSettings ParseDds(const YamlNode& n) {
+  n.ExpectKeys({"domain_id", "profiles_file"});
+  DdsSettings d;
+  if (n.Has("domain_id")) {
+    const YamlNode id = n.Child("domain_id");
+    if (id.AsInteger() < 0 || id.AsInteger() > 232) {
+      id.Fail("expected a DDS domain id in 0..232, got " + id.Describe());
+    }
+    d.domain_id = static_cast<uint32_t>(id.AsInteger());
+  }
+  d.profiles_file = n.StringOr("profiles_file", d.profiles_file);
+  return d;
+}
+
+std::string ResolveRelative(const std::string& base_file, const std::string& path) {
+  if (path.empty() || path[0] == '/') return path;
+  const size_t slash = base_file.find_last_of('/');
+  return slash == std::string::npos ? path : base_file.substr(0, slash + 1) + path;
+}
+
+}  // namespace
+
+const RobotConfig* TeamConfig::FindRobot(uint32_t id) const {
+  for (const RobotConfig& r : robots) {
+    if (r.id == id) return &r;
+  }
+  return nullptr;
+}
+
+TeamConfig ParseTeamConfig(const std::string& yaml_text, const std::string& source_name) {
+  const YamlNode root = YamlNode::LoadString(yaml_text, source_name);
+  root.ExpectKeys({"team_name", "payload", "dds", "robots", "planner", "obstacles"});
+  TeamConfig c;
+  c.source = source_name;
+  c.team_name = root.StringOr("team_name", c.team_name);
+  const YamlNode payload = root.Child("payload");
+  payload.ExpectKeys({"mocap_body"});
+  c.payload_mocap_body = payload.String("mocap_body");
+  if (root.Has("dds")) c.dds = ParseDds(root.Child("dds"));
+  c.dds.profiles_file = ResolveRelative(source_name, c.dds.profiles_file);
+  for (const YamlNode& r : root.Child("robots").Elements()) c.robots.push_back(ParseRobot(r));
+  c.planner = ParsePlanner(root.Child("planner"));
+  if (root.Has("obstacles")) {
+    for (const YamlNode& o : root.Child("obstacles").Elements()) {
+      c.obstacles.push_back(ParseObstacle(o));
+    }
+  }
+  Validate(c);
+  return c;
+}
+
+TeamConfig LoadTeamConfig(const std::string& file_path) {
+  std::ifstream in(file_path);
+  if (!in) throw ConfigError(file_path + ": cannot open file (does it exist and is it readable?)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseTeamConfig(text.str(), file_path);
+}
+
+void Validate(const TeamConfig& c) {
+  if (c.robots.empty()) Fail(c, "robots", "expected at least one robot, got none");
+  std::map<uint32_t, size_t> ids;
+  std::map<std::string, std::string> bodies{{c.payload_mocap_body, "payload.mocap_body"}};
+  std::map<std::pair<std::string, uint32_t>, std::string> nodes;
+  for (size_t i = 0; i < c.robots.size(); ++i) {
+    const RobotConfig& r = c.robots[i];
+    const std::string at = "robots[" + std::to_string(i) + "]";
+    if (!ids.emplace(r.id, i).second) {
+      Fail(c, at + ".id",
+           "duplicate robot id " + std::to_string(r.id) + " (also robots[" +
+               std::to_string(ids[r.id]) + "].id)");
+    }
+    if (!bodies.emplace(r.mocap_body, at + ".mocap_body").second) {
+      Fail(c, at + ".mocap_body",
+           "mocap body '" + r.mocap_body + "' is already used by " + bodies[r.mocap_body]);
+    }
+    for (auto [node, side] : {std::pair{r.can.left_node_id, ".can.left_node_id"},
+                              std::pair{r.can.right_node_id, ".can.right_node_id"}}) {
+      const auto key = std::make_pair(r.can.interface, node);
+      if (!nodes.emplace(key, at + side).second) {
+        Fail(c, at + side,
+             "CAN node id " + std::to_string(node) + " on " + r.can.interface +
+                 " is already used by " + nodes[key]);
+      }
+    }
+    const double top_speed = r.max_wheel_speed_radps * r.wheel_radius_m;
+    if (r.max_linear_mps > top_speed + 1e-9) {
+      Fail(c, at + ".max_linear_mps",
+           "expected at most max_wheel_speed_radps * wheel_radius_m = " +
+               std::to_string(top_speed) + ", got " + std::to_string(r.max_linear_mps));
+    }
+    if (r.cmd_timeout_s > 2.0) {
+      Fail(c, at + ".cmd_timeout_s",
+           "expected at most 2 s (a robot must stop soon after commands stop), got " +
+               std::to_string(r.cmd_timeout_s));
+    }
+  }
+  if (c.planner.mocap_timeout_s * c.planner.control_rate_hz < 1.0) {
+    Fail(c, "planner.mocap_timeout_s",
+         "expected at least one control period (" +
+             std::to_string(1.0 / c.planner.control_rate_hz) + " s), got " +
+             std::to_string(c.planner.mocap_timeout_s));
+  }
+}
+
+}  // namespace haul

@@ -1,0 +1,138 @@
+#include "haul/common/team_config.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <functional>
+
+#include "haul/common/yaml_config.h"
+
+namespace haul {
+namespace {
+
+const char* kGood = R"(
+payload: {mocap_body: payload}
+robots:
+  - {id: 1, mocap_body: r1, formation: {x_m: 1, y_m: 1}, can: {left_node_id: 1, right_node_id: 2}}
+  - {id: 2, mocap_body: r2, formation: auto, can: {left_node_id: 3, right_node_id: 4}}
+  - {id: 3, mocap_body: r3, formation: {x_m: -1, y_m: 0}, wheel_radius_m: 0.035,
+     can: {left_node_id: 5, right_node_id: 6}}
+planner: {goal: [5, 3, 0]}
+obstacles: [{x_m: 1, y_m: 2, radius_m: 0.1}]
+)";
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseTeamConfig(text, "team.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(TeamConfig, ParsesAGoodFileWithDefaults) {
+  const TeamConfig c = ParseTeamConfig(kGood, "cfg/team.yaml");
+  ASSERT_EQ(c.robots.size(), 3u);
+  EXPECT_TRUE(c.robots[0].formation_m.has_value());
+  EXPECT_DOUBLE_EQ(c.robots[0].formation_m->x_m, 1.0);
+  EXPECT_FALSE(c.robots[1].formation_m.has_value());  // auto
+  EXPECT_DOUBLE_EQ(c.robots[2].wheel_radius_m, 0.035);
+  EXPECT_DOUBLE_EQ(c.robots[1].wheel_radius_m, 0.033);  // default
+  EXPECT_EQ(c.robots[2].can.interface, "can0");
+  EXPECT_DOUBLE_EQ(c.planner.goal.y_m, 3.0);
+  EXPECT_EQ(c.planner.steps, 20);
+  EXPECT_EQ(c.dds.profiles_file, "cfg/../dds/haul_profiles.xml");
+  ASSERT_EQ(c.obstacles.size(), 1u);
+  EXPECT_NE(c.FindRobot(3), nullptr);
+  EXPECT_EQ(c.FindRobot(9), nullptr);
+}
+
+TEST(TeamConfig, ShippedTeamFileLoads) {
+  const TeamConfig c = LoadTeamConfig(HAUL_SOURCE_DIR "/deploy/config/team.yaml");
+  EXPECT_EQ(c.robots.size(), 4u);
+  EXPECT_TRUE(std::ifstream(c.dds.profiles_file).good()) << c.dds.profiles_file;
+}
+
+TEST(TeamConfig, NegativeWheelRadiusIsNamedWithItsValue) {
+  EXPECT_EQ(ErrorOf(Replace(kGood, "wheel_radius_m: 0.035", "wheel_radius_m: -0.03")),
+            "team.yaml: robots[2].wheel_radius_m: expected a positive number, got -0.03");
+}
+
+TEST(TeamConfig, NaNIsRejected) {
+  EXPECT_EQ(ErrorOf(Replace(kGood, "x_m: -1", "x_m: .nan")),
+            "team.yaml: robots[2].formation.x_m: expected a finite number, got .nan");
+}
+
+TEST(TeamConfig, UnknownKeyIsNamed) {
+  const std::string e = ErrorOf(Replace(kGood, "wheel_radius_m: 0.035", "wheel_radus_m: 0.035"));
+  EXPECT_EQ(e.rfind("team.yaml: robots[2].wheel_radus_m: unknown key (allowed here: id, ", 0), 0u)
+      << e;
+}
+
+TEST(TeamConfig, WrongTypeIsNamed) {
+  EXPECT_EQ(ErrorOf(Replace(kGood, "goal: [5, 3, 0]", "goal: [5, 3]")),
+            "team.yaml: planner.goal: expected a list of 3 numbers, got a sequence of 2");
+  EXPECT_EQ(ErrorOf(Replace(kGood, "{id: 1,", "{id: one,")),
+            "team.yaml: robots[0].id: expected an integer, got one");
+  EXPECT_EQ(ErrorOf(Replace(kGood, "formation: auto", "formation: later")),
+            "team.yaml: robots[1].formation: expected 'auto' or {x_m: .., y_m: ..}, got later");
+}
+
+TEST(TeamConfig, DuplicateRobotIdIsNamed) {
+  EXPECT_EQ(ErrorOf(Replace(kGood, "{id: 3,", "{id: 1,")),
+            "team.yaml: robots[2].id: duplicate robot id 1 (also robots[0].id)");
+}
+
+TEST(TeamConfig, DuplicateKeyIsNamed) {
+  EXPECT_EQ(ErrorOf(Replace(kGood, "{id: 3,", "{id: 3, id: 4,")),
+            "team.yaml: robots[2].id: duplicate key");
+}
+
+TEST(TeamConfig, SharedMocapBodyAndCanNodeAreRejected) {
+  EXPECT_EQ(ErrorOf(Replace(kGood, "mocap_body: r3", "mocap_body: r1")),
+            "team.yaml: robots[2].mocap_body: mocap body 'r1' is already used by "
+            "robots[0].mocap_body");
+  EXPECT_EQ(ErrorOf(Replace(kGood, "left_node_id: 5", "left_node_id: 2")),
+            "team.yaml: robots[2].can.left_node_id: CAN node id 2 on can0 is already used by "
+            "robots[0].can.right_node_id");
+  EXPECT_EQ(ErrorOf(Replace(kGood, "left_node_id: 5", "left_node_id: 64")),
+            "team.yaml: robots[2].can.left_node_id: expected a CAN node id in 0..63, got 64");
+}
+
+TEST(TeamConfig, EmptyAndMissingFilesAreNamed) {
+  EXPECT_EQ(ErrorOf(""), "team.yaml: file is empty");
+  try {
+    LoadTeamConfig("/nonexistent/team.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(),
+                 "/nonexistent/team.yaml: cannot open file (does it exist and is it readable?)");
+  }
+}
+
+TEST(TeamConfig, SyntaxErrorIsNamed) {
+  const std::string e = ErrorOf("payload: {mocap_body: p\nrobots: [\n");
+  EXPECT_EQ(e.rfind("team.yaml: YAML syntax error at line ", 0), 0u) << e;
+}
+
+TEST(TeamConfig, MissingRequiredKeyAndNoRobotsAreNamed) {
+  EXPECT_EQ(ErrorOf(Replace(kGood, "planner: {goal: [5, 3, 0]}", "planner: {}")),
+            "team.yaml: planner.goal: missing required key");
+  EXPECT_EQ(ErrorOf("payload: {mocap_body: p}\nrobots: []\nplanner: {goal: [0, 0, 0]}\n"),
+            "team.yaml: robots: expected at least one robot, got none");
+}
+
+TEST(TeamConfig, UnsafeCommandTimeoutIsRejected) {
+  EXPECT_EQ(ErrorOf(Replace(kGood, "wheel_radius_m: 0.035", "cmd_timeout_s: 5")),
+            "team.yaml: robots[2].cmd_timeout_s: expected at most 2 s (a robot must stop soon "
+            "after commands stop), got 5.000000");
+}
+
+}  // namespace
+}  // namespace haul

@@ -1,0 +1,69 @@
+# haul team configuration: read by haul-planner, every haul-agent, haul-mocap-bridge and haul-sim.
+# One schema for all of them (common/include/haul/common/team_config.h). Every key is checked on
+# load: an unknown key, a wrong type, a NaN or an out-of-range value stops the process with
+# "<file>: <key path>: <what>, got <value>". Units are in the key names.
+#
+# This file describes the four-robot square team of the paper's Gazebo experiment (robots at
+# (+-1, +-1) m under a payload), as the simulator runs it on vcan0.
+
+team_name: square4
+
+payload:
+  mocap_body: payload          # rigid-body name of the payload in the mocap stream
+
+dds:
+  domain_id: 0                 # 0..232; every process of one team uses the same domain
+  profiles_file: ../dds/haul_profiles.xml   # QoS profiles; relative to this file
+
+robots:                         # one entry per robot; ids unique, >= 1
+  - id: 1
+    mocap_body: robot1          # rigid-body name of this robot in the mocap stream
+    formation: {x_m: 1.0, y_m: 1.0}   # offset from the payload centroid in the payload frame,
+                                      # or `auto` to measure it from mocap at start
+    can:
+      interface: vcan0          # SocketCAN interface on the robot (can0 on hardware)
+      left_node_id: 1           # motor-controller node ids, 0..63, unique per interface
+      right_node_id: 2
+    wheel_radius_m: 0.033
+    wheel_separation_m: 0.287   # distance between the wheel contact points
+    gear_ratio: 1.0             # motor turns per wheel turn
+    left_direction: 1           # +1/-1: motor sign for wheel-forward (mirrored motors: -1)
+    right_direction: -1
+    max_wheel_speed_radps: 8.0  # wheel speed limit; commands are saturated keeping v/w
+    max_linear_mps: 0.26
+    max_angular_radps: 1.82
+    cmd_timeout_s: 0.25         # agent stops the motors this long after the last fresh command
+  - id: 2
+    mocap_body: robot2
+    formation: {x_m: -1.0, y_m: 1.0}
+    can: {interface: vcan0, left_node_id: 3, right_node_id: 4}
+    wheel_radius_m: 0.033
+    wheel_separation_m: 0.287
+  - id: 3
+    mocap_body: robot3
+    formation: {x_m: -1.0, y_m: -1.0}
+    can: {interface: vcan0, left_node_id: 5, right_node_id: 6}
+    wheel_radius_m: 0.033
+    wheel_separation_m: 0.287
+  - id: 4
+    mocap_body: robot4
+    formation: {x_m: 1.0, y_m: -1.0}
+    can: {interface: vcan0, left_node_id: 7, right_node_id: 8}
+    wheel_radius_m: 0.033
+    wheel_separation_m: 0.287
+
+planner:
+  control_rate_hz: 50          # receding-horizon ticks per second
+  steps: 20                    # N waypoints from start to goal
+  step_time_s: 8.0             # Ts of the centroid motion model (paper: 8 s)
+  preset: paper-table          # noise preset: paper-table | reference-code
+  goal: [5.0, 3.0, 0.0]        # payload-centroid goal [x_m, y_m, yaw_rad] in the world frame
+  goal_tolerance_m: 0.01       # mission ends when the centroid is this close to the goal
+  system_radius_m: 0.5         # disk covering the payload and the robots
+  safety_margin_m: 0.25        # added to system_radius_m: the safety bubble R
+  mocap_timeout_s: 0.1         # no fresh mocap for this long: stop the team
+  formation_tolerance_m: 0.05  # measured vs configured formation at start
+  robot_status_timeout_s: 0.3  # no status from a robot for this long: stop the team
+
+obstacles:                     # circles in the world frame; radius 0 is a point obstacle
+  - {x_m: 2.5, y_m: 1.9, radius_m: 0.0}
