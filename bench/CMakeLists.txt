@@ -1,2 +1,15 @@
-add_library(haul_bench INTERFACE)
+# haul::bench: metrics reports, the JSON writer and the haul-bench command line.
+add_library(haul_bench
+  src/json_writer.cc
+  src/report.cc
+  src/cli.cc
+)
 add_library(haul::bench ALIAS haul_bench)
+target_include_directories(haul_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(haul_bench PUBLIC haul::sim haul::planner haul::common)
+haul_warnings(haul_bench)
+
+add_executable(haul_bench_cli src/main.cc)
+set_target_properties(haul_bench_cli PROPERTIES OUTPUT_NAME haul-bench)
+target_link_libraries(haul_bench_cli PRIVATE haul::bench)
+haul_warnings(haul_bench_cli)

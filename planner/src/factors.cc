@@ -109,19 +109,6 @@ bool MotionCost::Evaluate(double const* const* parameters, double* residuals,
   return true;
 }
 
-double SegmentDistance(const Vec2& a, const Vec2& b, const Vec2& o, double* t) {
-  const double ux = b.x_m - a.x_m;
-  const double uy = b.y_m - a.y_m;
-  const double length_sq = ux * ux + uy * uy;
-  double s = 0.0;
-  if (length_sq > 0.0) {
-    s = ((o.x_m - a.x_m) * ux + (o.y_m - a.y_m) * uy) / length_sq;
-    s = std::clamp(s, 0.0, 1.0);
-  }
-  if (t != nullptr) *t = s;
-  return std::hypot(o.x_m - (a.x_m + s * ux), o.y_m - (a.y_m + s * uy));
-}
-
 void ObstacleSegmentCost::Set(const Vec2& center_W, double safety_radius_m, double sigma) {
   center_W_ = center_W;
   radius_m_ = safety_radius_m;

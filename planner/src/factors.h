@@ -11,6 +11,7 @@
 #include <array>
 
 #include "haul/common/se2.h"
+#include "haul/planner/problem.h"
 
 namespace haul::planner::internal {
 
@@ -83,9 +84,5 @@ class ObstacleSegmentCost final : public ceres::SizedCostFunction<1, 3, 3> {
   double radius_m_ = 1.0;
   double inv_sigma_ = 1.0;
 };
-
-// Closest-point distance from `o` to the segment [a, b]; `t` receives the segment parameter of
-// the closest point in [0, 1].
-double SegmentDistance(const Vec2& a, const Vec2& b, const Vec2& o, double* t);
 
 }  // namespace haul::planner::internal

@@ -125,9 +125,9 @@ void FactorGraphPlanner::Impl::Reset(const Task& new_task) {
 bool FactorGraphPlanner::Impl::ObstacleActive(int n, const Obstacle& o) const {
   const double reach = SafetyRadius(o) + options.problem.activation_margin_m;
   const double d_estimate =
-      internal::SegmentDistance(Position(PoseAt(n)), Position(PoseAt(n + 1)), o.center_W, nullptr);
-  const double d_reference = internal::SegmentDistance(
-      Position(reference[n]), Position(reference[n + 1]), o.center_W, nullptr);
+      SegmentDistance(Position(PoseAt(n)), Position(PoseAt(n + 1)), o.center_W, nullptr);
+  const double d_reference =
+      SegmentDistance(Position(reference[n]), Position(reference[n + 1]), o.center_W, nullptr);
   return std::min(d_estimate, d_reference) < reach;
 }
 

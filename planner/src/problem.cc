@@ -1,5 +1,6 @@
 #include "haul/planner/problem.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -174,6 +175,19 @@ bool Task::IsValid(std::string* error) const {
     }
   }
   return true;
+}
+
+double SegmentDistance(const Vec2& a, const Vec2& b, const Vec2& o, double* t) {
+  const double ux = b.x_m - a.x_m;
+  const double uy = b.y_m - a.y_m;
+  const double length_sq = ux * ux + uy * uy;
+  double s = 0.0;
+  if (length_sq > 0.0) {
+    s = ((o.x_m - a.x_m) * ux + (o.y_m - a.y_m) * uy) / length_sq;
+    s = std::clamp(s, 0.0, 1.0);
+  }
+  if (t != nullptr) *t = s;
+  return std::hypot(o.x_m - (a.x_m + s * ux), o.y_m - (a.y_m + s * uy));
 }
 
 std::vector<Pose2> ReferencePath(const Task& task) {

@@ -100,6 +100,10 @@ struct Task {
 // authors' code overwrote every heading with the start heading and ignored the goal's).
 std::vector<Pose2> ReferencePath(const Task& task);
 
+// Distance from `point` to the segment [a, b]; `t` (optional) receives the segment parameter
+// of the closest point, in [0, 1]. A degenerate segment is its point a.
+double SegmentDistance(const Vec2& a, const Vec2& b, const Vec2& point, double* t = nullptr);
+
 // World-frame centroid velocity, the control variable U_n.
 struct CentroidVelocity {
   double vx_mps = 0.0;

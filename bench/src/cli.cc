@@ -1,0 +1,208 @@
+#include "cli.h"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <ostream>
+#include <set>
+#include <stdexcept>
+
+#include "haul/common/yaml_config.h"
+#include "haul/planner/formation.h"
+#include "haul/planner/planner.h"
+#include "haul/sim/metrics.h"
+#include "haul/sim/mission.h"
+#include "report.h"
+
+namespace haul::bench {
+namespace {
+
+// A usage error: reported with the usage hint and exit code 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ParsedFlags {
+  std::map<std::string, std::string> values;
+  std::set<std::string> switches;
+};
+
+// Accepts "--flag value" for `valued` flags and "--flag" for `switches`.
+ParsedFlags ParseFlags(const std::vector<std::string>& args, size_t first,
+                       const std::set<std::string>& valued, const std::set<std::string>& switches) {
+  ParsedFlags parsed;
+  for (size_t i = first; i < args.size(); ++i) {
+    const std::string& flag = args[i];
+    if (switches.count(flag) != 0) {
+      parsed.switches.insert(flag);
+    } else if (valued.count(flag) != 0) {
+      if (i + 1 >= args.size()) throw UsageError(flag + " needs a value");
+      parsed.values[flag] = args[++i];
+    } else {
+      throw UsageError("unknown flag '" + flag + "'");
+    }
+  }
+  return parsed;
+}
+
+int ParseCount(const ParsedFlags& flags, const std::string& flag, int fallback) {
+  const auto it = flags.values.find(flag);
+  if (it == flags.values.end()) return fallback;
+  size_t used = 0;
+  long value = 0;
+  try {
+    value = std::stol(it->second, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != it->second.size() || value < 1 || value > 100000000) {
+    throw UsageError(flag + " expects a whole number >= 1, got '" + it->second + "'");
+  }
+  return static_cast<int>(value);
+}
+
+void WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream file(path);
+  file << text;
+  if (!file) throw std::runtime_error("cannot write --json file '" + path + "'");
+}
+
+sim::Scenario ScenarioFromFlags(const ParsedFlags& flags) {
+  const auto file = flags.values.find("--scenario");
+  if (file == flags.values.end()) throw UsageError("run needs --scenario FILE");
+  sim::Scenario scenario;
+  try {
+    scenario = sim::LoadScenario(file->second);
+  } catch (const ConfigError& e) {
+    throw UsageError(e.what());
+  }
+  scenario.task.steps = ParseCount(flags, "--steps", scenario.task.steps);
+  if (const auto loop = flags.values.find("--loop"); loop != flags.values.end()) {
+    try {
+      scenario.loop.mode = sim::LoopModeFromName(loop->second);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--loop: ") + e.what());
+    }
+  }
+  return scenario;
+}
+
+int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  const ParsedFlags flags =
+      ParseFlags(args, 1, {"--scenario", "--method", "--json", "--steps", "--loop"}, {"--quiet"});
+  const sim::Scenario scenario = ScenarioFromFlags(flags);
+  const auto method_it = flags.values.find("--method");
+  const std::string method = method_it == flags.values.end() ? "fg" : method_it->second;
+  std::unique_ptr<planner::Planner> planner;
+  try {
+    planner = planner::MakePlanner(method, scenario.planner);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--method: ") + e.what());
+  }
+  const bool quiet = flags.switches.count("--quiet") != 0;
+  const sim::ProgressFn progress = [&](int replans, const Pose2& X) {
+    if (!quiet && replans % 10 == 0) {
+      err << "  re-plan " << replans << ": centroid (" << X.x_m << ", " << X.y_m << ")\n";
+    }
+  };
+  const sim::MissionResult result = sim::RunMission(scenario, *planner, progress);
+  const sim::Metrics metrics = sim::ComputeMetrics(scenario, result);
+  const Report report{scenario, method, result, metrics};
+  out << MetricsTable(report);
+  if (const auto json = flags.values.find("--json"); json != flags.values.end()) {
+    WriteFile(json->second, MetricsJson(report));
+  }
+  return kExitOk;
+}
+
+// Times the per-robot mapping of one rotation and one translation phase, plus the wheel speeds
+// and the team saturation, for a ring of robots.
+int Mapping(const std::vector<std::string>& args, std::ostream& out) {
+  const ParsedFlags flags = ParseFlags(args, 1, {"--robots", "--repeats"}, {});
+  const int robots = ParseCount(flags, "--robots", 128);
+  const int repeats = ParseCount(flags, "--repeats", 20000);
+  std::vector<planner::RobotSpec> team(robots);
+  std::vector<double> headings(robots);
+  for (int i = 0; i < robots; ++i) {
+    const double angle = 2.0 * kPi * i / robots;
+    team[i].offset_P = {0.6 * std::cos(angle), 0.6 * std::sin(angle)};
+    headings[i] = 0.1 * i;
+  }
+  std::vector<planner::RobotMotion> motions;
+  double checksum = 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  for (int r = 0; r < repeats; ++r) {
+    planner::MapRotation(0.001 * r, 0.01, team, &motions);
+    checksum += planner::TeamSaturationFactor(motions, team);
+    planner::MapTranslation({0.05, 0.001 * (r % 7)}, headings, &motions);
+    for (int i = 0; i < robots; ++i) {
+      checksum += planner::WheelSpeedsFromTwist(motions[i].twist, team[i]).left_radps;
+    }
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double ns_per_robot = 1e9 * seconds / (static_cast<double>(repeats) * robots);
+  out << "mapping: " << robots << " robots, " << repeats << " repeats: " << ns_per_robot
+      << " ns/robot per step (rotation + translation phase, wheel speeds, saturation)"
+      << " [checksum " << checksum << "]\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+std::string UsageText() {
+  return R"(usage: haul-bench COMMAND [FLAGS]
+
+Commands:
+  run       run one offline mission and print its metrics
+  mapping   time the per-robot mapping (ns per robot)
+
+run flags:
+  --scenario FILE   scenario YAML (required; format in bench/scenarios/README.md)
+  --method NAME     planning method; known: fg (default fg)
+  --json OUT        also write the metrics as one JSON object to OUT
+  --steps N         override the scenario's number of steps N (whole number >= 1)
+  --loop MODE       override the loop: step (the paper's) or continuous
+  --quiet           no progress on stderr
+
+mapping flags:
+  --robots N        team size (default 128)
+  --repeats K       repetitions to time (default 20000)
+
+  --help, -h        this text
+
+Exit codes: 0 success, 1 run-time failure, 2 usage error (unknown flag, bad value, bad file).
+)";
+}
+
+int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (args.empty()) {
+    err << "haul-bench: missing command\n" << UsageText();
+    return kExitUsage;
+  }
+  if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    out << UsageText();
+    return kExitOk;
+  }
+  try {
+    for (const std::string& a : args) {
+      if (a == "--help" || a == "-h") {
+        out << UsageText();
+        return kExitOk;
+      }
+    }
+    if (args[0] == "run") return Run(args, out, err);
+    if (args[0] == "mapping") return Mapping(args, out);
+    throw UsageError("unknown command '" + args[0] + "' (known: run, mapping)");
+  } catch (const UsageError& e) {
+    err << "haul-bench: " << e.what() << "\n(see haul-bench --help)\n";
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    err << "haul-bench: " << e.what() << "\n";
+    return kExitFailure;
+  }
+}
+
+}  // namespace haul::bench

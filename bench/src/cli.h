@@ -1,0 +1,27 @@
+#pragma once
+// haul-bench: offline missions and micro-benchmarks from the command line.
+//
+//   haul-bench run --scenario FILE [--method fg] [--json OUT] [--steps N] [--loop MODE]
+//                  [--quiet]
+//   haul-bench mapping [--robots N] [--repeats K]
+//   haul-bench --help
+//
+// Exit codes: 0 success, 1 a run that failed at run time, 2 a usage error (unknown flag,
+// missing or bad value, bad scenario file).
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace haul::bench {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitUsage = 2;
+
+// `args` excludes the program name. Results go to `out`; errors and progress to `err`.
+int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+std::string UsageText();
+
+}  // namespace haul::bench

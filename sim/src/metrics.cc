@@ -1,0 +1,93 @@
+#include "haul/sim/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace haul::sim {
+namespace {
+
+// Max and mean over samples and pairs of the change of pairwise robot distances.
+void InterRobotError(const std::vector<std::vector<Vec2>>& robots_W, Metrics* m) {
+  if (robots_W.empty() || robots_W.front().size() < 2) return;
+  const std::vector<Vec2>& first = robots_W.front();
+  const size_t n = first.size();
+  double sum = 0.0;
+  double count = 0.0;
+  for (const std::vector<Vec2>& sample : robots_W) {
+    for (size_t i = 0; i < n; ++i) {
+      for (size_t j = i + 1; j < n; ++j) {
+        const double e = std::abs(Distance(sample[i], sample[j]) - Distance(first[i], first[j]));
+        m->max_inter_robot_error_m = std::max(m->max_inter_robot_error_m, e);
+        sum += e;
+        count += 1.0;
+      }
+    }
+  }
+  m->mean_inter_robot_error_m = sum / count;
+}
+
+void PathMetrics(const Scenario& s, const MissionResult& r, Metrics* m) {
+  const std::vector<Pose2>& P = r.path_W;
+  double deviation = 0.0;
+  for (size_t k = 0; k < P.size(); ++k) {
+    const Pose2& Q = k < r.reference_W.size() ? r.reference_W[k] : s.task.goal_W;
+    deviation += Distance(Position(P[k]), Position(Q));
+  }
+  m->avg_deviation_m = P.empty() ? 0.0 : deviation / static_cast<double>(P.size());
+  for (size_t k = 1; k < P.size(); ++k) {
+    m->path_length_m += Distance(Position(P[k]), Position(P[k - 1]));
+  }
+  m->distance_to_goal_m = P.empty() ? 0.0 : Distance(Position(P.back()), Position(s.task.goal_W));
+}
+
+}  // namespace
+
+TimeStats Summarize(std::vector<double> samples_ms) {
+  TimeStats t;
+  if (samples_ms.empty()) return t;
+  std::sort(samples_ms.begin(), samples_ms.end());
+  const size_t n = samples_ms.size();
+  t.median_ms = n % 2 == 1 ? samples_ms[n / 2] : 0.5 * (samples_ms[n / 2 - 1] + samples_ms[n / 2]);
+  const size_t rank = static_cast<size_t>(std::ceil(0.9 * static_cast<double>(n)));
+  t.p90_ms = samples_ms[std::max<size_t>(rank, 1) - 1];
+  t.max_ms = samples_ms.back();
+  for (double v : samples_ms) t.total_ms += v;
+  return t;
+}
+
+double MinClearance(const std::vector<Pose2>& path, const std::vector<planner::Obstacle>& obstacles,
+                    double bubble_radius_m) {
+  double clearance = std::numeric_limits<double>::infinity();
+  for (const planner::Obstacle& o : obstacles) {
+    for (size_t k = 0; k < path.size(); ++k) {
+      const Vec2 a = Position(path[k]);
+      const Vec2 b = k + 1 < path.size() ? Position(path[k + 1]) : a;
+      const double d = planner::SegmentDistance(a, b, o.center_W);
+      clearance = std::min(clearance, d - o.radius_m - bubble_radius_m);
+    }
+  }
+  return clearance;
+}
+
+Metrics ComputeMetrics(const Scenario& scenario, const MissionResult& result) {
+  Metrics m;
+  m.reached_goal = result.reached_goal;
+  PathMetrics(scenario, result, &m);
+  InterRobotError(result.robots_W, &m);
+  const double bubble = scenario.planner.problem.system_radius_m;
+  m.min_clearance_m = MinClearance(result.path_W, scenario.task.obstacles, bubble);
+  m.collision_free = m.min_clearance_m >= 0.0;
+  m.solves = static_cast<int>(result.solves.size());
+  std::vector<double> solve_ms, setup_ms;
+  for (const planner::SolveSummary& s : result.solves) {
+    solve_ms.push_back(1e3 * s.solve_time_s);
+    setup_ms.push_back(1e3 * s.setup_time_s);
+  }
+  m.solve_time = Summarize(solve_ms);
+  m.setup_time = Summarize(setup_ms);
+  m.mapping_time_ms = 1e3 * result.mapping_time_s;
+  m.sim_time_s = result.sim_time_s;
+  return m;
+}
+
+}  // namespace haul::sim
