@@ -10,6 +10,7 @@ packages=(
   libceres-dev libsuitesparse-dev libeigen3-dev
   libyaml-cpp-dev libnlopt-cxx-dev libgtest-dev
   can-utils iproute2 util-linux procps
+  user-mode-linux kmod libsystemd-dev libpcap-dev clang libclang-rt-14-dev
 )
 
 missing=()

@@ -13,3 +13,7 @@ if(HAUL_BUILD_TESTS)
             $<TARGET_FILE:haul_dds_smoke> ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml)
   set_tests_properties(dds_exchange_test PROPERTIES TIMEOUT 45 LABELS "integration;dds")
 endif()
+
+# Each module's cross-process tests live in a folder of their own.
+add_subdirectory(agent)
+add_subdirectory(mocap)

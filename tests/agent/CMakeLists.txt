@@ -1,0 +1,1 @@
+# Cross-process and vcan tests of robot_agent (issue 5).
