@@ -4,6 +4,7 @@ add_library(haul_planner
   src/factors.cc
   src/planner.cc
   src/formation.cc
+  src/detour.cc
 )
 add_library(haul::planner ALIAS haul_planner)
 target_include_directories(haul_planner

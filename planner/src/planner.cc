@@ -97,7 +97,7 @@ void FactorGraphPlanner::Impl::Reset(const Task& new_task) {
   task = new_task;
   const int N = task.steps;
   const double Ts = options.problem.time_step_s;
-  reference = ReferencePath(task);
+  reference = PlanningReference(task, options.problem);
   reference_controls.assign(N, {0.0, 0.0, 0.0});
   poses.assign(3 * static_cast<size_t>(N + 1), 0.0);
   controls.assign(3 * static_cast<size_t>(N), 0.0);

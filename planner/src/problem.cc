@@ -1,5 +1,7 @@
 #include "haul/planner/problem.h"
 
+#include "detour.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -149,7 +151,9 @@ bool ProblemOptions::IsValid(std::string* error) const {
     }
   }
   const std::pair<const char*, double> non_negatives[] = {
-      {"safety_margin_m", safety_margin_m}, {"activation_margin_m", activation_margin_m}};
+      {"safety_margin_m", safety_margin_m},
+      {"activation_margin_m", activation_margin_m},
+      {"detour_buffer_m", detour_buffer_m}};
   for (const auto& [name, value] : non_negatives) {
     if (!std::isfinite(value) || value < 0.0) {
       return Fail(error, std::string(name) + " must be a finite number >= 0, got " + Got(value));
@@ -198,6 +202,25 @@ std::vector<Pose2> ReferencePath(const Task& task) {
     path[i] = {task.start_W.x_m + s * (task.goal_W.x_m - task.start_W.x_m),
                task.start_W.y_m + s * (task.goal_W.y_m - task.start_W.y_m),
                WrapAngle(task.start_W.yaw_rad + s * turn)};
+  }
+  return path;
+}
+
+std::vector<Pose2> PlanningReference(const Task& task, const ProblemOptions& options) {
+  std::vector<Pose2> path = ReferencePath(task);
+  if (!options.route_around_obstacles || task.obstacles.empty()) return path;
+  std::vector<internal::Disc> discs;
+  for (const Obstacle& o : task.obstacles) {
+    discs.push_back({o.center_W, options.system_radius_m + options.safety_margin_m + o.radius_m +
+                                     options.detour_buffer_m});
+  }
+  const std::vector<Vec2> polyline = internal::DetourPolyline(
+      Position(task.start_W), Position(task.goal_W), discs, internal::DetourOptions{});
+  if (polyline.size() <= 2) return path;
+  const std::vector<Vec2> points = internal::ResampleByArcLength(polyline, task.steps);
+  for (size_t n = 0; n < path.size(); ++n) {
+    path[n].x_m = points[n].x_m;
+    path[n].y_m = points[n].y_m;
   }
   return path;
 }

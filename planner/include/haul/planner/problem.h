@@ -78,6 +78,11 @@ struct ProblemOptions {
   // Speed limits that the speed factor's hinge enforces (from the robots' wheel limits).
   double max_speed_mps = 0.25;
   double max_yaw_rate_radps = 0.5;
+  // When obstacles block the straight line, the priors' reference goes around them (grid A*
+  // around discs inflated by detour_buffer_m, shortened, resampled evenly by arc length). The
+  // paper always used the straight line; false reproduces that.
+  bool route_around_obstacles = true;
+  double detour_buffer_m = 0.1;
   bool IsValid(std::string* error) const;
 };
 
@@ -103,6 +108,11 @@ std::vector<Pose2> ReferencePath(const Task& task);
 // Distance from `point` to the segment [a, b]; `t` (optional) receives the segment parameter
 // of the closest point, in [0, 1]. A degenerate segment is its point a.
 double SegmentDistance(const Vec2& a, const Vec2& b, const Vec2& point, double* t = nullptr);
+
+// The reference the planner's priors pull toward: ReferencePath(task), or, when obstacles block
+// it and options.route_around_obstacles is set, the detour described at ProblemOptions. Same
+// headings as ReferencePath.
+std::vector<Pose2> PlanningReference(const Task& task, const ProblemOptions& options);
 
 // World-frame centroid velocity, the control variable U_n.
 struct CentroidVelocity {
