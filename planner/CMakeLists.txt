@@ -12,3 +12,19 @@ target_include_directories(haul_planner
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(haul_planner PUBLIC haul::common PRIVATE Ceres::ceres)
 haul_warnings(haul_planner)
+
+haul_add_test(planner_factors_test SOURCES test/factors_test.cc LIBS haul::planner Ceres::ceres)
+target_include_directories(planner_factors_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+haul_add_test(planner_planner_test SOURCES test/planner_test.cc LIBS haul::planner)
+
+# haul::baselines: the paper's MPC-C and MPC-P baselines on NLopt (AUGLAG and COBYLA), behind
+# the same Planner interface as the factor graph.
+add_library(haul_baselines src/mpc.cc)
+add_library(haul::baselines ALIAS haul_baselines)
+target_include_directories(haul_baselines
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(haul_baselines PUBLIC haul::planner PRIVATE ${HAUL_NLOPT_TARGET})
+haul_warnings(haul_baselines)
+haul_add_test(planner_mpc_test SOURCES test/mpc_test.cc LIBS haul::baselines)
+target_include_directories(planner_mpc_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -42,12 +42,18 @@ Grid MakeGrid(const Vec2& start, const Vec2& goal, const std::vector<Disc>& disc
     lo_y = std::min(lo_y, d.center.y_m - d.radius_m);
     hi_y = std::max(hi_y, d.center.y_m + d.radius_m);
   }
+  // The start sits well inside a cell, never on a cell boundary, so rounding noise cannot move
+  // it to a neighbouring cell. The odd in-cell offsets keep round-numbered obstacles and radii
+  // off exact ties with cell centres. Both keep the search the same when the whole scenario is
+  // rotated (see Quantise).
   Grid g;
   g.cell = options.cell_m;
-  g.x0 = lo_x - options.border_m;
-  g.y0 = lo_y - options.border_m;
-  g.nx = static_cast<int>(std::ceil((hi_x - lo_x + 2 * options.border_m) / g.cell)) + 1;
-  g.ny = static_cast<int>(std::ceil((hi_y - lo_y + 2 * options.border_m) / g.cell)) + 1;
+  const int below_x = static_cast<int>(std::ceil((start.x_m - lo_x + options.border_m) / g.cell));
+  const int below_y = static_cast<int>(std::ceil((start.y_m - lo_y + options.border_m) / g.cell));
+  g.x0 = start.x_m - (below_x + 0.5 + 0.1234567) * g.cell;
+  g.y0 = start.y_m - (below_y + 0.5 + 0.2345671) * g.cell;
+  g.nx = below_x + static_cast<int>(std::ceil((hi_x + options.border_m - start.x_m) / g.cell)) + 2;
+  g.ny = below_y + static_cast<int>(std::ceil((hi_y + options.border_m - start.y_m) / g.cell)) + 2;
   g.blocked.assign(static_cast<size_t>(g.nx) * g.ny, 0);
   for (int i = 0; i < g.nx * g.ny; ++i) {
     const Vec2 c = g.Center(i);
@@ -58,6 +64,11 @@ Grid MakeGrid(const Vec2& start, const Vec2& goal, const std::vector<Disc>& disc
   return g;
 }
 
+// Priorities are quantised to 1 nm so that ties (many grid paths have equal length) break by
+// cell index alone, not by rounding noise: the search then picks the same path when the whole
+// scenario is rotated, which keeps the planner's solution rotation invariant.
+double Quantise(double priority) { return std::round(priority * 1e9); }
+
 // 8-connected A*; returns cell indices from start to goal, or empty.
 std::vector<int> AStar(const Grid& g, int start, int goal) {
   const int n = g.nx * g.ny;
@@ -67,12 +78,12 @@ std::vector<int> AStar(const Grid& g, int start, int goal) {
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
   const Vec2 goal_c = g.Center(goal);
   cost[start] = 0.0;
-  open.push({Distance(g.Center(start), goal_c), start});
+  open.push({Quantise(Distance(g.Center(start), goal_c)), start});
   while (!open.empty()) {
     const auto [f, cur] = open.top();
     open.pop();
     if (cur == goal) break;
-    if (f - Distance(g.Center(cur), goal_c) > cost[cur] + 1e-12) continue;  // stale entry
+    if (f > Quantise(cost[cur] + Distance(g.Center(cur), goal_c))) continue;  // stale entry
     const int cx = cur % g.nx, cy = cur / g.nx;
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
@@ -84,7 +95,7 @@ std::vector<int> AStar(const Grid& g, int start, int goal) {
         if (c >= cost[next]) continue;
         cost[next] = c;
         parent[next] = cur;
-        open.push({c + Distance(g.Center(next), goal_c), next});
+        open.push({Quantise(c + Distance(g.Center(next), goal_c)), next});
       }
     }
   }

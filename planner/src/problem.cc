@@ -209,19 +209,32 @@ std::vector<Pose2> ReferencePath(const Task& task) {
 std::vector<Pose2> PlanningReference(const Task& task, const ProblemOptions& options) {
   std::vector<Pose2> path = ReferencePath(task);
   if (!options.route_around_obstacles || task.obstacles.empty()) return path;
+  // Search in the task frame T (origin at the start, x toward the goal) so that the grid turns
+  // with the scenario and the reference stays invariant to rotations of the whole scenario.
+  const Vec2 start = Position(task.start_W);
+  const Vec2 goal = Position(task.goal_W);
+  const Pose2 X_WT{start.x_m, start.y_m, std::atan2(goal.y_m - start.y_m, goal.x_m - start.x_m)};
+  const Pose2 X_TW = Inverse(X_WT);
   std::vector<internal::Disc> discs;
   for (const Obstacle& o : task.obstacles) {
-    discs.push_back({o.center_W, options.system_radius_m + options.safety_margin_m + o.radius_m +
-                                     options.detour_buffer_m});
+    discs.push_back(
+        {TransformPoint(X_TW, o.center_W),
+         options.system_radius_m + options.safety_margin_m + o.radius_m + options.detour_buffer_m});
   }
   const std::vector<Vec2> polyline = internal::DetourPolyline(
-      Position(task.start_W), Position(task.goal_W), discs, internal::DetourOptions{});
+      {0.0, 0.0}, TransformPoint(X_TW, goal), discs, internal::DetourOptions{});
   if (polyline.size() <= 2) return path;
   const std::vector<Vec2> points = internal::ResampleByArcLength(polyline, task.steps);
   for (size_t n = 0; n < path.size(); ++n) {
-    path[n].x_m = points[n].x_m;
-    path[n].y_m = points[n].y_m;
+    const Vec2 p_W = TransformPoint(X_WT, points[n]);
+    path[n].x_m = p_W.x_m;
+    path[n].y_m = p_W.y_m;
   }
+  // The end points are exact, not round-tripped through the task frame.
+  path.front().x_m = start.x_m;
+  path.front().y_m = start.y_m;
+  path.back().x_m = goal.x_m;
+  path.back().y_m = goal.y_m;
   return path;
 }
 
