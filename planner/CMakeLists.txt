@@ -28,3 +28,4 @@ target_link_libraries(haul_baselines PUBLIC haul::planner PRIVATE ${HAUL_NLOPT_T
 haul_warnings(haul_baselines)
 haul_add_test(planner_mpc_test SOURCES test/mpc_test.cc LIBS haul::baselines)
 target_include_directories(planner_mpc_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+haul_add_test(planner_formation_test SOURCES test/formation_test.cc LIBS haul::planner)

@@ -299,7 +299,9 @@ std::vector<double> MpcPlanner::Impl::WarmStart(const internal::MpcStage& s, int
   // Positions: the previous solution shifted by one step where it exists, else the reference.
   for (int i = 1; i <= h; ++i) {
     Vec2 x = s.x_ref[i - 1];
-    if (previous_step == step - 1 && i < h) x = s.X(previous.data(), i + 1);
+    if (!previous.empty() && previous_step == step - 1 && i < h) {
+      x = s.X(previous.data(), i + 1);
+    }
     z[2 * (i - 1)] = x.x_m;
     z[2 * (i - 1) + 1] = x.y_m;
   }

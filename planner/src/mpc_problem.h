@@ -15,11 +15,11 @@ struct MpcObstacle {
 };
 
 struct MpcStage {
-  Vec2 x0;                      // measured position (fixed)
-  std::vector<Vec2> x_ref;      // r_1..r_h
-  Vec2 terminal_ref;            // r_T
-  std::vector<Vec2> v_ref;      // v_ref,0 .. v_ref,h-1
-  std::vector<double> dt_s;     // interval durations, h entries
+  Vec2 x0;                   // measured position (fixed)
+  std::vector<Vec2> x_ref;   // r_1..r_h
+  Vec2 terminal_ref;         // r_T
+  std::vector<Vec2> v_ref;   // v_ref,0 .. v_ref,h-1
+  std::vector<double> dt_s;  // interval durations, h entries
   std::vector<MpcObstacle> obstacles;
   double w_state = 1.0, w_terminal = 1.0, w_control = 1.0, w_motion = 0.0, w_obstacle = 0.0;
 

@@ -33,11 +33,11 @@ enum class MpcLocalOptimizer { kLbfgs, kSlsqp, kMma };
 enum class MpcTerminalTarget { kReferenceAtHorizon, kGoal };
 
 struct MpcWeights {
-  double state = 1.0;      // w_x, 1/m^2
-  double terminal = 1e3;   // w_T, 1/m^2
-  double control = 1e-3;   // w_u, s^2/m^2
-  double motion = 0.1;     // w_m, 1/m^2 (penalty formulation only)
-  double obstacle = 1.0;   // w_o (penalty formulation only)
+  double state = 1.0;     // w_x, 1/m^2
+  double terminal = 1e3;  // w_T, 1/m^2
+  double control = 1e-3;  // w_u, s^2/m^2
+  double motion = 0.1;    // w_m, 1/m^2 (penalty formulation only)
+  double obstacle = 1.0;  // w_o (penalty formulation only)
 };
 
 struct MpcOptions {
