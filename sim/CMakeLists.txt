@@ -11,3 +11,5 @@ add_library(haul::sim ALIAS haul_sim)
 target_include_directories(haul_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(haul_sim PUBLIC haul::planner haul::common)
 haul_warnings(haul_sim)
+
+haul_add_test(sim_team_sim_test SOURCES test/team_sim_test.cc LIBS haul::sim)
