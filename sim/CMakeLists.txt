@@ -13,3 +13,6 @@ target_link_libraries(haul_sim PUBLIC haul::planner haul::common)
 haul_warnings(haul_sim)
 
 haul_add_test(sim_team_sim_test SOURCES test/team_sim_test.cc LIBS haul::sim)
+haul_add_test(sim_mission_test SOURCES test/mission_test.cc LIBS haul::sim)
+target_compile_definitions(sim_mission_test PRIVATE
+  HAUL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/bench/scenarios")
