@@ -27,12 +27,31 @@ int Direction(const YamlNode& n) {
 }
 
 CanConfig ParseCan(const YamlNode& n) {
-  n.ExpectKeys({"interface", "left_node_id", "right_node_id"});
+  n.ExpectKeys({"interface", "left_node_id", "right_node_id", "protocol"});
   CanConfig c;
   c.interface = n.StringOr("interface", c.interface);
   if (n.Has("left_node_id")) c.left_node_id = NodeId(n.Child("left_node_id"));
   if (n.Has("right_node_id")) c.right_node_id = NodeId(n.Child("right_node_id"));
+  if (n.Has("protocol")) {
+    const YamlNode p = n.Child("protocol");
+    if (!FromString(p.AsString(), &c.protocol)) {
+      p.Fail("expected a motor-controller protocol (odrive_cansimple), got " + p.Describe());
+    }
+  }
   return c;
+}
+
+AgentSettings ParseAgent(const YamlNode& n) {
+  n.ExpectKeys({"control_rate_hz", "max_wheel_accel_radps2", "stop_ramp_s", "idle_timeout_s",
+                "heartbeat_timeout_s", "start_timeout_s"});
+  AgentSettings a;
+  a.control_rate_hz = n.PositiveNumberOr("control_rate_hz", a.control_rate_hz);
+  a.max_wheel_accel_radps2 = n.PositiveNumberOr("max_wheel_accel_radps2", a.max_wheel_accel_radps2);
+  a.stop_ramp_s = n.NonNegativeNumberOr("stop_ramp_s", a.stop_ramp_s);
+  a.idle_timeout_s = n.PositiveNumberOr("idle_timeout_s", a.idle_timeout_s);
+  a.heartbeat_timeout_s = n.PositiveNumberOr("heartbeat_timeout_s", a.heartbeat_timeout_s);
+  a.start_timeout_s = n.PositiveNumberOr("start_timeout_s", a.start_timeout_s);
+  return a;
 }
 
 std::optional<Vec2> ParseFormation(const YamlNode& n) {
@@ -45,7 +64,7 @@ std::optional<Vec2> ParseFormation(const YamlNode& n) {
 RobotConfig ParseRobot(const YamlNode& n) {
   n.ExpectKeys({"id", "mocap_body", "formation", "can", "wheel_radius_m", "wheel_separation_m",
                 "gear_ratio", "left_direction", "right_direction", "max_wheel_speed_radps",
-                "max_linear_mps", "max_angular_radps", "cmd_timeout_s", "ros_namespace"});
+                "max_linear_mps", "max_angular_radps", "cmd_timeout_s", "ros_namespace", "agent"});
   RobotConfig r;
   const YamlNode id = n.Child("id");
   if (id.AsInteger() < 1 || id.AsInteger() > 65535) {
@@ -65,6 +84,7 @@ RobotConfig ParseRobot(const YamlNode& n) {
   r.max_angular_radps = n.PositiveNumberOr("max_angular_radps", r.max_angular_radps);
   r.cmd_timeout_s = n.PositiveNumberOr("cmd_timeout_s", r.cmd_timeout_s);
   r.ros_namespace = n.StringOr("ros_namespace", "");
+  if (n.Has("agent")) r.agent = ParseAgent(n.Child("agent"));
   return r;
 }
 
@@ -119,7 +139,58 @@ std::string ResolveRelative(const std::string& base_file, const std::string& pat
   return slash == std::string::npos ? path : base_file.substr(0, slash + 1) + path;
 }
 
+// The agent's timing must hang together: checks between its own keys.
+void ValidateAgent(const TeamConfig& c, const std::string& at, const RobotConfig& r) {
+  const AgentSettings& a = r.agent;
+  auto seconds = [](double v) { return std::to_string(v) + " s"; };
+  if (a.control_rate_hz < 10.0 || a.control_rate_hz > 1000.0) {
+    Fail(c, at + ".agent.control_rate_hz",
+         "expected 10..1000 Hz, got " + std::to_string(a.control_rate_hz));
+  }
+  const double period_s = 1.0 / a.control_rate_hz;
+  if (r.cmd_timeout_s < 2.0 * period_s) {
+    Fail(c, at + ".cmd_timeout_s",
+         "expected at least two agent control periods (" + seconds(2.0 * period_s) + "), got " +
+             seconds(r.cmd_timeout_s));
+  }
+  if (a.stop_ramp_s > 2.0) {
+    Fail(c, at + ".agent.stop_ramp_s", "expected at most 2 s, got " + seconds(a.stop_ramp_s));
+  }
+  if (a.idle_timeout_s <= r.cmd_timeout_s + a.stop_ramp_s) {
+    Fail(c, at + ".agent.idle_timeout_s",
+         "expected more than cmd_timeout_s + agent.stop_ramp_s (" +
+             seconds(r.cmd_timeout_s + a.stop_ramp_s) + "), got " + seconds(a.idle_timeout_s));
+  }
+  if (a.heartbeat_timeout_s < 2.0 * period_s || a.heartbeat_timeout_s > 2.0) {
+    Fail(c, at + ".agent.heartbeat_timeout_s",
+         "expected two control periods (" + seconds(2.0 * period_s) + ") to 2 s, got " +
+             seconds(a.heartbeat_timeout_s));
+  }
+  if (a.start_timeout_s > 60.0) {
+    Fail(c, at + ".agent.start_timeout_s",
+         "expected at most 60 s, got " + seconds(a.start_timeout_s));
+  }
+}
+
 }  // namespace
+
+const char* ToString(CanProtocol protocol) {
+  switch (protocol) {
+    case CanProtocol::kOdriveCanSimple:
+      return "odrive_cansimple";
+  }
+  return "unknown";
+}
+
+bool FromString(const std::string& text, CanProtocol* protocol) {
+  for (CanProtocol p : {CanProtocol::kOdriveCanSimple}) {
+    if (text == ToString(p)) {
+      *protocol = p;
+      return true;
+    }
+  }
+  return false;
+}
 
 const RobotConfig* TeamConfig::FindRobot(uint32_t id) const {
   for (const RobotConfig& r : robots) {
@@ -195,6 +266,7 @@ void Validate(const TeamConfig& c) {
            "expected at most 2 s (a robot must stop soon after commands stop), got " +
                std::to_string(r.cmd_timeout_s));
     }
+    ValidateAgent(c, at, r);
   }
   if (c.planner.mocap_timeout_s * c.planner.control_rate_hz < 1.0) {
     Fail(c, "planner.mocap_timeout_s",

@@ -134,5 +134,57 @@ TEST(TeamConfig, UnsafeCommandTimeoutIsRejected) {
             "after commands stop), got 5.000000");
 }
 
+TEST(TeamConfig, AgentSettingsHaveDefaultsAndParse) {
+  const TeamConfig defaults = ParseTeamConfig(kGood, "team.yaml");
+  EXPECT_EQ(defaults.robots[0].can.protocol, CanProtocol::kOdriveCanSimple);
+  EXPECT_DOUBLE_EQ(defaults.robots[0].agent.control_rate_hz, 50.0);
+  EXPECT_DOUBLE_EQ(defaults.robots[0].agent.stop_ramp_s, 0.25);
+  const TeamConfig c = ParseTeamConfig(
+      Replace(kGood, "wheel_radius_m: 0.035",
+              "agent: {control_rate_hz: 100, stop_ramp_s: 0, idle_timeout_s: 3, "
+              "heartbeat_timeout_s: 0.2, start_timeout_s: 1, max_wheel_accel_radps2: 10}"),
+      "team.yaml");
+  const AgentSettings& a = c.robots[2].agent;
+  EXPECT_DOUBLE_EQ(a.control_rate_hz, 100.0);
+  EXPECT_DOUBLE_EQ(a.stop_ramp_s, 0.0);
+  EXPECT_DOUBLE_EQ(a.idle_timeout_s, 3.0);
+  EXPECT_DOUBLE_EQ(a.heartbeat_timeout_s, 0.2);
+  EXPECT_DOUBLE_EQ(a.start_timeout_s, 1.0);
+  EXPECT_DOUBLE_EQ(a.max_wheel_accel_radps2, 10.0);
+}
+
+TEST(TeamConfig, CanProtocolNamesRoundTrip) {
+  for (CanProtocol p : {CanProtocol::kOdriveCanSimple}) {
+    CanProtocol back{};
+    ASSERT_TRUE(FromString(ToString(p), &back));
+    EXPECT_EQ(back, p);
+  }
+  CanProtocol unused{};
+  EXPECT_FALSE(FromString("cia402", &unused));
+  EXPECT_EQ(ErrorOf(Replace(kGood, "right_node_id: 2}", "right_node_id: 2, protocol: cia402}")),
+            "team.yaml: robots[0].can.protocol: expected a motor-controller protocol "
+            "(odrive_cansimple), got cia402");
+}
+
+TEST(TeamConfig, InconsistentAgentTimingIsNamed) {
+  auto with = [](const std::string& agent) {
+    return ErrorOf(Replace(kGood, "wheel_radius_m: 0.035", "agent: {" + agent + "}"));
+  };
+  EXPECT_EQ(with("idle_timeout_s: 0.4"),
+            "team.yaml: robots[2].agent.idle_timeout_s: expected more than cmd_timeout_s + "
+            "agent.stop_ramp_s (0.500000 s), got 0.400000 s");
+  EXPECT_EQ(with("control_rate_hz: 5"),
+            "team.yaml: robots[2].agent.control_rate_hz: expected 10..1000 Hz, got 5.000000");
+  EXPECT_EQ(with("heartbeat_timeout_s: 0.01"),
+            "team.yaml: robots[2].agent.heartbeat_timeout_s: expected two control periods "
+            "(0.040000 s) to 2 s, got 0.010000 s");
+  EXPECT_EQ(with("stop_ramp_s: -1"),
+            "team.yaml: robots[2].agent.stop_ramp_s: expected a non-negative number, got -1");
+  EXPECT_EQ(ErrorOf(Replace(kGood, "wheel_radius_m: 0.035",
+                            "cmd_timeout_s: 0.15, agent: {control_rate_hz: 10}")),
+            "team.yaml: robots[2].cmd_timeout_s: expected at least two agent control periods "
+            "(0.200000 s), got 0.150000 s");
+}
+
 }  // namespace
 }  // namespace haul

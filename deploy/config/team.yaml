@@ -21,9 +21,12 @@ robots:                         # one entry per robot; ids unique, >= 1
     formation: {x_m: 1.0, y_m: 1.0}   # offset from the payload centroid in the payload frame,
                                       # or `auto` to measure it from mocap at start
     can:
-      interface: vcan0          # SocketCAN interface on the robot (can0 on hardware)
+      interface: vcan0          # CAN bus: SocketCAN interface (can0 on hardware, vcan0 in
+                                # tests; also socketcan:IFACE) or unixbus:NAME, the userspace
+                                # bus for hosts without kernel CAN (robot_agent/README.md)
       left_node_id: 1           # motor-controller node ids, 0..63, unique per interface
       right_node_id: 2
+      protocol: odrive_cansimple  # motor-controller protocol (only odrive_cansimple so far)
     wheel_radius_m: 0.033
     wheel_separation_m: 0.287   # distance between the wheel contact points
     gear_ratio: 1.0             # motor turns per wheel turn
@@ -33,6 +36,13 @@ robots:                         # one entry per robot; ids unique, >= 1
     max_linear_mps: 0.26
     max_angular_radps: 1.82
     cmd_timeout_s: 0.25         # agent stops the motors this long after the last fresh command
+    agent:                      # haul-agent's loop and watchdog; every key optional (defaults)
+      control_rate_hz: 50       # 10..1000; Set_Input_Vel stream and RobotStatus rate
+      max_wheel_accel_radps2: 40.0  # wheel acceleration limit while following commands
+      stop_ramp_s: 0.25         # 0..2; stale command: both wheels ramp to zero within this
+      idle_timeout_s: 5.0       # > cmd_timeout_s + stop_ramp_s; no command this long: axes IDLE
+      heartbeat_timeout_s: 0.3  # 2 periods..2 s; a controller silent this long is a fault
+      start_timeout_s: 3.0      # <= 60; bounded wait for CLOSED_LOOP_CONTROL at start
   - id: 2
     mocap_body: robot2
     formation: {x_m: -1.0, y_m: 1.0}

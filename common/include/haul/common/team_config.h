@@ -11,10 +11,28 @@
 
 namespace haul {
 
+// Motor-controller protocols the agent speaks; names in team.yaml through one table.
+enum class CanProtocol : uint32_t { kOdriveCanSimple = 0 };
+const char* ToString(CanProtocol protocol);                      // "odrive_cansimple"
+bool FromString(const std::string& text, CanProtocol* protocol);  // false: no such protocol
+
 struct CanConfig {
-  std::string interface = "can0";  // SocketCAN interface (vcan0 in tests)
-  uint32_t left_node_id = 0;       // motor-controller CAN node ids, 0..63 (ODrive CAN Simple)
+  // CAN bus: "can0" / "socketcan:can0" (SocketCAN, vcan0 in tests) or "unixbus:NAME" (the
+  // userspace bus of robot_agent/include/haul/robot_agent/can_bus.h).
+  std::string interface = "can0";
+  uint32_t left_node_id = 0;  // motor-controller CAN node ids, 0..63 (ODrive CAN Simple)
   uint32_t right_node_id = 1;
+  CanProtocol protocol = CanProtocol::kOdriveCanSimple;
+};
+
+// The robot agent's loop and watchdog (robot_agent/README.md).
+struct AgentSettings {
+  double control_rate_hz = 50.0;         // Set_Input_Vel stream and status rate
+  double max_wheel_accel_radps2 = 40.0;  // wheel acceleration limit while following commands
+  double stop_ramp_s = 0.25;             // stale command: wheels ramp to zero within this
+  double idle_timeout_s = 5.0;           // no command for this long: axes to IDLE
+  double heartbeat_timeout_s = 0.3;      // controller heartbeat missing this long: fault
+  double start_timeout_s = 3.0;          // bounded wait for CLOSED_LOOP_CONTROL at start
 };
 
 struct RobotConfig {
@@ -32,6 +50,7 @@ struct RobotConfig {
   double max_angular_radps = 1.82;
   double cmd_timeout_s = 0.25;  // agent stops the motors when no fresh command arrives
   std::string ros_namespace;    // optional; for ROS 2 topics
+  AgentSettings agent;
 };
 
 struct Obstacle {
