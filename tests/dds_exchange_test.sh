@@ -40,7 +40,7 @@ for f in planner agent1 agent2; do echo "--- $f"; cat "$work/$f.log"; done
 
 fail() { echo "dds_exchange_test: FAILED: $*"; exit 1; }
 [[ $status -eq 0 ]] || fail "a process exited with status $status"
-grep -q "planner: command writer QoS: reliable, keep_last 1, deadline 0.1 s, liveliness manual_by_topic lease 0.5 s" \
+grep -q "planner: command writer QoS: best_effort, keep_last 1, deadline 0.1 s, liveliness manual_by_topic lease 0.5 s" \
   "$work/planner.log" || fail "the XML profile was not applied to the command writer"
 for id in 1 2; do
   grep -q "planner: received status robot $id state active last_command_sequence 5" \

@@ -5,10 +5,11 @@
   silently ignored. Profile names are referenced from code; change values here, not names.
 
   Timing contract (50 Hz control loop, 120 Hz mocap):
-    robot_command : reliable, latest per robot, writer deadline 100 ms, liveliness MANUAL_BY_TOPIC
-                    lease 500 ms (every write asserts it). AUTOMATIC liveliness is avoided: Fast
-                    DDS 2.9 reports a dead AUTOMATIC writer late.
-    robot_status  : reliable, latest per robot, deadline 200 ms, MANUAL_BY_TOPIC lease 300 ms:
+    robot_command : best effort, latest per robot, deadline 100 ms, liveliness MANUAL_BY_TOPIC
+                    lease 500 ms (every write asserts it). A lost command is replaced by the next
+                    one 20 ms later; a resent stale one would be worse. AUTOMATIC liveliness is
+                    avoided: Fast DDS 2.9 reports a dead AUTOMATIC writer late.
+    robot_status  : best effort, latest per robot, deadline 200 ms, MANUAL_BY_TOPIC lease 300 ms:
                     the planner learns that an agent died within the lease.
     mocap_frame   : best effort, latest only, deadline 50 ms, MANUAL_BY_TOPIC lease 250 ms.
     plan_status   : reliable, latest only, no deadline (informational).
@@ -27,7 +28,7 @@
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
         <liveliness>
@@ -41,7 +42,7 @@
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
         <liveliness>
@@ -56,7 +57,7 @@
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
         <liveliness>
@@ -70,7 +71,7 @@
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
         <liveliness>

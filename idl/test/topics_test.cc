@@ -54,7 +54,7 @@ TEST(Topics, ProfilesFromTheXmlFileAreApplied) {
   dds::Participant participant(Options());
   Publisher<RobotCommand> commands(participant);
   EXPECT_EQ(commands.QosSummary(),
-            "reliable, keep_last 1, deadline 0.1 s, liveliness manual_by_topic lease 0.5 s");
+            "best_effort, keep_last 1, deadline 0.1 s, liveliness manual_by_topic lease 0.5 s");
   Subscriber<MocapFrame> mocap(participant, [](const MocapFrame&) {});
   EXPECT_EQ(mocap.QosSummary(),
             "best_effort, keep_last 1, deadline 0.05 s, liveliness manual_by_topic lease 0.25 s");
@@ -74,9 +74,12 @@ TEST(Topics, RobotCommandArrivesFieldForField) {
   c.twist = {0.0, -0.7};
   c.target_heading_rad = 1.25;
   c.expires_ns = 223456789;
-  ASSERT_TRUE(pub.Publish(c));
+  // Best effort: publish until one arrives.
+  for (int i = 0; i < 50 && inbox.WaitFor(1, std::chrono::milliseconds(20)).empty(); ++i) {
+    ASSERT_TRUE(pub.Publish(c));
+  }
   const auto got = inbox.WaitFor(1, std::chrono::seconds(5));
-  ASSERT_EQ(got.size(), 1u);
+  ASSERT_FALSE(got.empty());
   EXPECT_EQ(got[0].robot_id, 4u);
   EXPECT_EQ(got[0].sequence_number, 99u);
   EXPECT_EQ(got[0].created_at_ns, 123456789);

@@ -124,9 +124,9 @@ int RunPlanner(const Args& args, haul::dds::Participant& participant) {
     return true;
   };
   while (!g_stop && mono.NowNs() < deadline && !all_echoed()) {
-    // Wait for a matched reader before the first command; after the last sequence keep
-    // re-sending it until every robot has echoed it.
-    if (commands.MatchedReaders() < 1) {
+    // Wait until every agent's reader is matched before the first command; after the last
+    // sequence keep re-sending it until every robot has echoed it.
+    if (commands.MatchedReaders() < static_cast<int>(args.robots.size())) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       continue;
     }
