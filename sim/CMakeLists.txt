@@ -16,3 +16,6 @@ haul_add_test(sim_team_sim_test SOURCES test/team_sim_test.cc LIBS haul::sim)
 haul_add_test(sim_mission_test SOURCES test/mission_test.cc LIBS haul::sim)
 target_compile_definitions(sim_mission_test PRIVATE
   HAUL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/bench/scenarios")
+haul_add_test(sim_scenario_test SOURCES test/scenario_test.cc LIBS haul::sim)
+target_compile_definitions(sim_scenario_test PRIVATE
+  HAUL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/bench/scenarios")

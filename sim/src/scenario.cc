@@ -17,11 +17,10 @@ std::array<double, 3> ReadSigmas(const YamlNode& parent, const char* key,
                                  const std::array<double, 3>& fallback) {
   const auto child = parent.OptionalChild(key);
   if (!child) return fallback;
-  const std::vector<double> v = child->AsNumbers(3);
-  for (double s : v) {
-    if (!(s > 0.0)) child->Fail("expected three positive sigmas, got " + child->Describe());
-  }
-  return {v[0], v[1], v[2]};
+  child->AsNumbers(3);  // shape first: "expected a list of 3 numbers"
+  const std::vector<YamlNode> elements = child->Elements();
+  return {elements[0].AsPositiveNumber(), elements[1].AsPositiveNumber(),
+          elements[2].AsPositiveNumber()};
 }
 
 int ReadPositiveInt(const YamlNode& parent, const char* key, int fallback) {

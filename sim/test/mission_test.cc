@@ -44,8 +44,8 @@ TEST_P(EveryScenario, ReachesTheGoalWithTheReferenceCodePreset) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Paper, EveryScenario,
-                         ::testing::Values("exp1_paper_sim.yaml", "exp2_gazebo.yaml",
-                                           "exp3_hardware_disturbance.yaml"));
+                         ::testing::Values("exp1_paper_sim.yaml", "exp1_reference_code.yaml",
+                                           "exp2_gazebo.yaml", "exp3_hardware_disturbance.yaml"));
 
 TEST(Experiment1, KeepsTheSafetyMarginAtAndBetweenWaypoints) {
   const Scenario scenario = Load("exp1_paper_sim.yaml");

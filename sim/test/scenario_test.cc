@@ -1,0 +1,141 @@
+// Scenario files: what loads, and bad files rejected with messages that name the field.
+#include "haul/sim/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "haul/common/yaml_config.h"
+
+namespace haul::sim {
+namespace {
+
+const char* const kMinimal = R"(start: [0, 0, 0]
+goal: [3, 0, 0]
+steps: 10
+preset: paper-table
+formation: [{x: 0.3, y: 0.3}, {x: -0.3, y: -0.3}]
+)";
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseScenario(text, "s.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Scenario, MinimalFileGetsPresetAndDefaults) {
+  const Scenario s = ParseScenario(kMinimal, "s.yaml");
+  EXPECT_EQ(s.name, "s.yaml");
+  EXPECT_EQ(s.task.steps, 10);
+  EXPECT_EQ(s.robots.size(), 2u);
+  EXPECT_EQ(s.preset, planner::Preset::kPaperTable);
+  EXPECT_EQ(s.planner.solver.function_tolerance, 1e-2);
+  EXPECT_EQ(s.planner.problem.time_step_s, 8.0);
+  EXPECT_EQ(s.planner.problem.system_radius_m, 0.5);  // both robots fit in the 0.5 m bubble
+  EXPECT_FALSE(s.sim.disturbance.has_value());
+  EXPECT_EQ(s.loop.mode, LoopMode::kStep);
+}
+
+TEST(Scenario, ReadsEveryOptionalSection) {
+  const Scenario s = ParseScenario(std::string(kMinimal) + R"(name: full
+obstacles: [{x: 1, y: 0.5, radius: 0.1}, {x: 2, y: -1}]
+disturbance: {time_s: 30, dx: 0.0, dy: 0.4}
+robot: {wheel_radius_m: 0.05, wheel_separation_m: 0.3, max_wheel_speed_radps: 10}
+robot_radius_m: 0.3
+solver: {max_iterations: 50, linear_solver: dense_qr, time_budget_s: 0.01, threads: 2}
+noise: {state: [1, 1, 0.1], obstacle: 0.2}
+sim: {dt_s: 0.01, motor_time_constant_s: 0.2, wheel_speed_noise_radps: 0.1, seed: 9}
+loop: {mode: continuous, tick_s: 2, goal_tolerance_m: 0.002, max_extra_steps: 5}
+)",
+                                   "s.yaml");
+  EXPECT_EQ(s.name, "full");
+  ASSERT_EQ(s.task.obstacles.size(), 2u);
+  EXPECT_EQ(s.task.obstacles[0].radius_m, 0.1);
+  EXPECT_EQ(s.task.obstacles[1].radius_m, 0.0);  // a point obstacle
+  EXPECT_EQ(s.sim.disturbance->shift_W.y_m, 0.4);
+  EXPECT_EQ(s.robots[1].wheel_radius_m, 0.05);
+  EXPECT_NEAR(s.planner.problem.system_radius_m, std::hypot(0.3, 0.3) + 0.3, 1e-12);
+  EXPECT_NEAR(s.planner.problem.max_speed_mps, 0.5, 1e-12);
+  EXPECT_EQ(s.planner.solver.linear_solver, planner::LinearSolver::kDenseQr);
+  EXPECT_EQ(s.planner.solver.num_threads, 2);
+  EXPECT_EQ(s.planner.problem.noise.state[2], 0.1);
+  EXPECT_EQ(s.planner.problem.noise.obstacle, 0.2);
+  EXPECT_EQ(s.sim.seed, 9u);
+  EXPECT_EQ(s.loop.mode, LoopMode::kContinuous);
+  EXPECT_EQ(s.loop.max_extra_steps, 5);
+}
+
+TEST(Scenario, RejectsUnknownKeysNamingThem) {
+  EXPECT_EQ(ErrorOf(std::string(kMinimal) + "stpes: 4\n").rfind("s.yaml: stpes: unknown key", 0),
+            0u);
+  EXPECT_EQ(ErrorOf(std::string(kMinimal) + "obstacles: [{x: 1, y: 2, r: 3}]\n")
+                .rfind("s.yaml: obstacles[0].r: unknown key", 0),
+            0u);
+  EXPECT_EQ(
+      ErrorOf(std::string(kMinimal) + "sim: {dt: 0.1}\n").rfind("s.yaml: sim.dt: unknown key", 0),
+      0u);
+}
+
+TEST(Scenario, RejectsBadValuesNamingTheField) {
+  const std::string base = kMinimal;
+  EXPECT_EQ(ErrorOf("goal: [3, 0, 0]\nsteps: 10\npreset: paper-table\nformation: [{x: 0, y: 0}]\n"),
+            "s.yaml: start: missing required key");
+  EXPECT_EQ(ErrorOf(base + "obstacles: [{x: 1, y: 2, radius: -1}]\n"),
+            "s.yaml: obstacles[0].radius: expected a non-negative number, got -1");
+  EXPECT_EQ(ErrorOf(base + "disturbance: {dx: 0.4}\n"),
+            "s.yaml: disturbance.time_s: missing required key");
+  EXPECT_EQ(ErrorOf(base + "time_step_s: 0\n"),
+            "s.yaml: time_step_s: expected a positive number, got 0");
+  EXPECT_EQ(ErrorOf(base + "solver: {linear_solver: cholmod}\n"),
+            "s.yaml: solver.linear_solver: unknown linear solver 'cholmod' (known: "
+            "sparse_normal_cholesky, sparse_normal_cholesky_eigen, dense_normal_cholesky, "
+            "dense_qr)");
+  EXPECT_EQ(ErrorOf(base + "noise: {motion: [1, 0, 1]}\n"),
+            "s.yaml: noise.motion[1]: expected a positive number, got 0");
+  EXPECT_EQ(ErrorOf(base + "loop: {mode: fast}\n"),
+            "s.yaml: loop.mode: unknown loop mode 'fast' (known: step, continuous)");
+  EXPECT_EQ(ErrorOf(base + "robot: {wheel_radius_m: -0.03}\n"),
+            "s.yaml: robot.wheel_radius_m: expected a positive number, got -0.03");
+}
+
+TEST(Scenario, RejectsBadStepsPresetAndFormation) {
+  EXPECT_EQ(ErrorOf("start: [0, 0, 0]\ngoal: [3, 0, 0]\nsteps: 0\npreset: paper-table\n"
+                    "formation: [{x: 0, y: 0}]\n"),
+            "s.yaml: steps: expected an integer in [1, 1000000], got 0");
+  EXPECT_EQ(ErrorOf("start: [0, 0, 0]\ngoal: [3, 0, 0]\nsteps: 5\npreset: paper\n"
+                    "formation: [{x: 0, y: 0}]\n"),
+            "s.yaml: preset: unknown preset 'paper' (known: paper-table, reference-code)");
+  EXPECT_EQ(ErrorOf("start: [0, 0]\ngoal: [3, 0, 0]\nsteps: 5\npreset: paper-table\n"
+                    "formation: [{x: 0, y: 0}]\n")
+                .rfind("s.yaml: start: expected a list of 3 numbers", 0),
+            0u);
+  EXPECT_EQ(ErrorOf("start: [0, 0, 0]\ngoal: [3, 0, 0]\nsteps: 5\npreset: paper-table\n"
+                    "formation: []\n"),
+            "s.yaml: formation: expected at least one robot, got an empty list");
+  EXPECT_EQ(ErrorOf("start: [0, 0, 0]\ngoal: [3, 0, 0]\nsteps: 5\npreset: paper-table\n"
+                    "formation: [{x: 0}]\n"),
+            "s.yaml: formation[0].y: missing required key");
+}
+
+TEST(Scenario, LoopModeNamesRoundTrip) {
+  for (const LoopMode m : {LoopMode::kStep, LoopMode::kContinuous}) {
+    EXPECT_EQ(LoopModeFromName(LoopModeName(m)), m);
+  }
+}
+
+TEST(Scenario, ShippedFilesLoad) {
+  for (const char* file : {"exp1_paper_sim.yaml", "exp2_gazebo.yaml",
+                           "exp3_hardware_disturbance.yaml", "exp1_reference_code.yaml"}) {
+    EXPECT_NO_THROW(LoadScenario(std::string(HAUL_SCENARIO_DIR) + "/" + file)) << file;
+  }
+  const Scenario e1 = LoadScenario(std::string(HAUL_SCENARIO_DIR) + "/exp1_paper_sim.yaml");
+  EXPECT_EQ(e1.task.obstacles.size(), 5u);
+  EXPECT_EQ(e1.robots.size(), 4u);
+  EXPECT_NEAR(e1.planner.problem.system_radius_m + e1.planner.problem.safety_margin_m, 0.75, 1e-12);
+}
+
+}  // namespace
+}  // namespace haul::sim
