@@ -45,10 +45,10 @@ grep -q "planner: command writer QoS: best_effort, keep_last 1, deadline 0.1 s, 
 for id in 1 2; do
   grep -q "planner: received status robot $id state active last_command_sequence 5" \
     "$work/planner.log" || fail "planner did not receive robot $id's status echoing sequence 5"
-  for seq in 1 5; do
-    grep -q "agent $id: received command sequence $seq mode drive linear 0.$id" \
-      "$work/agent$id.log" || fail "agent $id did not receive command $seq"
-  done
+  # Best effort: an early command may be lost while discovery settles, but the last one is
+  # re-sent until echoed, so it must arrive, with this robot's own twist.
+  grep -q "agent $id: received command sequence 5 mode drive linear 0.$id" \
+    "$work/agent$id.log" || fail "agent $id did not receive command 5"
   # Each agent sees only its own commands.
   other=$((3 - id))
   ! grep -q "linear 0.$other" "$work/agent$id.log" || fail "agent $id acted on robot $other's command"
