@@ -13,3 +13,7 @@ add_executable(haul_bench_cli src/main.cc)
 set_target_properties(haul_bench_cli PROPERTIES OUTPUT_NAME haul-bench)
 target_link_libraries(haul_bench_cli PRIVATE haul::bench)
 haul_warnings(haul_bench_cli)
+
+haul_add_test(bench_cli_test SOURCES test/cli_test.cc LIBS haul::bench)
+target_compile_definitions(bench_cli_test PRIVATE
+  HAUL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/bench/scenarios")

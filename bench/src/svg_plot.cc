@@ -18,11 +18,20 @@ std::string Escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -143,11 +152,11 @@ std::string RenderSvg(const PlotSpec& spec) {
   for (double t : ay.Ticks()) {
     const double py = ay.Map(t);
     svg << "<line x1=\"" << left << "\" y1=\"" << Num(py) << "\" x2=\"" << right << "\" y2=\""
-        << Num(py) << "\" stroke=\"#e5e5e5\"/>\n<text x=\"" << left - 6 << "\" y=\""
-        << Num(py + 4) << "\" text-anchor=\"end\">" << Num(t) << "</text>\n";
+        << Num(py) << "\" stroke=\"#e5e5e5\"/>\n<text x=\"" << left - 6 << "\" y=\"" << Num(py + 4)
+        << "\" text-anchor=\"end\">" << Num(t) << "</text>\n";
   }
-  svg << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << right - left
-      << "\" height=\"" << bottom - top << "\" fill=\"none\" stroke=\"black\"/>\n"
+  svg << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << right - left << "\" height=\""
+      << bottom - top << "\" fill=\"none\" stroke=\"black\"/>\n"
       << "<text x=\"" << (left + right) / 2 << "\" y=\"" << spec.height_px - 18
       << "\" text-anchor=\"middle\">" << Escape(spec.x_label) << "</text>\n"
       << "<text transform=\"translate(18," << (top + bottom) / 2
