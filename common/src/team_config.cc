@@ -1,7 +1,9 @@
 #include "haul/common/team_config.h"
 
+#include <arpa/inet.h>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -133,6 +135,76 @@ DdsSettings ParseDds(const YamlNode& n) {
   return d;
 }
 
+std::string Ipv4(const YamlNode& n) {
+  const std::string text = n.AsString();
+  in_addr addr{};
+  if (inet_pton(AF_INET, text.c_str(), &addr) != 1) {
+    n.Fail("expected an IPv4 address (a.b.c.d), got " + n.Describe());
+  }
+  return text;
+}
+
+uint32_t UdpPort(const YamlNode& n) {
+  const int64_t port = n.AsInteger();
+  if (port < 1 || port > 65535) n.Fail("expected a UDP port in 1..65535, got " + n.Describe());
+  return static_cast<uint32_t>(port);
+}
+
+std::string MocapSource(const YamlNode& s) {
+  const std::regex kSource("natnet:multicast|natnet:unicast(:.+)?|pcap:.+|csv:.+");
+  if (!std::regex_match(s.AsString(), kSource)) {
+    s.Fail("expected natnet:multicast, natnet:unicast[:HOST], pcap:FILE or csv:FILE, got " +
+           s.Describe());
+  }
+  return s.AsString();
+}
+
+std::string NatNetVersionText(const YamlNode& v) {
+  const std::regex kVersion("auto|[34]\\.[0-9]{1,3}(\\.[0-9]{1,3}){0,2}");
+  if (!std::regex_match(v.AsString(), kVersion)) {
+    v.Fail("expected auto or a NatNet version 3.x / 4.x such as 4.1, got " + v.Describe());
+  }
+  return v.AsString();
+}
+
+void ParseMocapNetwork(const YamlNode& n, MocapSettings* m) {
+  if (n.Has("server_address")) m->server_address = Ipv4(n.Child("server_address"));
+  if (n.Has("local_address")) m->local_address = Ipv4(n.Child("local_address"));
+  if (n.Has("multicast_group")) {
+    const YamlNode g = n.Child("multicast_group");
+    m->multicast_group = Ipv4(g);
+    const int first = std::stoi(m->multicast_group);
+    if (first < 224 || first > 239) {
+      g.Fail("expected a multicast group in 224.0.0.0..239.255.255.255, got " + g.Describe());
+    }
+  }
+  if (n.Has("command_port")) m->command_port = UdpPort(n.Child("command_port"));
+  if (n.Has("data_port")) m->data_port = UdpPort(n.Child("data_port"));
+  if (m->command_port == m->data_port) {
+    n.Child(n.Has("data_port") ? "data_port" : "command_port")
+        .Fail("expected command_port and data_port to differ, both are " +
+              std::to_string(m->data_port));
+  }
+}
+
+MocapSettings ParseMocap(const YamlNode& n) {
+  n.ExpectKeys({"source", "up_axis", "server_address", "local_address", "multicast_group",
+                "command_port", "data_port", "natnet_version", "stream_timeout_s",
+                "keepalive_interval_s"});
+  MocapSettings m;
+  if (n.Has("source")) m.source = MocapSource(n.Child("source"));
+  if (n.Has("up_axis")) {
+    const YamlNode u = n.Child("up_axis");
+    m.up_axis = u.AsString();
+    if (m.up_axis != "y" && m.up_axis != "z") u.Fail("expected y or z, got " + u.Describe());
+  }
+  ParseMocapNetwork(n, &m);
+  if (n.Has("natnet_version")) m.natnet_version = NatNetVersionText(n.Child("natnet_version"));
+  m.stream_timeout_s = n.PositiveNumberOr("stream_timeout_s", m.stream_timeout_s);
+  m.keepalive_interval_s = n.PositiveNumberOr("keepalive_interval_s", m.keepalive_interval_s);
+  return m;
+}
+
 std::string ResolveRelative(const std::string& base_file, const std::string& path) {
   if (path.empty() || path[0] == '/') return path;
   const size_t slash = base_file.find_last_of('/');
@@ -201,7 +273,7 @@ const RobotConfig* TeamConfig::FindRobot(uint32_t id) const {
 
 TeamConfig ParseTeamConfig(const std::string& yaml_text, const std::string& source_name) {
   const YamlNode root = YamlNode::LoadString(yaml_text, source_name);
-  root.ExpectKeys({"team_name", "payload", "dds", "robots", "planner", "obstacles"});
+  root.ExpectKeys({"team_name", "payload", "dds", "mocap", "robots", "planner", "obstacles"});
   TeamConfig c;
   c.source = source_name;
   c.team_name = root.StringOr("team_name", c.team_name);
@@ -210,6 +282,7 @@ TeamConfig ParseTeamConfig(const std::string& yaml_text, const std::string& sour
   c.payload_mocap_body = payload.String("mocap_body");
   if (root.Has("dds")) c.dds = ParseDds(root.Child("dds"));
   c.dds.profiles_file = ResolveRelative(source_name, c.dds.profiles_file);
+  if (root.Has("mocap")) c.mocap = ParseMocap(root.Child("mocap"));
   for (const YamlNode& r : root.Child("robots").Elements()) c.robots.push_back(ParseRobot(r));
   c.planner = ParsePlanner(root.Child("planner"));
   if (root.Has("obstacles")) {

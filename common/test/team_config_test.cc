@@ -186,5 +186,50 @@ TEST(TeamConfig, InconsistentAgentTimingIsNamed) {
             "(0.200000 s), got 0.150000 s");
 }
 
+TEST(TeamConfig, MocapSectionHasDefaultsAndIsParsed) {
+  const TeamConfig defaults = ParseTeamConfig(kGood, "team.yaml");
+  EXPECT_EQ(defaults.mocap.source, "natnet:multicast");
+  EXPECT_EQ(defaults.mocap.up_axis, "y");
+  EXPECT_EQ(defaults.mocap.multicast_group, "239.255.42.99");
+  EXPECT_EQ(defaults.mocap.command_port, 1510u);
+  EXPECT_EQ(defaults.mocap.data_port, 1511u);
+  const TeamConfig c =
+      ParseTeamConfig(std::string(kGood) +
+                          "mocap: {source: 'natnet:unicast:10.0.0.2', up_axis: z, data_port: 9000, "
+                          "natnet_version: '4.1', stream_timeout_s: 0.2}\n",
+                      "team.yaml");
+  EXPECT_EQ(c.mocap.source, "natnet:unicast:10.0.0.2");
+  EXPECT_EQ(c.mocap.up_axis, "z");
+  EXPECT_EQ(c.mocap.data_port, 9000u);
+  EXPECT_EQ(c.mocap.natnet_version, "4.1");
+  EXPECT_DOUBLE_EQ(c.mocap.stream_timeout_s, 0.2);
+}
+
+TEST(TeamConfig, BadMocapValuesAreNamed) {
+  auto error = [](const std::string& mocap) {
+    return ErrorOf(std::string(kGood) + "mocap: {" + mocap + "}\n");
+  };
+  EXPECT_EQ(error("up_axis: x"), "team.yaml: mocap.up_axis: expected y or z, got x");
+  EXPECT_EQ(error("source: 'udp:1511'"),
+            "team.yaml: mocap.source: expected natnet:multicast, natnet:unicast[:HOST], "
+            "pcap:FILE or csv:FILE, got udp:1511");
+  EXPECT_EQ(error("multicast_group: 10.0.0.1"),
+            "team.yaml: mocap.multicast_group: expected a multicast group in "
+            "224.0.0.0..239.255.255.255, got 10.0.0.1");
+  EXPECT_EQ(error("server_address: motive.local"),
+            "team.yaml: mocap.server_address: expected an IPv4 address (a.b.c.d), got "
+            "motive.local");
+  EXPECT_EQ(error("data_port: 70000"),
+            "team.yaml: mocap.data_port: expected a UDP port in 1..65535, got 70000");
+  EXPECT_EQ(error("data_port: 1510"),
+            "team.yaml: mocap.data_port: expected command_port and data_port to differ, both "
+            "are 1510");
+  EXPECT_EQ(error("natnet_version: '2.9'"),
+            "team.yaml: mocap.natnet_version: expected auto or a NatNet version 3.x / 4.x such "
+            "as 4.1, got 2.9");
+  EXPECT_EQ(error("stream_timeout_s: 0"),
+            "team.yaml: mocap.stream_timeout_s: expected a positive number, got 0");
+}
+
 }  // namespace
 }  // namespace haul

@@ -15,6 +15,20 @@ dds:
   domain_id: 0                 # 0..232; every process of one team uses the same domain
   profiles_file: ../dds/haul_profiles.xml   # QoS profiles; relative to this file
 
+mocap:                          # haul-mocap-bridge: how to reach OptiTrack Motive (NatNet)
+  source: natnet:multicast      # default --source: natnet:multicast | natnet:unicast[:HOST] |
+                                #   pcap:FILE | csv:FILE (see mocap_bridge/README.md)
+  up_axis: y                    # the axis Motive streams as up: y (Motive's default) or z
+  server_address: 127.0.0.1     # Motive's IPv4 address: commands, and unicast when no HOST
+  local_address: 0.0.0.0        # IPv4 interface to listen on and join the group on
+  multicast_group: 239.255.42.99  # Motive > Streaming > Multicast Interface
+  command_port: 1510            # Motive's command port
+  data_port: 1511               # Motive's data port (multicast, and our unicast listening port)
+  natnet_version: auto          # auto: learnt from SERVERINFO; 3.1, 4.1, ...: for captures
+                                #   that hold no SERVERINFO packet
+  stream_timeout_s: 0.5         # no frame for this long: warn, and (unicast) connect again
+  keepalive_interval_s: 1.0     # unicast: keep-alive to Motive this often
+
 robots:                         # one entry per robot; ids unique, >= 1
   - id: 1
     mocap_body: robot1          # rigid-body name of this robot in the mocap stream

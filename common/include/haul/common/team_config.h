@@ -13,7 +13,7 @@ namespace haul {
 
 // Motor-controller protocols the agent speaks; names in team.yaml through one table.
 enum class CanProtocol : uint32_t { kOdriveCanSimple = 0 };
-const char* ToString(CanProtocol protocol);                      // "odrive_cansimple"
+const char* ToString(CanProtocol protocol);                       // "odrive_cansimple"
 bool FromString(const std::string& text, CanProtocol* protocol);  // false: no such protocol
 
 struct CanConfig {
@@ -78,11 +78,29 @@ struct DdsSettings {
   std::string profiles_file = "../dds/haul_profiles.xml";  // relative to the team file
 };
 
+// How haul-mocap-bridge reaches the motion-capture system (OptiTrack NatNet).
+struct MocapSettings {
+  // Default for the bridge's --source: natnet:multicast, natnet:unicast[:HOST], pcap:FILE or
+  // csv:FILE (see mocap_bridge/README.md).
+  std::string source = "natnet:multicast";
+  std::string up_axis = "y";  // the axis Motive streams as up: "y" (Motive's default) or "z"
+  std::string server_address = "127.0.0.1";  // Motive's IPv4 address (commands, unicast)
+  std::string local_address = "0.0.0.0";     // IPv4 interface to listen / join the group on
+  std::string multicast_group = "239.255.42.99";
+  uint32_t command_port = 1510;
+  uint32_t data_port = 1511;
+  // "auto": learnt from SERVERINFO; else "3.1", "4.1", ...: for captures without SERVERINFO.
+  std::string natnet_version = "auto";
+  double stream_timeout_s = 0.5;      // no frame for this long: warn, and (unicast) reconnect
+  double keepalive_interval_s = 1.0;  // unicast: keep-alive to the server this often
+};
+
 struct TeamConfig {
   std::string source;  // file it was loaded from (for messages)
   std::string team_name = "team";
   std::string payload_mocap_body = "payload";
   DdsSettings dds;
+  MocapSettings mocap;
   std::vector<RobotConfig> robots;
   PlannerSettings planner;
   std::vector<Obstacle> obstacles;
