@@ -6,6 +6,7 @@
 #include <map>
 #include <ostream>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "haul/common/yaml_config.h"
@@ -89,9 +90,17 @@ sim::Scenario ScenarioFromFlags(const ParsedFlags& flags) {
   return scenario;
 }
 
+std::string RepeatLine(const std::vector<double>& totals_ms) {
+  const sim::TimeStats t = sim::Summarize(totals_ms);
+  std::ostringstream line;
+  line << "  mission solver total over " << totals_ms.size() << " runs (ms): first "
+       << totals_ms.front() << ", median " << t.median_ms << ", max " << t.max_ms << "\n";
+  return line.str();
+}
+
 int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  const ParsedFlags flags =
-      ParseFlags(args, 1, {"--scenario", "--method", "--json", "--steps", "--loop"}, {"--quiet"});
+  const ParsedFlags flags = ParseFlags(
+      args, 1, {"--scenario", "--method", "--json", "--steps", "--loop", "--repeat"}, {"--quiet"});
   const sim::Scenario scenario = ScenarioFromFlags(flags);
   const auto method_it = flags.values.find("--method");
   const std::string method = method_it == flags.values.end() ? "fg" : method_it->second;
@@ -107,10 +116,19 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       err << "  re-plan " << replans << ": centroid (" << X.x_m << ", " << X.y_m << ")\n";
     }
   };
-  const sim::MissionResult result = sim::RunMission(scenario, *planner, progress);
+  // Repeats run the same mission again in the same process (warm caches, like a planner that
+  // has been running); the report is the last run's, plus every run's solver total.
+  const int repeats = ParseCount(flags, "--repeat", 1);
+  std::vector<double> totals_ms;
+  sim::MissionResult result;
+  for (int r = 0; r < repeats; ++r) {
+    result = sim::RunMission(scenario, *planner, r == 0 ? progress : sim::ProgressFn{});
+    totals_ms.push_back(sim::ComputeMetrics(scenario, result).solve_time.total_ms);
+  }
   const sim::Metrics metrics = sim::ComputeMetrics(scenario, result);
   const Report report{scenario, method, result, metrics};
   out << MetricsTable(report);
+  if (repeats > 1) out << RepeatLine(totals_ms);
   if (const auto json = flags.values.find("--json"); json != flags.values.end()) {
     WriteFile(json->second, MetricsJson(report));
   }
@@ -165,6 +183,8 @@ run flags:
   --json OUT        also write the metrics as one JSON object to OUT
   --steps N         override the scenario's number of steps N (whole number >= 1)
   --loop MODE       override the loop: step (the paper's) or continuous
+  --repeat K        run the mission K times in-process (warm caches); report the last run
+                    and every run's solver total (default 1: one cold run)
   --quiet           no progress on stderr
 
 mapping flags:

@@ -2,7 +2,7 @@
 // haul-bench: offline missions and micro-benchmarks from the command line.
 //
 //   haul-bench run --scenario FILE [--method fg] [--json OUT] [--steps N] [--loop MODE]
-//                  [--quiet]
+//                  [--repeat K] [--quiet]
 //   haul-bench mapping [--robots N] [--repeats K]
 //   haul-bench --help
 //

@@ -40,7 +40,7 @@ TEST(JsonWriter, WritesNestedValuesWithCommasAndEscapes) {
 TEST(Cli, HelpDocumentsEveryFlag) {
   const Outcome o = Cli({"--help"});
   EXPECT_EQ(o.code, kExitOk);
-  for (const char* flag : {"--scenario", "--method", "--json", "--steps", "--loop", "--quiet",
+  for (const char* flag : {"--scenario", "--method", "--json", "--steps", "--loop", "--repeat", "--quiet",
                            "--robots", "--repeats"}) {
     EXPECT_NE(o.out.find(flag), std::string::npos) << flag;
   }

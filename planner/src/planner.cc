@@ -71,9 +71,12 @@ struct FactorGraphPlanner::Impl {
     return options.problem.system_radius_m + options.problem.safety_margin_m + o.radius_m;
   }
   bool ObstacleActive(int n, const Obstacle& o) const;
-  void AddStepTerms(ceres::Problem* problem, int n, double dt_s,
-                    const std::array<double, 3>& reference_control, SolveSummary* summary);
-  void AddStatePriors(ceres::Problem* problem, int first);
+  void StartProblem(int first);
+  void DropStepsBefore(int first);
+  void SyncStep(int n, double dt_s, const std::array<double, 3>& reference_control);
+  void SyncObstacles(int n);
+  void SyncStatePriors(int first);
+  void SyncProblem(const PlanRequest& request, int first, bool settling);
   PlanResult Extract(int first, const SolveSummary& summary) const;
 
   FactorGraphOptions options;
@@ -89,6 +92,11 @@ struct FactorGraphPlanner::Impl {
   std::vector<internal::SpeedCost> speed_costs;
   std::vector<internal::MotionCost> motion_costs;
   std::vector<internal::ObstacleSegmentCost> obstacle_costs;  // N x obstacles
+  // The problem and the residual blocks it holds (nullptr = absent). With reuse_problem it
+  // lives for the whole mission and is updated; otherwise it is rebuilt every solve.
+  std::unique_ptr<ceres::Problem> problem;
+  int built_first = -1;
+  std::vector<ceres::ResidualBlockId> prior_ids, speed_ids, motion_ids, obstacle_ids;
 };
 
 void FactorGraphPlanner::Impl::Reset(const Task& new_task) {
@@ -120,6 +128,7 @@ void FactorGraphPlanner::Impl::Reset(const Task& new_task) {
   motion_costs = std::vector<internal::MotionCost>(N);
   obstacle_costs =
       std::vector<internal::ObstacleSegmentCost>(static_cast<size_t>(N) * task.obstacles.size());
+  problem.reset();
 }
 
 bool FactorGraphPlanner::Impl::ObstacleActive(int n, const Obstacle& o) const {
@@ -131,35 +140,102 @@ bool FactorGraphPlanner::Impl::ObstacleActive(int n, const Obstacle& o) const {
   return std::min(d_estimate, d_reference) < reach;
 }
 
-void FactorGraphPlanner::Impl::AddStepTerms(ceres::Problem* problem, int n, double dt_s,
-                                            const std::array<double, 3>& reference_control,
-                                            SolveSummary* summary) {
+void FactorGraphPlanner::Impl::StartProblem(int first) {
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.enable_fast_removal = options.reuse_problem;
+  problem = std::make_unique<ceres::Problem>(problem_options);
+  built_first = first;
+  const int N = Steps();
+  prior_ids.assign(N + 1, nullptr);
+  speed_ids.assign(N, nullptr);
+  motion_ids.assign(N, nullptr);
+  obstacle_ids.assign(static_cast<size_t>(N) * task.obstacles.size(), nullptr);
+}
+
+// Removing a step's blocks also removes every residual on them.
+void FactorGraphPlanner::Impl::DropStepsBefore(int first) {
+  const size_t M = task.obstacles.size();
+  for (int n = built_first; n < first; ++n) {
+    if (problem->HasParameterBlock(ControlBlock(n))) problem->RemoveParameterBlock(ControlBlock(n));
+    if (problem->HasParameterBlock(PoseBlock(n))) problem->RemoveParameterBlock(PoseBlock(n));
+    speed_ids[n] = motion_ids[n] = prior_ids[n] = nullptr;
+    std::fill(obstacle_ids.begin() + n * M, obstacle_ids.begin() + (n + 1) * M, nullptr);
+  }
+  built_first = first;
+}
+
+void FactorGraphPlanner::Impl::SyncStep(int n, double dt_s,
+                                        const std::array<double, 3>& reference_control) {
   const ProblemOptions& p = options.problem;
   const double frame_yaw = reference[n].yaw_rad;
   speed_costs[n].Set(reference_control, frame_yaw, p.noise.control,
                      {p.max_speed_mps, p.max_yaw_rate_radps, p.noise.speed_limit});
-  problem->AddResidualBlock(&speed_costs[n], nullptr, ControlBlock(n));
   motion_costs[n].Set(dt_s, frame_yaw, p.noise.motion);
-  problem->AddResidualBlock(&motion_costs[n], nullptr, PoseBlock(n), ControlBlock(n),
-                            PoseBlock(n + 1));
+  if (speed_ids[n] == nullptr) {
+    speed_ids[n] = problem->AddResidualBlock(&speed_costs[n], nullptr, ControlBlock(n));
+  }
+  if (motion_ids[n] == nullptr) {
+    motion_ids[n] = problem->AddResidualBlock(&motion_costs[n], nullptr, PoseBlock(n),
+                                              ControlBlock(n), PoseBlock(n + 1));
+  }
+  SyncObstacles(n);
+}
+
+void FactorGraphPlanner::Impl::SyncObstacles(int n) {
   for (size_t o = 0; o < task.obstacles.size(); ++o) {
     const Obstacle& obstacle = task.obstacles[o];
-    if (!ObstacleActive(n, obstacle)) continue;
-    internal::ObstacleSegmentCost& cost = obstacle_costs[n * task.obstacles.size() + o];
-    cost.Set(obstacle.center_W, SafetyRadius(obstacle), p.noise.obstacle);
-    problem->AddResidualBlock(&cost, nullptr, PoseBlock(n), PoseBlock(n + 1));
-    ++summary->active_obstacle_terms;
+    const size_t slot = n * task.obstacles.size() + o;
+    const bool active = ObstacleActive(n, obstacle);
+    if (active && obstacle_ids[slot] == nullptr) {
+      obstacle_costs[slot].Set(obstacle.center_W, SafetyRadius(obstacle),
+                               options.problem.noise.obstacle);
+      obstacle_ids[slot] =
+          problem->AddResidualBlock(&obstacle_costs[slot], nullptr, PoseBlock(n), PoseBlock(n + 1));
+    } else if (!active && obstacle_ids[slot] != nullptr) {
+      problem->RemoveResidualBlock(obstacle_ids[slot]);
+      obstacle_ids[slot] = nullptr;
+    }
   }
 }
 
-void FactorGraphPlanner::Impl::AddStatePriors(ceres::Problem* problem, int first) {
+void FactorGraphPlanner::Impl::SyncStatePriors(int first) {
   const int N = Steps();
   for (int n = first + 1; n < N; ++n) {
     pose_priors[n].Set(prior_targets[n], options.problem.noise.state);
-    problem->AddResidualBlock(&pose_priors[n], nullptr, PoseBlock(n));
+    if (prior_ids[n] == nullptr) {
+      prior_ids[n] = problem->AddResidualBlock(&pose_priors[n], nullptr, PoseBlock(n));
+    }
   }
   pose_priors[N].Set(task.goal_W, options.problem.noise.terminal);
-  problem->AddResidualBlock(&pose_priors[N], nullptr, PoseBlock(N));
+  if (prior_ids[N] == nullptr) {
+    prior_ids[N] = problem->AddResidualBlock(&pose_priors[N], nullptr, PoseBlock(N));
+  }
+}
+
+// Makes the problem hold exactly the horizon first..N, with C_first constant.
+void FactorGraphPlanner::Impl::SyncProblem(const PlanRequest& request, int first, bool settling) {
+  if (!options.reuse_problem || problem == nullptr || first < built_first) StartProblem(first);
+  DropStepsBefore(first);
+  if (prior_ids[first] != nullptr) {
+    problem->RemoveResidualBlock(prior_ids[first]);
+    prior_ids[first] = nullptr;
+  }
+  double* C_first = PoseBlock(first);
+  if (!problem->HasParameterBlock(C_first)) problem->AddParameterBlock(C_first, 3);
+  problem->SetParameterBlockConstant(C_first);
+  const double Ts = options.problem.time_step_s;
+  const double first_dt = request.first_interval_s > 0.0 ? request.first_interval_s : Ts;
+  for (int n = first; n < Steps(); ++n) {
+    std::array<double, 3> u_ref = reference_controls[n];
+    if (settling) {
+      const Pose2& X = request.measured_W;
+      u_ref = {(task.goal_W.x_m - X.x_m) / first_dt, (task.goal_W.y_m - X.y_m) / first_dt,
+               WrapAngle(task.goal_W.yaw_rad - X.yaw_rad) / first_dt};
+    }
+    SyncStep(n, n == first ? first_dt : Ts, u_ref);
+  }
+  SyncStatePriors(first);
 }
 
 PlanResult FactorGraphPlanner::Impl::Extract(int first, const SolveSummary& summary) const {
@@ -188,11 +264,9 @@ PlanResult FactorGraphPlanner::Plan(const PlanRequest& request) {
   if (m.reference.empty()) throw std::logic_error("FactorGraphPlanner: Plan before Reset");
   const auto setup_start = Clock::now();
   const int N = m.Steps();
-  const double Ts = m.options.problem.time_step_s;
   // Past the last step the horizon is the single step N-1 -> N, re-anchored at the measured pose.
   const bool settling = request.step >= N;
   const int first = std::clamp(request.step, 0, N - 1);
-  const double first_dt = request.first_interval_s > 0.0 ? request.first_interval_s : Ts;
   double* C_first = m.PoseBlock(first);
   C_first[0] = request.measured_W.x_m;
   C_first[1] = request.measured_W.y_m;
@@ -200,32 +274,19 @@ PlanResult FactorGraphPlanner::Plan(const PlanRequest& request) {
   if (m.options.prior_to_previous_solution) {
     for (int n = first + 1; n <= N; ++n) m.prior_targets[n] = m.PoseAt(n);
   }
-
-  ceres::Problem::Options problem_options;
-  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(problem_options);
+  m.SyncProblem(request, first, settling);
   SolveSummary summary;
-  problem.AddParameterBlock(C_first, 3);
-  problem.SetParameterBlockConstant(C_first);
-  for (int n = first; n < N; ++n) {
-    std::array<double, 3> u_ref = m.reference_controls[n];
-    if (settling) {
-      const Pose2 delta{m.task.goal_W.x_m - request.measured_W.x_m,
-                        m.task.goal_W.y_m - request.measured_W.y_m,
-                        WrapAngle(m.task.goal_W.yaw_rad - request.measured_W.yaw_rad)};
-      u_ref = {delta.x_m / first_dt, delta.y_m / first_dt, delta.yaw_rad / first_dt};
-    }
-    m.AddStepTerms(&problem, n, n == first ? first_dt : Ts, u_ref, &summary);
-  }
-  m.AddStatePriors(&problem, first);
-  summary.residual_blocks = problem.NumResidualBlocks();
+  summary.residual_blocks = m.problem->NumResidualBlocks();
+  summary.active_obstacle_terms = static_cast<int>(
+      m.obstacle_ids.size() - std::count(m.obstacle_ids.begin(), m.obstacle_ids.end(), nullptr));
   summary.setup_time_s = SecondsSince(setup_start);
 
   ceres::Solver::Summary ceres_summary;
   const auto solve_start = Clock::now();
-  ceres::Solve(m.ceres_options, &problem, &ceres_summary);
+  ceres::Solve(m.ceres_options, m.problem.get(), &ceres_summary);
   summary.solve_time_s = SecondsSince(solve_start);
-  summary.iterations = static_cast<int>(ceres_summary.iterations.size());
+  // Ceres lists iteration 0 (the initial evaluation) too; count only the LM steps tried.
+  summary.iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
   summary.initial_cost = ceres_summary.initial_cost;
   summary.final_cost = ceres_summary.final_cost;
   summary.termination = ceres::TerminationTypeToString(ceres_summary.termination_type);

@@ -42,8 +42,10 @@ Task MoveTask(const Task& task, const Pose2& T) {
 }
 
 // Runs a few receding steps, feeding each plan's second pose back as the measured pose.
-std::vector<Pose2> RunSteps(const Task& task, int steps) {
-  FactorGraphPlanner planner(PaperOptions());
+std::vector<Pose2> RunSteps(const Task& task, int steps, bool reuse_problem = true) {
+  FactorGraphOptions options = PaperOptions();
+  options.reuse_problem = reuse_problem;
+  FactorGraphPlanner planner(options);
   planner.Reset(task);
   Pose2 X = task.start_W;
   std::vector<Pose2> executed{X};
@@ -72,6 +74,17 @@ TEST(FactorGraphPlanner, SolutionOfARotatedAndShiftedScenarioIsTheSolutionMoved)
       EXPECT_NEAR(WrapAngle(moved[k].yaw_rad - expected.yaw_rad), 0.0, 1e-6);
     }
   }
+}
+
+TEST(FactorGraphPlanner, UpdatingOneProblemGivesTheSameSolutionsAsRebuildingIt) {
+  const std::vector<Pose2> updated = RunSteps(Experiment1Task(), 20, true);
+  const std::vector<Pose2> rebuilt = RunSteps(Experiment1Task(), 20, false);
+  ASSERT_EQ(updated.size(), rebuilt.size());
+  for (size_t k = 0; k < updated.size(); ++k) {
+    EXPECT_NEAR(updated[k].x_m, rebuilt[k].x_m, 1e-6) << k;
+    EXPECT_NEAR(updated[k].y_m, rebuilt[k].y_m, 1e-6) << k;
+  }
+  EXPECT_NEAR(updated.back().x_m, 7.0, 1e-2);  // the horizon ran to the goal
 }
 
 TEST(FactorGraphPlanner, TurnsThePayloadTowardTheGoalHeadingAtAnyStartHeading) {

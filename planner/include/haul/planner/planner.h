@@ -17,7 +17,7 @@ namespace haul::planner {
 
 // Outcome of one solve.
 struct SolveSummary {
-  int iterations = 0;
+  int iterations = 0;  // LM steps tried (successful or not)
   double initial_cost = 0.0;
   double final_cost = 0.0;
   std::string termination;    // e.g. "CONVERGENCE", "NO_CONVERGENCE" (iteration/time limit)
@@ -60,6 +60,9 @@ struct FactorGraphOptions {
   // The state prior pulls toward the reference path (the paper's e^x). The authors' code pulled
   // toward the previous solution instead, which ratchets; true reproduces that.
   bool prior_to_previous_solution = false;
+  // Keep one Ceres problem for the whole mission and update it (drop the past step, re-target
+  // the costs, add or remove obstacle terms) instead of rebuilding it every solve.
+  bool reuse_problem = true;
   bool IsValid(std::string* error) const;
 };
 
