@@ -1,0 +1,109 @@
+#pragma once
+// The robot agent's logic, free of threads, DDS and real time: commands and CAN frames go in,
+// CAN frames go out on the bus it is given, and a status comes back. Time is whatever `now_ns`
+// the caller passes (monotonic ns); command expiry is judged on the wall clock passed in, since
+// RobotCommand::expires_ns is a wall-clock stamp from another machine.
+//
+//   haul::agent::Agent agent(robot, bus, wall_clock);
+//   agent.Start(now);                           // Set_Controller_Mode, CLOSED_LOOP_CONTROL
+//   agent.OnCommand(command, now);              // from the DDS reader (any thread)
+//   agent.OnFrame(frame, now);                  // from the CAN reader (any thread)
+//   agent.Step(now);                            // once per control period, and on a command
+//
+// What it guarantees (robot_agent/README.md has the whole contract):
+// - A command is used only when it is for this robot, finite, within max_linear_mps and
+//   max_angular_radps, not expired, and newer (sequence_number) than the last one used.
+//   Anything else is counted, logged (throttled) and flagged in RobotStatus (FAULT_BAD_COMMAND
+//   for a second); the previous command keeps ageing, so a stream of bad commands stops the robot.
+// - Wheel speeds are limited to max_wheel_speed_radps (curvature kept) and their change to
+//   agent.max_wheel_accel_radps2.
+// - No fresh command for cmd_timeout_s (or a lost planner): both wheels ramp to zero within
+//   agent.stop_ramp_s (curvature kept). No command for agent.idle_timeout_s: axes to idle; the
+//   next fresh command re-enables them (bounded by agent.start_timeout_s).
+// - A controller that stays silent for agent.heartbeat_timeout_s, reports an error or leaves
+//   closed-loop control is a fault: it gets an Estop, the other wheel is commanded to zero and
+//   idled after agent.idle_timeout_s. Faults latch until the agent restarts.
+// Nothing here throws after construction. All methods are thread-safe.
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "haul/common/clock.h"
+#include "haul/common/team_config.h"
+#include "haul/idl/messages.h"
+#include "haul/robot_agent/can_bus.h"
+#include "haul/robot_agent/diff_drive.h"
+#include "haul/robot_agent/motor_driver.h"
+
+namespace haul::agent {
+
+struct AgentCounters {
+  uint64_t accepted = 0;
+  uint64_t other_robot = 0;         // commands for other robots (the topic is shared): ignored
+  uint64_t rejected_malformed = 0;  // non-finite field, unknown mode, bad pivot, bad stamps
+  uint64_t rejected_out_of_range = 0;
+  uint64_t rejected_expired = 0;
+  uint64_t rejected_sequence = 0;  // not newer than the last command used
+  uint64_t frames_sent = 0;
+  uint64_t send_back_pressure = 0;  // frames dropped by a full CAN queue
+  uint64_t send_errors = 0;
+  uint64_t bus_error_frames = 0;
+  uint64_t deadline_missed = 0;
+  uint64_t planner_lost = 0;  // liveliness losses of the command writer
+};
+
+// What one Step did.
+struct StepReport {
+  int64_t command_rx_ns = -1;  // receive time of the newest command first acted on; -1: none
+  size_t frames = 0;           // frames handed to the bus
+};
+
+class Agent {
+ public:
+  // `robot` must have passed haul::Validate. `bus` and `wall_clock` must outlive the agent.
+  // Throws std::invalid_argument naming the field when the protocol cannot drive a node id.
+  Agent(const RobotConfig& robot, can::CanBus& bus, const Clock& wall_clock);
+  ~Agent();
+  Agent(const Agent&) = delete;
+  Agent& operator=(const Agent&) = delete;
+
+  // Receive filters for the bus: every frame of the robot's two controllers.
+  static std::vector<can::CanFilter> ReceiveFilters(const RobotConfig& robot);
+
+  void Start(int64_t now_ns);
+  void OnCommand(const msg::RobotCommand& command, int64_t now_ns);
+  // From the command reader's liveliness events: no alive writer is a lost planner, handled as
+  // a stale command at once.
+  void OnPlannerLiveliness(int alive_writers, int64_t now_ns);
+  void OnDeadlineMissed();
+  void OnFrame(const can::CanFrame& frame, int64_t now_ns);
+  StepReport Step(int64_t now_ns);
+  // Shutdown: zero speed, then idle, on every axis not already estopped.
+  void Stop(int64_t now_ns);
+
+  msg::RobotStatus Status(int64_t now_ns) const;
+  // True once both axes reported closed-loop control after Start.
+  bool ready() const;
+  // Why the start-up wait failed ("left motor controller (node 1) did not report
+  // closed_loop_control within 3 s: no heartbeat heard"); empty while it has not.
+  std::string start_error() const;
+  AgentCounters counters() const;
+  // Messages for the log since the last call (rejections throttled to one per second per kind).
+  std::vector<std::string> TakeLog();
+
+  // The frames the agent streams in steady state for `twist` (dry run); `error` is set instead
+  // when the twist would be rejected as a command.
+  std::vector<can::CanFrame> SteadyStateFrames(const Twist2& twist, std::string* error) const;
+
+  class State;
+
+ private:
+  std::unique_ptr<State> state_;
+  mutable std::mutex mutex_;
+};
+
+}  // namespace haul::agent

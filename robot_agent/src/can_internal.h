@@ -1,0 +1,33 @@
+#pragma once
+// Shared by the transports: the Linux `struct can_frame` wire record and filtering.
+
+#include <linux/can.h>
+
+#include <atomic>
+
+#include "haul/robot_agent/can_bus.h"
+
+namespace haul::can::internal {
+
+struct can_frame ToLinux(const CanFrame& frame);
+CanFrame FromLinux(const struct can_frame& raw);
+// SocketCAN's CAN_RAW_FILTER semantics, for transports that filter in userspace.
+bool Passes(const CanFrame& frame, const CanBusOptions& options);
+// "socketcan:vcan0: bind: No such device" from the bus name, the call and errno.
+std::string ErrnoText(const std::string& bus, const std::string& call, int error_number);
+
+// CanBusCounters that a sending and a receiving thread may bump at the same time.
+struct AtomicCounters {
+  std::atomic<uint64_t> sent{0};
+  std::atomic<uint64_t> back_pressure{0};
+  std::atomic<uint64_t> send_errors{0};
+  std::atomic<uint64_t> received{0};
+  std::atomic<uint64_t> error_frames{0};
+
+  CanBusCounters Snapshot() const {
+    return {sent.load(), back_pressure.load(), send_errors.load(), received.load(),
+            error_frames.load()};
+  }
+};
+
+}  // namespace haul::can::internal

@@ -1,0 +1,272 @@
+#include "runner.h"
+
+#include <systemd/sd-daemon.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <mutex>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "haul/common/clock.h"
+#include "haul/common/team_config.h"
+#include "haul/common/yaml_config.h"
+#include "haul/idl/topics.h"
+#include "haul/robot_agent/agent.h"
+
+namespace haul::agent {
+namespace {
+
+constexpr int kReceiveBufferBytes = 64 * 1024;
+
+struct Loaded {
+  TeamConfig team;
+  RobotConfig robot;
+  std::string bus;
+};
+
+// Exit status 2 with a message naming the file or the flag, or the loaded robot.
+bool Load(const CliOptions& o, Loaded* loaded, std::ostream& err) {
+  try {
+    loaded->team = LoadTeamConfig(o.config_file);
+  } catch (const ConfigError& e) {
+    err << "haul-agent: " << e.what() << "\n";
+    return false;
+  }
+  const RobotConfig* robot = loaded->team.FindRobot(o.robot_id);
+  if (robot == nullptr) {
+    std::string ids;
+    for (const RobotConfig& r : loaded->team.robots)
+      ids += (ids.empty() ? "" : ", ") + std::to_string(r.id);
+    err << "haul-agent: --robot " << o.robot_id << ": no such robot in " << o.config_file
+        << " (ids: " << ids << ")\n";
+    return false;
+  }
+  loaded->robot = *robot;
+  loaded->bus = o.can_bus.empty() ? robot->can.interface : o.can_bus;
+  try {
+    can::ParseCanBusSpec(loaded->bus);
+  } catch (const can::CanError& e) {
+    err << "haul-agent: " << (o.can_bus.empty() ? "can.interface" : "--can") << ": " << e.what()
+        << "\n";
+    return false;
+  }
+  return true;
+}
+
+std::string DescribeTransport(const std::string& spec) {
+  const can::CanBusSpec s = can::ParseCanBusSpec(spec);
+  if (s.transport == "socketcan") return "SocketCAN raw socket on " + s.name;
+  return "userspace virtual bus '" + s.name + "' (AF_UNIX datagrams, no kernel CAN)";
+}
+
+int64_t Percentile(std::vector<int64_t> v, double q) {
+  if (v.empty()) return -1;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+// The control loop and its helpers; one per process.
+class Process {
+ public:
+  Process(const Loaded& loaded, const volatile std::sig_atomic_t* stop)
+      : loaded_(loaded), stop_(stop) {}
+
+  int Run() {
+    const RobotConfig& r = loaded_.robot;
+    Say("robot " + std::to_string(r.id) + ": CAN transport " + loaded_.bus + " (" +
+        DescribeTransport(loaded_.bus) + "), protocol " + ToString(r.can.protocol) + ", nodes " +
+        std::to_string(r.can.left_node_id) + " (left) / " + std::to_string(r.can.right_node_id) +
+        " (right), " + std::to_string(static_cast<int>(r.agent.control_rate_hz)) + " Hz");
+    can::CanBusOptions bus_options;
+    bus_options.filters = Agent::ReceiveFilters(r);
+    bus_options.receive_buffer_bytes = kReceiveBufferBytes;
+    bus_ = can::OpenCanBus(loaded_.bus, bus_options);
+    agent_ = std::make_unique<Agent>(r, *bus_, wall_);
+
+    dds::ParticipantOptions p;
+    p.domain_id = loaded_.team.dds.domain_id;
+    p.profiles_file = loaded_.team.dds.profiles_file;
+    p.name = "haul-agent-" + std::to_string(r.id);
+    dds::Participant participant(p);
+    msg::Publisher<msg::RobotStatus> status(participant);
+    dds::ReaderEvents events;
+    events.on_liveliness_changed = [this](int alive, int) {
+      agent_->OnPlannerLiveliness(alive, mono_.NowNs());
+      Wake();
+    };
+    events.on_deadline_missed = [this](uint32_t) { agent_->OnDeadlineMissed(); };
+    msg::Subscriber<msg::RobotCommand> commands(
+        participant,
+        [this](const msg::RobotCommand& c) {
+          agent_->OnCommand(c, mono_.NowNs());
+          if (c.robot_id == loaded_.robot.id) Wake();
+        },
+        {}, events);
+    Say("command reader QoS: " + commands.QosSummary());
+
+    std::thread reader([this] { ReadBus(); });
+    const int status_code = Loop(status);
+    reading_ = false;
+    reader.join();
+    PrintSummary();
+    return status_code;
+  }
+
+ private:
+  int Loop(msg::Publisher<msg::RobotStatus>& status) {
+    const int64_t period_ns = static_cast<int64_t>(1e9 / loaded_.robot.agent.control_rate_hz);
+    uint64_t watchdog_us = 0;
+    const bool watchdog = sd_watchdog_enabled(0, &watchdog_us) > 0;
+    int64_t last_ping_ns = 0;
+    bool notified_ready = false;
+    int64_t next_ns = mono_.NowNs();
+    agent_->Start(next_ns);
+    int exit_code = 0;
+    while (*stop_ == 0) {
+      const bool by_command = WaitUntil(next_ns);
+      const int64_t now = mono_.NowNs();
+      const StepReport report = agent_->Step(now);
+      if (report.command_rx_ns >= 0 && latencies_ns_.size() < 1000000) {
+        latencies_ns_.push_back(mono_.NowNs() - report.command_rx_ns);
+      }
+      status.Publish(agent_->Status(now));
+      PrintLog();
+      if (watchdog && now - last_ping_ns >= static_cast<int64_t>(watchdog_us) * 250) {
+        sd_notify(0, "WATCHDOG=1");  // from the loop itself: a stuck loop gets restarted
+        last_ping_ns = now;
+      }
+      if (!notified_ready && agent_->ready()) {
+        sd_notify(0, "READY=1\nSTATUS=both axes in closed-loop control");
+        notified_ready = true;
+      }
+      if (!agent_->start_error().empty()) {
+        Say("start failed: " + agent_->start_error());
+        exit_code = 1;
+        break;
+      }
+      next_ns = by_command ? now + period_ns : std::max(next_ns + period_ns, now);
+    }
+    sd_notify(0, "STOPPING=1");
+    const int64_t now = mono_.NowNs();
+    agent_->Stop(now);
+    status.Publish(agent_->Status(now));
+    PrintLog();
+    return exit_code;
+  }
+
+  // True when woken by a command (or planner event) rather than by the period.
+  bool WaitUntil(int64_t deadline_ns) {
+    std::unique_lock<std::mutex> lock(wake_mutex_);
+    const auto deadline =
+        std::chrono::steady_clock::time_point(std::chrono::nanoseconds(deadline_ns));
+    wake_cv_.wait_until(lock, deadline, [this] { return woken_ || *stop_ != 0; });
+    return std::exchange(woken_, false);
+  }
+
+  void Wake() {
+    {
+      std::lock_guard<std::mutex> lock(wake_mutex_);
+      woken_ = true;
+    }
+    wake_cv_.notify_one();
+  }
+
+  void ReadBus() {
+    can::CanFrame frame;
+    while (reading_) {
+      const can::ReceiveResult r = bus_->Receive(&frame, 20);
+      if (r == can::ReceiveResult::kFrame) {
+        agent_->OnFrame(frame, mono_.NowNs());
+      } else if (r == can::ReceiveResult::kError) {
+        Say("CAN receive: " + bus_->last_error());
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    }
+  }
+
+  void PrintLog() {
+    for (const std::string& line : agent_->TakeLog()) Say(line);
+  }
+
+  void PrintSummary() {
+    const AgentCounters c = agent_->counters();
+    Say("commands: " + std::to_string(c.accepted) + " accepted, " +
+        std::to_string(c.rejected_malformed) + " malformed, " +
+        std::to_string(c.rejected_out_of_range) + " out of range, " +
+        std::to_string(c.rejected_expired) + " expired, " + std::to_string(c.rejected_sequence) +
+        " out of sequence, " + std::to_string(c.other_robot) + " for other robots; frames: " +
+        std::to_string(c.frames_sent) + " sent, " + std::to_string(c.send_back_pressure) +
+        " dropped (queue full), " + std::to_string(c.send_errors) + " send errors, " +
+        std::to_string(c.bus_error_frames) + " error frames");
+    if (!latencies_ns_.empty()) {
+      char text[160];
+      std::snprintf(text, sizeof(text),
+                    "command-to-CAN latency: median %.1f us, p99 %.1f us, max %.1f us over %zu",
+                    static_cast<double>(Percentile(latencies_ns_, 0.5)) * 1e-3,
+                    static_cast<double>(Percentile(latencies_ns_, 0.99)) * 1e-3,
+                    static_cast<double>(Percentile(latencies_ns_, 1.0)) * 1e-3,
+                    latencies_ns_.size());
+      Say(text);
+    }
+  }
+
+  void Say(const std::string& line) const {
+    std::printf("haul-agent[%u]: %s\n", loaded_.robot.id, line.c_str());
+    std::fflush(stdout);
+  }
+
+  const Loaded& loaded_;
+  const volatile std::sig_atomic_t* stop_;
+  MonotonicClock mono_;
+  WallClock wall_;
+  std::unique_ptr<can::CanBus> bus_;
+  std::unique_ptr<Agent> agent_;
+  std::atomic<bool> reading_{true};
+  std::mutex wake_mutex_;
+  std::condition_variable wake_cv_;
+  bool woken_ = false;
+  std::vector<int64_t> latencies_ns_;
+};
+
+}  // namespace
+
+int RunAgentProcess(const CliOptions& options, const volatile std::sig_atomic_t* stop) {
+  Loaded loaded;
+  if (!Load(options, &loaded, std::cerr)) return 2;
+  try {
+    Process process(loaded, stop);
+    return process.Run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "haul-agent: %s\n", e.what());
+    return 1;
+  }
+}
+
+int RunDryRun(const CliOptions& options, std::ostream& out, std::ostream& err) {
+  Loaded loaded;
+  if (!Load(options, &loaded, err)) return 2;
+  can::MemoryCanHub nowhere;  // the agent needs a bus; this one reaches no process
+  const std::unique_ptr<can::CanBus> bus = nowhere.Connect();
+  WallClock wall;
+  const Agent agent(loaded.robot, *bus, wall);
+  std::string error;
+  const std::vector<can::CanFrame> frames = agent.SteadyStateFrames(options.twist, &error);
+  if (!error.empty()) {
+    err << "haul-agent: --twist: " << error << "\n";
+    return 2;
+  }
+  const can::CanBusSpec spec = can::ParseCanBusSpec(loaded.bus);
+  const std::string interface = spec.transport == "socketcan" ? spec.name : loaded.bus;
+  for (const can::CanFrame& f : frames) out << can::CandumpLogLine(0.0, interface, f) << "\n";
+  return 0;
+}
+
+}  // namespace haul::agent

@@ -1,0 +1,154 @@
+// Bus semantics shared by every transport: every other node sees every frame, not its own;
+// filters as SocketCAN's; names and errors say which bus failed.
+#include "haul/robot_agent/can_bus.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "haul/robot_agent/odrive_can_simple.h"
+
+namespace haul::can {
+namespace {
+
+CanFrame Frame(uint32_t id, uint8_t first_byte) {
+  CanFrame f;
+  f.id = id;
+  f.len = 1;
+  f.data[0] = first_byte;
+  return f;
+}
+
+std::string ErrorOf(const std::string& spec) {
+  try {
+    OpenCanBus(spec);
+  } catch (const CanError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// Each unixbus test gets a folder of its own, so parallel runs do not meet.
+class UnixBusTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char tmpl[] = "/tmp/haul-unixbus-test-XXXXXX";
+    ASSERT_NE(mkdtemp(tmpl), nullptr);
+    dir_ = tmpl;
+    setenv("HAUL_UNIXBUS_DIR", dir_.c_str(), 1);
+  }
+  void TearDown() override {
+    unsetenv("HAUL_UNIXBUS_DIR");
+    std::system(("rm -rf " + dir_).c_str());
+  }
+  std::string dir_;
+};
+
+void ExpectBusSemantics(CanBus& a, CanBus& b, CanBus& c) {
+  ASSERT_EQ(a.Send(Frame(0x123, 1)), SendResult::kOk);
+  CanFrame got;
+  ASSERT_EQ(b.Receive(&got, 200), ReceiveResult::kFrame);
+  EXPECT_EQ(got, Frame(0x123, 1));
+  ASSERT_EQ(c.Receive(&got, 200), ReceiveResult::kFrame);
+  EXPECT_EQ(got, Frame(0x123, 1));
+  EXPECT_EQ(a.Receive(&got, 0), ReceiveResult::kTimeout) << "a node does not hear itself";
+}
+
+TEST(MemoryCanHub, EveryOtherEndpointSeesEveryFrame) {
+  MemoryCanHub hub;
+  auto a = hub.Connect();
+  auto b = hub.Connect();
+  auto c = hub.Connect();
+  ExpectBusSemantics(*a, *b, *c);
+}
+
+TEST(MemoryCanHub, FiltersPassOnlyMatchingIdsAndBackPressureIsReported) {
+  MemoryCanHub hub;
+  CanBusOptions only_node_1;
+  only_node_1.filters = {odrive::NodeFilter(1)};
+  auto sender = hub.Connect();
+  auto filtered = hub.Connect(only_node_1);
+  sender->Send(Frame(0x041, 0));  // node 2 heartbeat
+  sender->Send(Frame(0x021, 7));  // node 1 heartbeat
+  CanFrame got;
+  ASSERT_EQ(filtered->Receive(&got, 0), ReceiveResult::kFrame);
+  EXPECT_EQ(got.id, 0x021u);
+  EXPECT_EQ(filtered->Receive(&got, 0), ReceiveResult::kTimeout);
+  hub.SetBackPressure(true);
+  EXPECT_EQ(sender->Send(Frame(0x021, 1)), SendResult::kBackPressure);
+  EXPECT_EQ(sender->counters().back_pressure, 1u);
+}
+
+TEST_F(UnixBusTest, EveryOtherNodeSeesEveryFrameAsTheLinuxRecord) {
+  auto a = OpenCanBus("unixbus:t1");
+  auto b = OpenCanBus("unixbus:t1");
+  auto c = OpenCanBus("unixbus:t1");
+  auto elsewhere = OpenCanBus("unixbus:t2");
+  EXPECT_EQ(a->Name(), "unixbus:t1");
+  ExpectBusSemantics(*a, *b, *c);
+  CanFrame got;
+  EXPECT_EQ(elsewhere->Receive(&got, 20), ReceiveResult::kTimeout) << "another bus is apart";
+}
+
+TEST_F(UnixBusTest, FiltersApplyAndALateJoinerIsHeard) {
+  CanBusOptions only_node_1;
+  only_node_1.filters = {odrive::NodeFilter(1)};
+  auto sender = OpenCanBus("unixbus:f");
+  auto filtered = OpenCanBus("unixbus:f", only_node_1);
+  sender->Send(Frame(0x041, 0));
+  sender->Send(Frame(0x02D, 5));
+  CanFrame got;
+  ASSERT_EQ(filtered->Receive(&got, 200), ReceiveResult::kFrame);
+  EXPECT_EQ(got, Frame(0x02D, 5));
+  auto late = OpenCanBus("unixbus:f");
+  sender->Send(Frame(0x7FF, 9));
+  ASSERT_EQ(late->Receive(&got, 200), ReceiveResult::kFrame);
+  EXPECT_EQ(got, Frame(0x7FF, 9));
+}
+
+TEST_F(UnixBusTest, ADeadNodeDoesNotBlockTheBus) {
+  auto a = OpenCanBus("unixbus:d");
+  auto b = OpenCanBus("unixbus:d");
+  b.reset();
+  EXPECT_EQ(a->Send(Frame(0x001, 0)), SendResult::kOk);
+}
+
+TEST_F(UnixBusTest, ASlowReaderLosesFramesButTheSenderNeverBlocks) {
+  auto a = OpenCanBus("unixbus:s");
+  auto slow = OpenCanBus("unixbus:s");
+  for (int i = 0; i < 5000; ++i) ASSERT_EQ(a->Send(Frame(0x001, 0)), SendResult::kOk);
+  EXPECT_GT(a->counters().back_pressure, 0u);
+}
+
+TEST(CanBusSpec, NamesTransportAndRejectsUnknownOnes) {
+  EXPECT_EQ(ParseCanBusSpec("can0").transport, "socketcan");
+  EXPECT_EQ(ParseCanBusSpec("socketcan:vcan0").name, "vcan0");
+  EXPECT_EQ(ParseCanBusSpec("unixbus:sim").transport, "unixbus");
+  EXPECT_EQ(ErrorOf("udp:x"),
+            "CAN bus 'udp:x': unknown transport 'udp' (expected socketcan:IFACE or unixbus:NAME)");
+  EXPECT_EQ(ErrorOf("unixbus:"), "CAN bus 'unixbus:': empty interface or bus name");
+  EXPECT_EQ(ErrorOf("unixbus:a/b"), "unixbus:a/b: a bus name is one word without '/', got 'a/b'");
+}
+
+TEST(SocketCan, FailureNamesTheBusAndTheCall) {
+  const std::string error = ErrorOf("socketcan:haulnosuch0");
+  // Without kernel CAN the socket call fails; with it, the interface lookup does.
+  EXPECT_TRUE(error.rfind("socketcan:haulnosuch0: socket(PF_CAN, SOCK_RAW, CAN_RAW): ", 0) == 0 ||
+              error.rfind("socketcan:haulnosuch0: ioctl(SIOCGIFINDEX): No such device", 0) == 0)
+      << error;
+}
+
+TEST(CanFrameText, ErrorFramesAreDescribed) {
+  CanFrame f;
+  f.error = true;
+  f.id = 0x40 | 0x04;  // CAN_ERR_BUSOFF | CAN_ERR_CRTL
+  f.len = 8;
+  f.data[1] = 0x10;
+  EXPECT_EQ(DescribeErrorFrame(f), "controller problem 0x10, bus-off");
+  EXPECT_EQ(ToCandump(f), "20000044#0010000000000000");
+}
+
+}  // namespace
+}  // namespace haul::can

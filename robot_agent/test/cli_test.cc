@@ -1,0 +1,79 @@
+#include "cli.h"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "runner.h"
+
+namespace haul::agent {
+namespace {
+
+std::string ErrorOf(const std::vector<std::string>& args) {
+  CliOptions o;
+  return ParseCli(args, &o);
+}
+
+TEST(AgentCli, ParsesTheRunAndDryRunForms) {
+  CliOptions o;
+  ASSERT_EQ(ParseCli({"--config", "t.yaml", "--robot", "3", "--can", "unixbus:sim"}, &o), "");
+  EXPECT_EQ(o.config_file, "t.yaml");
+  EXPECT_EQ(o.robot_id, 3u);
+  EXPECT_EQ(o.can_bus, "unixbus:sim");
+  EXPECT_FALSE(o.dry_run);
+  CliOptions d;
+  ASSERT_EQ(
+      ParseCli({"--config", "t.yaml", "--robot", "1", "--dry-run", "--twist", "0.1,-0.5"}, &d), "");
+  EXPECT_TRUE(d.dry_run);
+  EXPECT_DOUBLE_EQ(d.twist.linear_mps, 0.1);
+  EXPECT_DOUBLE_EQ(d.twist.angular_radps, -0.5);
+  CliOptions h;
+  EXPECT_EQ(ParseCli({"--help"}, &h), "");
+  EXPECT_TRUE(h.help);
+}
+
+TEST(AgentCli, BadFlagsAndValuesAreNamed) {
+  EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot", "1", "--fast"}), "unknown flag '--fast'");
+  EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot", "x"}),
+            "--robot: expected an integer in 1..65535, got 'x'");
+  EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot"}), "--robot: missing value");
+  EXPECT_EQ(ErrorOf({"--robot", "1"}), "--config is required");
+  EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot", "1", "--dry-run", "--twist", "0.1"}),
+            "--twist: expected V_MPS,W_RADPS (two finite numbers), got '0.1'");
+  EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot", "1", "--dry-run", "--twist", "nan,0"}),
+            "--twist: expected V_MPS,W_RADPS (two finite numbers), got 'nan,0'");
+  EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot", "1", "--dry-run"}),
+            "--dry-run and --twist go together");
+}
+
+CliOptions DryRun(const std::string& twist, uint32_t robot = 1) {
+  CliOptions o;
+  EXPECT_EQ(ParseCli({"--config", HAUL_TEAM_FILE, "--robot", std::to_string(robot), "--can", "can0",
+                      "--dry-run", "--twist", twist},
+                     &o),
+            "");
+  return o;
+}
+
+TEST(AgentDryRun, PrintsSteadyStateFramesInCandumpLogFormat) {
+  std::ostringstream out, err;
+  // 0.1 m/s straight: 0.1 / 0.033 rad/s at each wheel = 0.48229 rev/s; right motor mirrored.
+  ASSERT_EQ(RunDryRun(DryRun("0.1,0"), out, err), 0) << err.str();
+  EXPECT_EQ(out.str(),
+            "(0.000000) can0 02D#6AEEF63E00000000\n"
+            "(0.000000) can0 04D#6AEEF6BE00000000\n");
+}
+
+TEST(AgentDryRun, RejectsATwistTheAgentWouldRejectAndAnUnknownRobot) {
+  std::ostringstream out, err;
+  EXPECT_EQ(RunDryRun(DryRun("0.5,0"), out, err), 2);
+  EXPECT_EQ(err.str(),
+            "haul-agent: --twist: twist.linear_mps 0.500 is outside +-0.260 (max_linear_mps)\n");
+  std::ostringstream out2, err2;
+  EXPECT_EQ(RunDryRun(DryRun("0,0", 9), out2, err2), 2);
+  EXPECT_EQ(err2.str(), std::string("haul-agent: --robot 9: no such robot in ") + HAUL_TEAM_FILE +
+                            " (ids: 1, 2, 3, 4)\n");
+}
+
+}  // namespace
+}  // namespace haul::agent
