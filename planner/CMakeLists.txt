@@ -1,5 +1,6 @@
 # haul::planner: MR.CAP's centroid factor graph on Ceres, and the per-robot mapping.
 add_library(haul_planner
+  src/checks.cc
   src/problem.cc
   src/factors.cc
   src/planner.cc

@@ -1,40 +1,19 @@
 #include "haul/planner/formation.h"
 
+#include "haul/planner/checks.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 namespace haul::planner {
-namespace {
-
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-
-std::string Got(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-}  // namespace
-
 bool RobotSpec::IsValid(const std::string& name, std::string* error) const {
   if (!std::isfinite(offset_P.x_m) || !std::isfinite(offset_P.y_m)) {
-    return Fail(error, name + ": offset must be finite");
+    return FailWith(error, name + ": offset must be finite");
   }
-  const std::pair<const char*, double> positives[] = {
-      {"wheel_radius_m", wheel_radius_m},
-      {"wheel_separation_m", wheel_separation_m},
-      {"max_wheel_speed_radps", max_wheel_speed_radps}};
-  for (const auto& [field, value] : positives) {
-    if (!std::isfinite(value) || value <= 0.0) {
-      return Fail(error, name + "." + field + " must be a finite number > 0, got " + Got(value));
-    }
-  }
-  return true;
+  return CheckPositive(name + ".wheel_radius_m", wheel_radius_m, error) &&
+         CheckPositive(name + ".wheel_separation_m", wheel_separation_m, error) &&
+         CheckPositive(name + ".max_wheel_speed_radps", max_wheel_speed_radps, error);
 }
 
 WheelSpeeds WheelSpeedsFromTwist(const Twist2& twist, const RobotSpec& robot) {

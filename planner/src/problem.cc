@@ -1,51 +1,27 @@
 #include "haul/planner/problem.h"
 
 #include "detour.h"
+#include "haul/planner/checks.h"
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 namespace haul::planner {
 namespace {
 
-template <typename T>
-std::string Got(const T& value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-
-bool PositiveFinite(double value) { return std::isfinite(value) && value > 0.0; }
-
 bool CheckSigmas(const std::array<double, 3>& sigmas, const char* name, std::string* error) {
   for (size_t i = 0; i < sigmas.size(); ++i) {
-    if (!PositiveFinite(sigmas[i])) {
-      return Fail(error, std::string("noise.") + name + "[" + std::to_string(i) +
-                             "] must be a finite number > 0, got " + Got(sigmas[i]));
-    }
+    const std::string field = std::string("noise.") + name + "[" + std::to_string(i) + "]";
+    if (!CheckPositive(field, sigmas[i], error)) return false;
   }
   return true;
 }
 
-struct PresetRow {
-  Preset preset;
-  const char* name;
-};
-constexpr PresetRow kPresets[] = {{Preset::kPaperTable, "paper-table"},
-                                  {Preset::kReferenceCode, "reference-code"}};
+constexpr NamedValue<Preset> kPresets[] = {{Preset::kPaperTable, "paper-table"},
+                                           {Preset::kReferenceCode, "reference-code"}};
 
-struct SolverRow {
-  LinearSolver solver;
-  const char* name;
-};
-constexpr SolverRow kSolvers[] = {
+constexpr NamedValue<LinearSolver> kSolvers[] = {
     {LinearSolver::kSparseNormalCholeskySuiteSparse, "sparse_normal_cholesky"},
     {LinearSolver::kSparseNormalCholeskyEigen, "sparse_normal_cholesky_eigen"},
     {LinearSolver::kDenseNormalCholesky, "dense_normal_cholesky"},
@@ -53,37 +29,14 @@ constexpr SolverRow kSolvers[] = {
 
 }  // namespace
 
-std::string_view PresetName(Preset preset) {
-  for (const PresetRow& row : kPresets) {
-    if (row.preset == preset) return row.name;
-  }
-  return "?";
-}
+std::string_view PresetName(Preset preset) { return NameOf(kPresets, preset); }
 
-Preset PresetFromName(std::string_view name) {
-  std::string known;
-  for (const PresetRow& row : kPresets) {
-    if (name == row.name) return row.preset;
-    known += known.empty() ? row.name : std::string(", ") + row.name;
-  }
-  throw std::invalid_argument("unknown preset '" + std::string(name) + "' (known: " + known + ")");
-}
+Preset PresetFromName(std::string_view name) { return ValueOf(kPresets, name, "preset"); }
 
-std::string_view LinearSolverName(LinearSolver solver) {
-  for (const SolverRow& row : kSolvers) {
-    if (row.solver == solver) return row.name;
-  }
-  return "?";
-}
+std::string_view LinearSolverName(LinearSolver solver) { return NameOf(kSolvers, solver); }
 
 LinearSolver LinearSolverFromName(std::string_view name) {
-  std::string known;
-  for (const SolverRow& row : kSolvers) {
-    if (name == row.name) return row.solver;
-    known += known.empty() ? row.name : std::string(", ") + row.name;
-  }
-  throw std::invalid_argument("unknown linear solver '" + std::string(name) + "' (known: " + known +
-                              ")");
+  return ValueOf(kSolvers, name, "linear solver");
 }
 
 NoiseSigmas PresetNoise(Preset preset) {
@@ -120,62 +73,44 @@ SolverOptions PresetSolverOptions(Preset preset) {
 
 bool SolverOptions::IsValid(std::string* error) const {
   if (max_iterations < 1) {
-    return Fail(error, "solver.max_iterations must be >= 1, got " + Got(max_iterations));
-  }
-  if (!PositiveFinite(function_tolerance)) {
-    return Fail(error, "solver.function_tolerance must be > 0, got " + Got(function_tolerance));
-  }
-  if (!PositiveFinite(gradient_tolerance)) {
-    return Fail(error, "solver.gradient_tolerance must be > 0, got " + Got(gradient_tolerance));
-  }
-  if (!PositiveFinite(parameter_tolerance)) {
-    return Fail(error, "solver.parameter_tolerance must be > 0, got " + Got(parameter_tolerance));
-  }
-  if (!PositiveFinite(time_budget_s)) {
-    return Fail(error, "solver.time_budget_s must be > 0, got " + Got(time_budget_s));
+    return FailWith(error,
+                    "solver.max_iterations must be >= 1, got " + std::to_string(max_iterations));
   }
   if (num_threads < 1) {
-    return Fail(error, "solver.num_threads must be >= 1, got " + Got(num_threads));
+    return FailWith(error, "solver.num_threads must be >= 1, got " + std::to_string(num_threads));
   }
-  return true;
+  return CheckPositive("solver.function_tolerance", function_tolerance, error) &&
+         CheckPositive("solver.gradient_tolerance", gradient_tolerance, error) &&
+         CheckPositive("solver.parameter_tolerance", parameter_tolerance, error) &&
+         CheckPositive("solver.time_budget_s", time_budget_s, error);
 }
 
 bool ProblemOptions::IsValid(std::string* error) const {
-  const std::pair<const char*, double> positives[] = {
-      {"time_step_s", time_step_s},       {"system_radius_m", system_radius_m},
-      {"max_speed_mps", max_speed_mps},   {"max_yaw_rate_radps", max_yaw_rate_radps},
-      {"noise.obstacle", noise.obstacle}, {"noise.speed_limit", noise.speed_limit}};
-  for (const auto& [name, value] : positives) {
-    if (!PositiveFinite(value)) {
-      return Fail(error, std::string(name) + " must be a finite number > 0, got " + Got(value));
-    }
-  }
-  const std::pair<const char*, double> non_negatives[] = {
-      {"safety_margin_m", safety_margin_m},
-      {"activation_margin_m", activation_margin_m},
-      {"detour_buffer_m", detour_buffer_m}};
-  for (const auto& [name, value] : non_negatives) {
-    if (!std::isfinite(value) || value < 0.0) {
-      return Fail(error, std::string(name) + " must be a finite number >= 0, got " + Got(value));
-    }
-  }
-  return CheckSigmas(noise.state, "state", error) &&
+  return CheckPositive("time_step_s", time_step_s, error) &&
+         CheckPositive("system_radius_m", system_radius_m, error) &&
+         CheckPositive("max_speed_mps", max_speed_mps, error) &&
+         CheckPositive("max_yaw_rate_radps", max_yaw_rate_radps, error) &&
+         CheckPositive("noise.obstacle", noise.obstacle, error) &&
+         CheckPositive("noise.speed_limit", noise.speed_limit, error) &&
+         CheckNonNegative("safety_margin_m", safety_margin_m, error) &&
+         CheckNonNegative("activation_margin_m", activation_margin_m, error) &&
+         CheckNonNegative("detour_buffer_m", detour_buffer_m, error) &&
+         CheckSigmas(noise.state, "state", error) &&
          CheckSigmas(noise.terminal, "terminal", error) &&
          CheckSigmas(noise.control, "control", error) && CheckSigmas(noise.motion, "motion", error);
 }
 
 bool Task::IsValid(std::string* error) const {
-  if (steps < 1) return Fail(error, "steps must be >= 1, got " + Got(steps));
-  if (!IsFinite(start_W)) return Fail(error, "start must be finite");
-  if (!IsFinite(goal_W)) return Fail(error, "goal must be finite");
+  if (steps < 1) return FailWith(error, "steps must be >= 1, got " + std::to_string(steps));
+  if (!IsFinite(start_W)) return FailWith(error, "start must be finite");
+  if (!IsFinite(goal_W)) return FailWith(error, "goal must be finite");
   for (size_t i = 0; i < obstacles.size(); ++i) {
     const Obstacle& o = obstacles[i];
     if (!std::isfinite(o.center_W.x_m) || !std::isfinite(o.center_W.y_m)) {
-      return Fail(error, "obstacles[" + std::to_string(i) + "] centre must be finite");
+      return FailWith(error, "obstacles[" + std::to_string(i) + "] centre must be finite");
     }
-    if (!std::isfinite(o.radius_m) || o.radius_m < 0.0) {
-      return Fail(error, "obstacles[" + std::to_string(i) + "].radius must be >= 0, got " +
-                             Got(o.radius_m));
+    if (!CheckNonNegative("obstacles[" + std::to_string(i) + "].radius", o.radius_m, error)) {
+      return false;
     }
   }
   return true;

@@ -4,9 +4,13 @@
 #include <stdexcept>
 
 #include "haul/common/yaml_config.h"
+#include "haul/planner/checks.h"
 
 namespace haul::sim {
 namespace {
+
+constexpr planner::NamedValue<LoopMode> kLoopModes[] = {{LoopMode::kStep, "step"},
+                                                        {LoopMode::kContinuous, "continuous"}};
 
 Pose2 ReadPose(const YamlNode& node) {
   const std::vector<double> v = node.AsNumbers(3);
@@ -190,15 +194,10 @@ Scenario Parse(const YamlNode& root) {
 
 }  // namespace
 
-std::string_view LoopModeName(LoopMode mode) {
-  return mode == LoopMode::kStep ? "step" : "continuous";
-}
+std::string_view LoopModeName(LoopMode mode) { return planner::NameOf(kLoopModes, mode); }
 
 LoopMode LoopModeFromName(std::string_view name) {
-  if (name == "step") return LoopMode::kStep;
-  if (name == "continuous") return LoopMode::kContinuous;
-  throw std::invalid_argument("unknown loop mode '" + std::string(name) +
-                              "' (known: step, continuous)");
+  return planner::ValueOf(kLoopModes, name, "loop mode");
 }
 
 double BubbleRadius(double system_radius_m, double robot_radius_m,

@@ -1,22 +1,12 @@
 #include "haul/sim/team_sim.h"
 
+#include "haul/planner/checks.h"
+
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 namespace haul::sim {
 namespace {
-
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-
-std::string Got(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
 
 // Exact unicycle integration over dt.
 void Integrate(const Twist2& twist, double dt_s, Pose2* X) {
@@ -36,20 +26,11 @@ void Integrate(const Twist2& twist, double dt_s, Pose2* X) {
 }  // namespace
 
 bool TeamSimOptions::IsValid(std::string* error) const {
-  if (!std::isfinite(dt_s) || dt_s <= 0.0) {
-    return Fail(error, "sim.dt_s must be a finite number > 0, got " + Got(dt_s));
-  }
-  if (!std::isfinite(motor_time_constant_s) || motor_time_constant_s < 0.0) {
-    return Fail(error, "sim.motor_time_constant_s must be >= 0, got " + Got(motor_time_constant_s));
-  }
-  if (!std::isfinite(wheel_speed_noise_radps) || wheel_speed_noise_radps < 0.0) {
-    return Fail(error,
-                "sim.wheel_speed_noise_radps must be >= 0, got " + Got(wheel_speed_noise_radps));
-  }
-  if (disturbance && (!std::isfinite(disturbance->time_s) || disturbance->time_s < 0.0)) {
-    return Fail(error, "disturbance.time_s must be >= 0, got " + Got(disturbance->time_s));
-  }
-  return true;
+  return planner::CheckPositive("sim.dt_s", dt_s, error) &&
+         planner::CheckNonNegative("sim.motor_time_constant_s", motor_time_constant_s, error) &&
+         planner::CheckNonNegative("sim.wheel_speed_noise_radps", wheel_speed_noise_radps, error) &&
+         (!disturbance ||
+          planner::CheckNonNegative("disturbance.time_s", disturbance->time_s, error));
 }
 
 Pose2 FitRigid(const std::vector<planner::RobotSpec>& robots, const std::vector<Pose2>& X_WR,
