@@ -79,45 +79,49 @@ TEST(Scenario, RejectsUnknownKeysNamingThem) {
       0u);
 }
 
-TEST(Scenario, RejectsBadValuesNamingTheField) {
-  const std::string base = kMinimal;
-  EXPECT_EQ(ErrorOf("goal: [3, 0, 0]\nsteps: 10\npreset: paper-table\nformation: [{x: 0, y: 0}]\n"),
-            "s.yaml: start: missing required key");
-  EXPECT_EQ(ErrorOf(base + "obstacles: [{x: 1, y: 2, radius: -1}]\n"),
-            "s.yaml: obstacles[0].radius: expected a non-negative number, got -1");
-  EXPECT_EQ(ErrorOf(base + "disturbance: {dx: 0.4}\n"),
-            "s.yaml: disturbance.time_s: missing required key");
-  EXPECT_EQ(ErrorOf(base + "time_step_s: 0\n"),
-            "s.yaml: time_step_s: expected a positive number, got 0");
-  EXPECT_EQ(ErrorOf(base + "solver: {linear_solver: cholmod}\n"),
-            "s.yaml: solver.linear_solver: unknown linear solver 'cholmod' (known: "
-            "sparse_normal_cholesky, sparse_normal_cholesky_eigen, dense_normal_cholesky, "
-            "dense_qr)");
-  EXPECT_EQ(ErrorOf(base + "noise: {motion: [1, 0, 1]}\n"),
-            "s.yaml: noise.motion[1]: expected a positive number, got 0");
-  EXPECT_EQ(ErrorOf(base + "loop: {mode: fast}\n"),
-            "s.yaml: loop.mode: unknown loop mode 'fast' (known: step, continuous)");
-  EXPECT_EQ(ErrorOf(base + "robot: {wheel_radius_m: -0.03}\n"),
-            "s.yaml: robot.wheel_radius_m: expected a positive number, got -0.03");
+// kMinimal with the line of top-level `key` replaced by `line` (removed when `line` is empty).
+std::string WithLine(const std::string& key, const std::string& line) {
+  std::string text = kMinimal;
+  const size_t at = text.find(key + ":");
+  const size_t end = text.find('\n', at) + 1;
+  return text.replace(at, end - at, line.empty() ? "" : line + "\n");
 }
 
-TEST(Scenario, RejectsBadStepsPresetAndFormation) {
-  EXPECT_EQ(ErrorOf("start: [0, 0, 0]\ngoal: [3, 0, 0]\nsteps: 0\npreset: paper-table\n"
-                    "formation: [{x: 0, y: 0}]\n"),
-            "s.yaml: steps: expected an integer in [1, 1000000], got 0");
-  EXPECT_EQ(ErrorOf("start: [0, 0, 0]\ngoal: [3, 0, 0]\nsteps: 5\npreset: paper\n"
-                    "formation: [{x: 0, y: 0}]\n"),
-            "s.yaml: preset: unknown preset 'paper' (known: paper-table, reference-code)");
-  EXPECT_EQ(ErrorOf("start: [0, 0]\ngoal: [3, 0, 0]\nsteps: 5\npreset: paper-table\n"
-                    "formation: [{x: 0, y: 0}]\n")
-                .rfind("s.yaml: start: expected a list of 3 numbers", 0),
-            0u);
-  EXPECT_EQ(ErrorOf("start: [0, 0, 0]\ngoal: [3, 0, 0]\nsteps: 5\npreset: paper-table\n"
-                    "formation: []\n"),
-            "s.yaml: formation: expected at least one robot, got an empty list");
-  EXPECT_EQ(ErrorOf("start: [0, 0, 0]\ngoal: [3, 0, 0]\nsteps: 5\npreset: paper-table\n"
-                    "formation: [{x: 0}]\n"),
-            "s.yaml: formation[0].y: missing required key");
+struct BadFile {
+  std::string text;
+  std::string expected_error;  // a prefix of the message
+};
+
+TEST(Scenario, RejectsBadFilesNamingTheField) {
+  const std::string base = kMinimal;
+  const BadFile cases[] = {
+      {WithLine("start", ""), "s.yaml: start: missing required key"},
+      {WithLine("start", "start: [0, 0]"), "s.yaml: start: expected a list of 3 numbers"},
+      {WithLine("steps", "steps: 0"), "s.yaml: steps: expected an integer in [1, 1000000], got 0"},
+      {WithLine("preset", "preset: paper"),
+       "s.yaml: preset: unknown preset 'paper' (known: paper-table, reference-code)"},
+      {WithLine("formation", "formation: []"),
+       "s.yaml: formation: expected at least one robot, got an empty list"},
+      {WithLine("formation", "formation: [{x: 0}]"),
+       "s.yaml: formation[0].y: missing required key"},
+      {base + "obstacles: [{x: 1, y: 2, radius: -1}]\n",
+       "s.yaml: obstacles[0].radius: expected a non-negative number, got -1"},
+      {base + "disturbance: {dx: 0.4}\n", "s.yaml: disturbance.time_s: missing required key"},
+      {base + "time_step_s: 0\n", "s.yaml: time_step_s: expected a positive number, got 0"},
+      {base + "solver: {linear_solver: cholmod}\n",
+       "s.yaml: solver.linear_solver: unknown linear solver 'cholmod' (known: "
+       "sparse_normal_cholesky, sparse_normal_cholesky_eigen, dense_normal_cholesky, dense_qr)"},
+      {base + "noise: {motion: [1, 0, 1]}\n",
+       "s.yaml: noise.motion[1]: expected a positive number, got 0"},
+      {base + "loop: {mode: fast}\n",
+       "s.yaml: loop.mode: unknown loop mode 'fast' (known: step, continuous)"},
+      {base + "robot: {wheel_radius_m: -0.03}\n",
+       "s.yaml: robot.wheel_radius_m: expected a positive number, got -0.03"},
+  };
+  for (const BadFile& c : cases) {
+    const std::string error = ErrorOf(c.text);
+    EXPECT_EQ(error.substr(0, c.expected_error.size()), c.expected_error) << c.text;
+  }
 }
 
 TEST(Scenario, LoopModeNamesRoundTrip) {
