@@ -26,10 +26,17 @@ void WriteRotatedIdentity(double c, double s, const std::array<double, 3>& inv_s
 
 }  // namespace
 
+// Re-targeting happens every solve; the trigonometry only when the heading really changed.
+void SetFrame(double yaw_rad, Frame* frame) {
+  if (frame->yaw_rad == yaw_rad) return;
+  frame->yaw_rad = yaw_rad;
+  frame->cos = std::cos(yaw_rad);
+  frame->sin = std::sin(yaw_rad);
+}
+
 void PosePriorCost::Set(const Pose2& target_W, const std::array<double, 3>& sigmas) {
+  SetFrame(target_W.yaw_rad, &frame_);
   target_W_ = target_W;
-  cos_ = std::cos(target_W.yaw_rad);
-  sin_ = std::sin(target_W.yaw_rad);
   inv_sigma_ = Inverse(sigmas);
 }
 
@@ -38,11 +45,11 @@ bool PosePriorCost::Evaluate(double const* const* parameters, double* residuals,
   const double* C = parameters[0];
   const double dx = C[0] - target_W_.x_m;
   const double dy = C[1] - target_W_.y_m;
-  residuals[0] = inv_sigma_[0] * (cos_ * dx + sin_ * dy);
-  residuals[1] = inv_sigma_[1] * (-sin_ * dx + cos_ * dy);
+  residuals[0] = inv_sigma_[0] * (frame_.cos * dx + frame_.sin * dy);
+  residuals[1] = inv_sigma_[1] * (-frame_.sin * dx + frame_.cos * dy);
   residuals[2] = inv_sigma_[2] * WrapAngle(C[2] - target_W_.yaw_rad);
   if (jacobians != nullptr && jacobians[0] != nullptr) {
-    WriteRotatedIdentity(cos_, sin_, inv_sigma_, 1.0, jacobians[0]);
+    WriteRotatedIdentity(frame_.cos, frame_.sin, inv_sigma_, 1.0, jacobians[0]);
   }
   return true;
 }
@@ -50,8 +57,7 @@ bool PosePriorCost::Evaluate(double const* const* parameters, double* residuals,
 void SpeedCost::Set(const std::array<double, 3>& reference, double frame_yaw_rad,
                     const std::array<double, 3>& sigmas, const Limits& limits) {
   reference_ = reference;
-  cos_ = std::cos(frame_yaw_rad);
-  sin_ = std::sin(frame_yaw_rad);
+  SetFrame(frame_yaw_rad, &frame_);
   inv_sigma_ = Inverse(sigmas);
   limits_ = limits;
 }
@@ -61,8 +67,8 @@ bool SpeedCost::Evaluate(double const* const* parameters, double* residuals,
   const double* U = parameters[0];
   const double dx = U[0] - reference_[0];
   const double dy = U[1] - reference_[1];
-  residuals[0] = inv_sigma_[0] * (cos_ * dx + sin_ * dy);
-  residuals[1] = inv_sigma_[1] * (-sin_ * dx + cos_ * dy);
+  residuals[0] = inv_sigma_[0] * (frame_.cos * dx + frame_.sin * dy);
+  residuals[1] = inv_sigma_[1] * (-frame_.sin * dx + frame_.cos * dy);
   residuals[2] = inv_sigma_[2] * (U[2] - reference_[2]);
   const double inv_limit = 1.0 / limits_.sigma;
   const double speed = std::hypot(U[0], U[1]);
@@ -73,7 +79,7 @@ bool SpeedCost::Evaluate(double const* const* parameters, double* residuals,
   if (jacobians == nullptr || jacobians[0] == nullptr) return true;
   double* J = jacobians[0];
   std::fill(J, J + 15, 0.0);
-  WriteRotatedIdentity(cos_, sin_, inv_sigma_, 1.0, J);
+  WriteRotatedIdentity(frame_.cos, frame_.sin, inv_sigma_, 1.0, J);
   // speed > max_speed_mps > 0 inside the hinge, so the division is safe.
   if (speed_excess > 0.0) {
     J[9] = inv_limit * U[0] / speed;
@@ -85,8 +91,7 @@ bool SpeedCost::Evaluate(double const* const* parameters, double* residuals,
 
 void MotionCost::Set(double dt_s, double frame_yaw_rad, const std::array<double, 3>& sigmas) {
   dt_s_ = dt_s;
-  cos_ = std::cos(frame_yaw_rad);
-  sin_ = std::sin(frame_yaw_rad);
+  SetFrame(frame_yaw_rad, &frame_);
   inv_sigma_ = Inverse(sigmas);
 }
 
@@ -97,15 +102,15 @@ bool MotionCost::Evaluate(double const* const* parameters, double* residuals,
   const double* C1 = parameters[2];
   const double ex = C1[0] - C0[0] - dt_s_ * U[0];
   const double ey = C1[1] - C0[1] - dt_s_ * U[1];
-  residuals[0] = inv_sigma_[0] * (cos_ * ex + sin_ * ey);
-  residuals[1] = inv_sigma_[1] * (-sin_ * ex + cos_ * ey);
+  residuals[0] = inv_sigma_[0] * (frame_.cos * ex + frame_.sin * ey);
+  residuals[1] = inv_sigma_[1] * (-frame_.sin * ex + frame_.cos * ey);
   residuals[2] = inv_sigma_[2] * WrapAngle(C1[2] - C0[2] - dt_s_ * U[2]);
   if (jacobians == nullptr) return true;
-  if (jacobians[0] != nullptr) WriteRotatedIdentity(cos_, sin_, inv_sigma_, -1.0, jacobians[0]);
+  if (jacobians[0] != nullptr) WriteRotatedIdentity(frame_.cos, frame_.sin, inv_sigma_, -1.0, jacobians[0]);
   if (jacobians[1] != nullptr) {
-    WriteRotatedIdentity(cos_, sin_, inv_sigma_, -dt_s_, jacobians[1]);
+    WriteRotatedIdentity(frame_.cos, frame_.sin, inv_sigma_, -dt_s_, jacobians[1]);
   }
-  if (jacobians[2] != nullptr) WriteRotatedIdentity(cos_, sin_, inv_sigma_, 1.0, jacobians[2]);
+  if (jacobians[2] != nullptr) WriteRotatedIdentity(frame_.cos, frame_.sin, inv_sigma_, 1.0, jacobians[2]);
   return true;
 }
 

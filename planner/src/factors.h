@@ -15,6 +15,14 @@
 
 namespace haul::planner::internal {
 
+// The residual frame: a heading and its cosine and sine.
+struct Frame {
+  double yaw_rad = 0.0;
+  double cos = 1.0;
+  double sin = 0.0;
+};
+void SetFrame(double yaw_rad, Frame* frame);
+
 // r = S * [R(frame)^T (p - p_target); wrap(yaw - yaw_target)]. Used for the state and terminal
 // priors (the target's heading is the residual frame).
 class PosePriorCost final : public ceres::SizedCostFunction<3, 3> {
@@ -26,7 +34,7 @@ class PosePriorCost final : public ceres::SizedCostFunction<3, 3> {
 
  private:
   Pose2 target_W_;
-  double cos_ = 1.0, sin_ = 0.0;
+  Frame frame_;
   std::array<double, 3> inv_sigma_ = {1.0, 1.0, 1.0};
 };
 
@@ -48,7 +56,7 @@ class SpeedCost final : public ceres::SizedCostFunction<5, 3> {
 
  private:
   std::array<double, 3> reference_ = {0.0, 0.0, 0.0};
-  double cos_ = 1.0, sin_ = 0.0;
+  Frame frame_;
   std::array<double, 3> inv_sigma_ = {1.0, 1.0, 1.0};
   Limits limits_;
 };
@@ -64,7 +72,7 @@ class MotionCost final : public ceres::SizedCostFunction<3, 3, 3, 3> {
 
  private:
   double dt_s_ = 1.0;
-  double cos_ = 1.0, sin_ = 0.0;
+  Frame frame_;
   std::array<double, 3> inv_sigma_ = {1.0, 1.0, 1.0};
 };
 
