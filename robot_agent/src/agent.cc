@@ -289,7 +289,7 @@ class Agent::State {
   // Both wheels scaled by one factor falling linearly to zero over stop_ramp_s.
   void RampDown(int64_t now) {
     if (ramp_start_ns_ < 0) {
-      ramp_start_ns_ = now;
+      ramp_start_ns_ = std::min(now, last_step_ns_);  // the ramp's first step already slows
       ramp_from_ = setpoint_;
       if (has_command_) {
         Log("",
