@@ -55,6 +55,7 @@ std::string MetricsJson(const Report& r) {
   WriteTimes(&w, "solve_time_ms", m.solve_time);
   WriteTimes(&w, "setup_time_ms", m.setup_time);
   w.Key("mapping_time_ms").Number(m.mapping_time_ms);
+  w.Key("reset_time_ms").Number(m.reset_time_ms);
   w.Key("sim_time_s").Number(m.sim_time_s);
   w.Key("path").BeginArray();
   for (const Pose2& X : r.result.path_W) {
@@ -85,6 +86,7 @@ std::string MetricsTable(const Report& r) {
   t += Row("solve ms med/p90/max/total", Times(m.solve_time));
   t += Row("setup ms med/p90/max/total", Times(m.setup_time));
   t += Row("mapping total (ms)", Fixed(m.mapping_time_ms, 4));
+  t += Row("reset/reference (ms)", Fixed(m.reset_time_ms, 4));
   t += Row("simulated time (s)", Fixed(m.sim_time_s, 1));
   return t;
 }

@@ -5,7 +5,7 @@
 // reached_goal, distance_to_goal_m, avg_deviation_m, max_inter_robot_error_m,
 // mean_inter_robot_error_m, path_length_m, min_clearance_m (null without obstacles),
 // collision_free, solves, solve_time_ms {median, p90, max, total}, setup_time_ms {...},
-// mapping_time_ms, sim_time_s, preset, loop, path [[x, y, yaw], ...].
+// mapping_time_ms, reset_time_ms, sim_time_s, preset, loop, path [[x, y, yaw], ...].
 
 #include <string>
 

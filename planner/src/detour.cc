@@ -55,10 +55,20 @@ Grid MakeGrid(const Vec2& start, const Vec2& goal, const std::vector<Disc>& disc
   g.nx = below_x + static_cast<int>(std::ceil((hi_x + options.border_m - start.x_m) / g.cell)) + 2;
   g.ny = below_y + static_cast<int>(std::ceil((hi_y + options.border_m - start.y_m) / g.cell)) + 2;
   g.blocked.assign(static_cast<size_t>(g.nx) * g.ny, 0);
-  for (int i = 0; i < g.nx * g.ny; ++i) {
-    const Vec2 c = g.Center(i);
-    for (const Disc& d : discs) {
-      if (Distance(c, d.center) < d.radius_m) g.blocked[i] = 1;
+  // Only the cells inside each disc's bounding box are tested, with squared distances.
+  for (const Disc& d : discs) {
+    const int x_lo = std::max(0, static_cast<int>((d.center.x_m - d.radius_m - g.x0) / g.cell));
+    const int x_hi =
+        std::min(g.nx - 1, static_cast<int>((d.center.x_m + d.radius_m - g.x0) / g.cell));
+    const int y_lo = std::max(0, static_cast<int>((d.center.y_m - d.radius_m - g.y0) / g.cell));
+    const int y_hi =
+        std::min(g.ny - 1, static_cast<int>((d.center.y_m + d.radius_m - g.y0) / g.cell));
+    for (int iy = y_lo; iy <= y_hi; ++iy) {
+      for (int ix = x_lo; ix <= x_hi; ++ix) {
+        const Vec2 c = g.Center(g.Index(ix, iy));
+        const double dx = c.x_m - d.center.x_m, dy = c.y_m - d.center.y_m;
+        if (dx * dx + dy * dy < d.radius_m * d.radius_m) g.blocked[g.Index(ix, iy)] = 1;
+      }
     }
   }
   return g;

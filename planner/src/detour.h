@@ -18,8 +18,8 @@ struct Disc {
 };
 
 struct DetourOptions {
-  double cell_m = 0.05;
-  double border_m = 2.0;  // search area: bounding box of start, goal and discs, plus this
+  double cell_m = 0.1;
+  double border_m = 1.0;  // search area: bounding box of start, goal and discs, plus this
 };
 
 // A polyline from `start` to `goal` that keeps every segment outside every disc. Returns just

@@ -106,11 +106,13 @@ bool MotionCost::Evaluate(double const* const* parameters, double* residuals,
   residuals[1] = inv_sigma_[1] * (-frame_.sin * ex + frame_.cos * ey);
   residuals[2] = inv_sigma_[2] * WrapAngle(C1[2] - C0[2] - dt_s_ * U[2]);
   if (jacobians == nullptr) return true;
-  if (jacobians[0] != nullptr) WriteRotatedIdentity(frame_.cos, frame_.sin, inv_sigma_, -1.0, jacobians[0]);
+  if (jacobians[0] != nullptr)
+    WriteRotatedIdentity(frame_.cos, frame_.sin, inv_sigma_, -1.0, jacobians[0]);
   if (jacobians[1] != nullptr) {
     WriteRotatedIdentity(frame_.cos, frame_.sin, inv_sigma_, -dt_s_, jacobians[1]);
   }
-  if (jacobians[2] != nullptr) WriteRotatedIdentity(frame_.cos, frame_.sin, inv_sigma_, 1.0, jacobians[2]);
+  if (jacobians[2] != nullptr)
+    WriteRotatedIdentity(frame_.cos, frame_.sin, inv_sigma_, 1.0, jacobians[2]);
   return true;
 }
 

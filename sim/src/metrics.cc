@@ -86,6 +86,7 @@ Metrics ComputeMetrics(const Scenario& scenario, const MissionResult& result) {
   m.solve_time = Summarize(solve_ms);
   m.setup_time = Summarize(setup_ms);
   m.mapping_time_ms = 1e3 * result.mapping_time_s;
+  m.reset_time_ms = 1e3 * result.reset_time_s;
   m.sim_time_s = result.sim_time_s;
   return m;
 }

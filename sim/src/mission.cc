@@ -120,8 +120,10 @@ MissionResult RunMission(const Scenario& scenario, planner::Planner& planner,
                          const ProgressFn& progress) {
   TeamSim sim(scenario.robots, scenario.task.start_W, scenario.sim);
   Executor executor(scenario.robots);
-  planner.Reset(scenario.task);
   MissionResult result;
+  const auto reset_start = Clock::now();
+  planner.Reset(scenario.task);
+  result.reset_time_s = std::chrono::duration<double>(Clock::now() - reset_start).count();
   result.reference_W = planner::ReferencePath(scenario.task);
   Record(sim, &result);
   const Vec2 goal = Position(scenario.task.goal_W);

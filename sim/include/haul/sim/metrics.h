@@ -42,6 +42,7 @@ struct Metrics {
   TimeStats solve_time;
   TimeStats setup_time;
   double mapping_time_ms = 0.0;
+  double reset_time_ms = 0.0;
   double sim_time_s = 0.0;
 };
 

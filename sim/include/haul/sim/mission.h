@@ -26,6 +26,7 @@ struct MissionResult {
   bool reached_goal = false;
   double sim_time_s = 0.0;
   double mapping_time_s = 0.0;  // wall time in the per-robot mapping only
+  double reset_time_s = 0.0;    // wall time of Planner::Reset (reference path, detour search)
 };
 
 // Called after every re-plan with the number done so far (for progress output).
