@@ -1,0 +1,200 @@
+// haul-mocap-bridge: motion capture (OptiTrack NatNet, or a recording) to MocapFrame on DDS.
+// See --help and mocap_bridge/README.md. Exit status: 0 done (a replay ended, or a signal),
+// 1 runtime failure (socket, file, DDS), 2 bad arguments or configuration.
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <string>
+
+#include "haul/common/clock.h"
+#include "haul/common/team_config.h"
+#include "haul/common/yaml_config.h"
+#include "haul/idl/topics.h"
+#include "haul/mocap_bridge/frame_mapper.h"
+#include "haul/mocap_bridge/latency.h"
+#include "haul/mocap_bridge/sources.h"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void OnSignal(int) { g_stop = 1; }
+
+constexpr const char* kUsage =
+    "usage: haul-mocap-bridge [--config TEAM.yaml] [--source SOURCE] [options]\n"
+    "\n"
+    "Reads a motion-capture stream and publishes haul/mocap_frame (MocapFrame) on DDS, one body\n"
+    "per payload.mocap_body and robots[].mocap_body of the team config, in haul's z-up frame.\n"
+    "\n"
+    "sources (default: mocap.source of the team config, else natnet:multicast):\n"
+    "  natnet:multicast        Motive's multicast stream (mocap.multicast_group, data_port)\n"
+    "  natnet:unicast[:HOST]   unicast from Motive at HOST (default mocap.server_address):\n"
+    "                          CONNECT and keep-alives to HOST:command_port, frames received on\n"
+    "                          mocap.local_address:data_port\n"
+    "  pcap:FILE               replay a capture (pcap or pcapng) of a NatNet stream\n"
+    "  csv:FILE                replay poses; header\n"
+    "                          frame_number,timestamp_s,id,name,x,y,z,qx,qy,qz,qw,error,valid\n"
+    "\n"
+    "options:\n"
+    "  --config FILE           team config (required to publish; optional with --decode)\n"
+    "  --source SOURCE         see above\n"
+    "  --decode                print every decoded frame as one JSON line on stdout instead of\n"
+    "                          publishing: {\"frame_number\", \"timestamp_s\", \"bodies\": "
+    "[{\"id\",\n"
+    "                          \"name\", \"x\", \"y\", \"z\", \"qx\", \"qy\", \"qz\", \"qw\", "
+    "\"error\",\n"
+    "                          \"valid\"}]}, values as the mocap system sent them\n"
+    "  --speed X               replay speed: 1 recorded (default), 4 four times faster, 0 as fast\n"
+    "                          as possible\n"
+    "  --natnet-version V      auto (from SERVERINFO; default) or 3.1, 4.1, ... for captures\n"
+    "                          without SERVERINFO (overrides mocap.natnet_version)\n"
+    "  --up-axis y|z           the axis Motive streams as up (overrides mocap.up_axis)\n"
+    "  --max-frames N          stop after N frames (0: no limit)\n"
+    "  --help                  this text\n";
+
+[[noreturn]] void Usage(const std::string& error) {
+  if (error.empty()) {
+    std::fputs(kUsage, stdout);
+    std::exit(0);
+  }
+  std::fprintf(stderr, "haul-mocap-bridge: %s\n%s", error.c_str(), kUsage);
+  std::exit(2);
+}
+
+void Log(const std::string& line) { std::fprintf(stderr, "haul-mocap-bridge: %s\n", line.c_str()); }
+
+struct Args {
+  std::string config_file;
+  std::optional<std::string> source;
+  bool decode = false;
+  double speed = 1.0;
+  std::optional<std::string> natnet_version;
+  std::optional<std::string> up_axis;
+  long max_frames = 0;
+};
+
+double ParseNumber(const std::string& flag, const std::string& text, double lo, double hi) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(v >= lo && v <= hi)) {
+    Usage(flag + ": expected a number in " + std::to_string(lo) + ".." + std::to_string(hi) +
+          ", got '" + text + "'");
+  }
+  return v;
+}
+
+Args Parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") Usage("");
+    if (flag == "--decode") {
+      a.decode = true;
+      continue;
+    }
+    const bool known = flag == "--config" || flag == "--source" || flag == "--speed" ||
+                       flag == "--natnet-version" || flag == "--up-axis" || flag == "--max-frames";
+    if (!known) Usage("unknown flag '" + flag + "'");
+    if (i + 1 >= argc) Usage(flag + ": missing value");
+    const std::string value = argv[++i];
+    if (flag == "--config") a.config_file = value;
+    if (flag == "--source") a.source = value;
+    if (flag == "--speed") a.speed = ParseNumber(flag, value, 0.0, 1000.0);
+    if (flag == "--natnet-version") a.natnet_version = value;
+    if (flag == "--up-axis") a.up_axis = value;
+    if (flag == "--max-frames") a.max_frames = static_cast<long>(ParseNumber(flag, value, 0, 1e12));
+  }
+  if (!a.decode && a.config_file.empty()) Usage("--config is required to publish (or --decode)");
+  return a;
+}
+
+// The team config with the command line's overrides applied and checked.
+haul::TeamConfig LoadConfig(const Args& args, haul::mocap::SourceSpec* spec,
+                            haul::mocap::UpAxis* up) {
+  haul::TeamConfig team;
+  if (!args.config_file.empty()) team = haul::LoadTeamConfig(args.config_file);
+  if (args.natnet_version) {
+    haul::mocap::ParseNatNetVersion(*args.natnet_version);  // throws when bad
+    team.mocap.natnet_version = *args.natnet_version;
+  }
+  if (args.up_axis) team.mocap.up_axis = *args.up_axis;
+  if (!haul::mocap::FromString(team.mocap.up_axis, up)) {
+    throw std::invalid_argument("--up-axis: expected y or z, got '" + team.mocap.up_axis + "'");
+  }
+  *spec = haul::mocap::ParseSourceSpec(args.source.value_or(team.mocap.source));
+  return team;
+}
+
+int Run(const Args& args, const haul::TeamConfig& team, const haul::mocap::SourceSpec& spec,
+        haul::mocap::UpAxis up) {
+  haul::mocap::SourceOptions options;
+  options.mocap = team.mocap;
+  options.replay_speed = args.speed;
+  options.stop_requested = [] { return g_stop != 0; };
+  options.log = Log;
+  std::unique_ptr<haul::mocap::FrameSource> source = haul::mocap::MakeSource(spec, options);
+
+  std::unique_ptr<haul::dds::Participant> participant;
+  std::unique_ptr<haul::msg::Publisher<haul::msg::MocapFrame>> publisher;
+  std::optional<haul::mocap::FrameMapper> mapper;
+  if (!args.decode) {
+    participant = std::make_unique<haul::dds::Participant>(haul::dds::ParticipantOptions{
+        team.dds.domain_id, team.dds.profiles_file, "haul_participant", "haul-mocap-bridge"});
+    publisher = std::make_unique<haul::msg::Publisher<haul::msg::MocapFrame>>(*participant);
+    Log("mocap frame writer QoS: " + publisher->QosSummary());
+    mapper.emplace(team, haul::mocap::FrameMapperOptions{up, Log});
+  }
+  Log("source " + haul::mocap::ToString(spec) + ", up axis " + haul::mocap::ToString(up));
+
+  haul::WallClock wall;
+  haul::MonotonicClock mono;  // the sources stamp receptions with the same steady clock
+  haul::mocap::LatencySamples latency;
+  haul::msg::MocapFrame message;
+  long frames = 0;
+  haul::mocap::FrameSource::Status status = haul::mocap::FrameSource::Status::kTimeout;
+  while (!g_stop && (args.max_frames == 0 || frames < args.max_frames)) {
+    status = source->Next(0.2);
+    if (status == haul::mocap::FrameSource::Status::kTimeout) continue;
+    if (status != haul::mocap::FrameSource::Status::kFrame) break;
+    ++frames;
+    if (args.decode) {
+      std::printf("%s\n", haul::mocap::ToJsonLine(source->frame()).c_str());
+      continue;
+    }
+    mapper->Map(source->frame(), wall.NowNs(), &message);
+    if (!publisher->Publish(message)) Log("DDS refused frame " + std::to_string(frames));
+    latency.Add(mono.NowNs() - source->received_mono_ns());
+  }
+  std::fflush(stdout);
+  Log("source: " + source->Stats());
+  if (!args.decode) {
+    Log("published " + std::to_string(frames) + " frames; " +
+        std::to_string(mapper->invalid_bodies()) + " bodies flagged invalid, " +
+        std::to_string(mapper->ignored_bodies()) + " ignored (not in the config)");
+    Log("latency packet received to DDS write: " + latency.Summary());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = Parse(argc, argv);
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  haul::mocap::SourceSpec spec;
+  haul::mocap::UpAxis up = haul::mocap::UpAxis::kY;
+  haul::TeamConfig team;
+  try {
+    team = LoadConfig(args, &spec, &up);
+  } catch (const std::exception& e) {  // ConfigError, invalid_argument: the user's to fix
+    Usage(e.what());
+  }
+  try {
+    return Run(args, team, spec, up);
+  } catch (const std::exception& e) {
+    Log(std::string("error: ") + e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,118 @@
+#include "haul/mocap_bridge/sources.h"
+
+#include <chrono>
+#include <regex>
+#include <stdexcept>
+#include <thread>
+
+#include "sources_internal.h"
+
+namespace haul::mocap {
+
+SourceSpec ParseSourceSpec(const std::string& text) {
+  SourceSpec s;
+  const auto starts = [&](const std::string& p) {
+    return text.size() > p.size() && text.compare(0, p.size(), p) == 0;
+  };
+  if (text == "natnet:multicast") {
+    s.kind = SourceSpec::Kind::kNatNetMulticast;
+  } else if (text == "natnet:unicast" || starts("natnet:unicast:")) {
+    s.kind = SourceSpec::Kind::kNatNetUnicast;
+    if (text.size() > 15) s.argument = text.substr(15);
+  } else if (starts("pcap:")) {
+    s.kind = SourceSpec::Kind::kPcap;
+    s.argument = text.substr(5);
+  } else if (starts("csv:")) {
+    s.kind = SourceSpec::Kind::kCsv;
+    s.argument = text.substr(4);
+  } else {
+    throw std::invalid_argument(
+        "--source: expected natnet:multicast, natnet:unicast[:HOST], pcap:FILE or csv:FILE, got "
+        "'" +
+        text + "'");
+  }
+  return s;
+}
+
+std::string ToString(const SourceSpec& s) {
+  switch (s.kind) {
+    case SourceSpec::Kind::kNatNetMulticast:
+      return "natnet:multicast";
+    case SourceSpec::Kind::kNatNetUnicast:
+      return s.argument.empty() ? "natnet:unicast" : "natnet:unicast:" + s.argument;
+    case SourceSpec::Kind::kPcap:
+      return "pcap:" + s.argument;
+    case SourceSpec::Kind::kCsv:
+      return "csv:" + s.argument;
+  }
+  return "invalid";
+}
+
+NatNetVersion ParseNatNetVersion(const std::string& text) {
+  if (text == "auto") return {};
+  std::smatch m;
+  const std::regex version("([0-9]{1,3})\\.([0-9]{1,3})(?:\\.([0-9]{1,3}))?(?:\\.([0-9]{1,3}))?");
+  NatNetVersion v;
+  if (std::regex_match(text, m, version)) {
+    const auto part = [&](size_t i) { return m[i].matched ? std::stoi(m[i].str()) : 0; };
+    v = {static_cast<uint8_t>(part(1)), static_cast<uint8_t>(part(2)),
+         static_cast<uint8_t>(part(3)), static_cast<uint8_t>(part(4))};
+    if (part(1) < 256 && part(2) < 256 && part(3) < 256 && part(4) < 256 && IsSupported(v)) {
+      return v;
+    }
+  }
+  throw std::invalid_argument("natnet version: expected auto or 3.x / 4.x (such as 4.1), got '" +
+                              text + "'");
+}
+
+std::unique_ptr<FrameSource> MakeSource(const SourceSpec& spec, const SourceOptions& options) {
+  switch (spec.kind) {
+    case SourceSpec::Kind::kNatNetMulticast:
+    case SourceSpec::Kind::kNatNetUnicast:
+      return MakeNatNetSource(spec, options);
+    case SourceSpec::Kind::kPcap:
+      return MakePcapSource(spec.argument, options);
+    case SourceSpec::Kind::kCsv:
+      return MakeCsvSource(spec.argument, options);
+  }
+  throw std::invalid_argument("source: unknown kind");
+}
+
+std::string SessionStats(const NatNetSession& session) {
+  std::string out = "frames " + std::to_string(session.frames()) + ", dropped " +
+                    std::to_string(session.dropped_total());
+  std::string reasons;
+  for (size_t i = 1; i < kDecodeErrorCount; ++i) {
+    const uint64_t n = session.dropped(static_cast<DecodeError>(i));
+    if (n == 0) continue;
+    reasons += (reasons.empty() ? "" : ", ") + std::string(ToString(static_cast<DecodeError>(i))) +
+               " " + std::to_string(n);
+  }
+  return reasons.empty() ? out : out + " (" + reasons + ")";
+}
+
+int64_t MonoNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+bool ReplayPacer::WaitFor(int64_t recorded_ns) {
+  if (!started_) {
+    started_ = true;
+    first_recorded_ns_ = recorded_ns;
+    start_mono_ns_ = MonoNowNs();
+  }
+  if (speed_ <= 0.0) return !(stop_requested_ && stop_requested_());
+  const int64_t due =
+      start_mono_ns_ +
+      static_cast<int64_t>(static_cast<double>(recorded_ns - first_recorded_ns_) / speed_);
+  for (;;) {
+    if (stop_requested_ && stop_requested_()) return false;
+    const int64_t left = due - MonoNowNs();
+    if (left <= 0) return true;
+    std::this_thread::sleep_for(std::chrono::nanoseconds(std::min<int64_t>(left, 50000000)));
+  }
+}
+
+}  // namespace haul::mocap
