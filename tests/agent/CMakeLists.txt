@@ -1,1 +1,47 @@
 # Cross-process and vcan tests of robot_agent (issue 5).
+
+# Plays the planner and two ODrive axes against a real haul-agent process.
+add_executable(haul_agent_check agent_check.cc)
+set_target_properties(haul_agent_check PROPERTIES OUTPUT_NAME haul-agent-check)
+target_link_libraries(haul_agent_check PRIVATE haul::can haul::idl haul::common Threads::Threads)
+haul_warnings(haul_agent_check)
+
+if(HAUL_BUILD_TESTS)
+  set(HAUL_AGENT_BEHAVIOUR_ARGS
+    ${CMAKE_CURRENT_SOURCE_DIR}/agent_behaviour_test.sh $<TARGET_FILE:haul_agent>
+    $<TARGET_FILE:haul_agent_check> ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml)
+
+  # The userspace bus, on the host itself.
+  add_test(NAME agent_unixbus_test COMMAND bash ${HAUL_AGENT_BEHAVIOUR_ARGS} unixbus)
+  set_tests_properties(agent_unixbus_test PROPERTIES TIMEOUT 90 LABELS "integration;agent")
+
+  # SocketCAN on vcan0: directly when the host has vcan, else inside user-mode Linux.
+  add_test(NAME agent_vcan_test
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/vcan/run_in_vcan.sh
+            bash ${HAUL_AGENT_BEHAVIOUR_ARGS} socketcan:vcan0)
+  set_tests_properties(agent_vcan_test PROPERTIES TIMEOUT 150 LABELS "integration;agent;vcan")
+
+  # The dry run's output, byte for byte (golden: 0.1 m/s straight on robot 1).
+  add_test(NAME agent_dry_run_test
+    COMMAND $<TARGET_FILE:haul_agent> --config ${PROJECT_SOURCE_DIR}/deploy/config/team.yaml
+            --robot 1 --can can0 --dry-run --twist 0.1,0)
+  set_tests_properties(agent_dry_run_test PROPERTIES TIMEOUT 10 LABELS "agent"
+    PASS_REGULAR_EXPRESSION
+    "^\\(0\\.000000\\) can0 02D#6AEEF63E00000000\n\\(0\\.000000\\) can0 04D#6AEEF6BE00000000\n$")
+  # Unknown flags: exit status 2 and the flag named.
+  add_test(NAME agent_bad_flag_test
+    COMMAND bash -c "\"$0\" --config x.yaml --robot 1 --bogus 2>&1; test $? -eq 2"
+            $<TARGET_FILE:haul_agent>)
+  set_tests_properties(agent_bad_flag_test PROPERTIES TIMEOUT 10 LABELS "agent"
+    PASS_REGULAR_EXPRESSION "haul-agent: unknown flag '--bogus'")
+endif()
+
+if(HAUL_BUILD_TESTS)
+  # The runner fails, never skips, when it finds no way to a vcan0.
+  add_test(NAME vcan_runner_fails_without_vcan_test
+    COMMAND env HAUL_VCAN_MODE=uml HAUL_UML=/nonexistent/linux.uml
+            bash -c "bash \"$0\" true 2>&1; test $? -eq 1"
+            ${PROJECT_SOURCE_DIR}/tests/vcan/run_in_vcan.sh)
+  set_tests_properties(vcan_runner_fails_without_vcan_test PROPERTIES TIMEOUT 20 LABELS "vcan"
+    PASS_REGULAR_EXPRESSION "FAILED: neither the host nor user-mode Linux gives a vcan0")
+endif()

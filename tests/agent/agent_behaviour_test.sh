@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# The agent's behaviour over a real bus and real DDS: haul-agent-check starts haul-agent and
+# checks start sequence, twist to wheel frames, NaN rejection, watchdog, a silent controller
+# and shutdown (see agent_check.cc). Runs on whatever bus it is given:
+#   agent_behaviour_test.sh HAUL_AGENT HAUL_AGENT_CHECK PROFILES_XML BUS
+#   BUS: socketcan:vcan0 (run it through tests/vcan/run_in_vcan.sh) or unixbus (a bus of its own)
+# With socketcan, candump (can-utils) records the bus as an independent witness of the start
+# sequence. Bounded: everything stops within 90 s.
+set -euo pipefail
+agent=$1
+check=$2
+profiles=$3
+bus=$4
+here=$(cd "$(dirname "$0")" && pwd)
+
+work=$(mktemp -d)
+cleanup() {
+  local pids
+  pids=$(jobs -p)
+  [[ -z "$pids" ]] || kill $pids 2>/dev/null || true
+  rm -rf "$work"
+}
+trap cleanup EXIT
+export HOME=${HOME:-$work}
+domain=$((RANDOM % 200 + 1))  # a domain of its own: concurrent runs do not cross-talk
+sed -e "s|@DOMAIN@|$domain|" -e "s|@PROFILES@|$profiles|" "$here/team_agent_test.yaml" \
+  >"$work/team.yaml"
+
+if [[ "$bus" == unixbus ]]; then
+  export HAUL_UNIXBUS_DIR="$work/unixbus"
+  bus=unixbus:agent-test
+fi
+
+candump_pid=
+if [[ "$bus" == socketcan:* ]] && command -v candump >/dev/null; then
+  candump -L "${bus#socketcan:}" >"$work/candump.log" 2>&1 &
+  candump_pid=$!
+fi
+
+status=0
+timeout -k 5 80 "$check" --agent "$agent" --config "$work/team.yaml" --robot 1 --can "$bus" \
+  --log "$work/agent.log" >"$work/check.log" 2>&1 || status=$?
+
+echo "--- haul-agent"; cat "$work/agent.log" || true
+echo "--- haul-agent-check"; cat "$work/check.log"
+
+fail() { echo "agent_behaviour_test ($bus): FAILED: $*"; exit 1; }
+[[ $status -eq 0 ]] || fail "haul-agent-check exited with status $status"
+grep -q "CAN transport $bus" "$work/agent.log" || fail "the agent did not say which transport it uses"
+if [[ -n "$candump_pid" ]]; then
+  kill "$candump_pid" 2>/dev/null || true
+  wait "$candump_pid" 2>/dev/null || true
+  echo "--- candump (first lines)"; head -8 "$work/candump.log"
+  # node 1: Set_Controller_Mode(VELOCITY_CONTROL, VEL_RAMP), Set_Axis_State(CLOSED_LOOP_CONTROL)
+  grep -q " 02B#0200000002000000$" "$work/candump.log" || fail "candump saw no Set_Controller_Mode to node 1"
+  grep -q " 027#0800000000000000$" "$work/candump.log" || fail "candump saw no CLOSED_LOOP_CONTROL to node 1"
+fi
+echo "agent_behaviour_test ($bus): PASSED"

@@ -1,0 +1,481 @@
+// haul-agent-check: drives a real haul-agent process over real DDS and a real CAN bus and
+// checks what it does, playing the planner (RobotCommand over DDS) and the robot's two ODrive
+// axes (heartbeats, encoder estimates, axis states) on the bus.
+//
+//   haul-agent-check --agent PATH --config FILE --robot ID --can BUS --log FILE
+//
+// It starts the agent itself and runs, in one go: start sequence, twist to wheel frames, NaN
+// rejection, watchdog (stale commands), a motor controller that goes silent, and shutdown.
+// Prints one "PASS name: detail" or "FAIL name: detail" line per check and exits 0 when every
+// check passed, 1 otherwise, 2 on bad arguments. Bounded: the whole run takes about 10 s and
+// never more than 60 s.
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "haul/common/clock.h"
+#include "haul/common/team_config.h"
+#include "haul/idl/topics.h"
+#include "haul/robot_agent/can_bus.h"
+#include "haul/robot_agent/odrive_axis_sim.h"
+#include "haul/robot_agent/odrive_can_simple.h"
+
+extern char** environ;
+
+namespace {
+
+// The agent's pid, for the SIGALRM bound to take it down too (kill is async-signal-safe).
+volatile std::sig_atomic_t g_agent_pid = 0;
+void OnAlarm(int) {
+  if (g_agent_pid > 0) kill(static_cast<pid_t>(g_agent_pid), SIGKILL);
+  _exit(3);
+}
+
+namespace od = haul::can::odrive;
+constexpr double kTwoPi = 6.283185307179586;
+constexpr int64_t kMs = 1000000;
+
+struct Args {
+  std::string agent, config, can, log;
+  uint32_t robot = 0;
+};
+
+struct Seen {
+  int64_t t_ns;
+  haul::can::CanFrame frame;
+};
+
+// The two axes on the bus, answered from a thread of their own every millisecond.
+class Peer {
+ public:
+  Peer(haul::can::CanBus& bus, uint32_t left, uint32_t right)
+      : bus_(bus), axes_{od::AxisSim(Options(left)), od::AxisSim(Options(right))} {
+    thread_ = std::thread([this] { Run(); });
+  }
+  ~Peer() {
+    running_ = false;
+    thread_.join();
+  }
+
+  void SetSilent(int side, bool silent) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    axes_[side].SetSilent(silent);
+  }
+  od::AxisState State(int side) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return axes_[side].axis_state();
+  }
+  std::vector<Seen> Frames() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return seen_;
+  }
+
+ private:
+  static od::AxisSimOptions Options(uint32_t node) {
+    od::AxisSimOptions o;
+    o.node_id = node;
+    return o;
+  }
+  void Run() {
+    haul::MonotonicClock mono;
+    std::vector<haul::can::CanFrame> out;
+    while (running_) {
+      haul::can::CanFrame f;
+      while (bus_.Receive(&f, 1) == haul::can::ReceiveResult::kFrame) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        seen_.push_back({mono.NowNs(), f});
+        for (auto& a : axes_) a.Handle(f);
+      }
+      out.clear();
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        for (auto& a : axes_) a.Advance(mono.NowNs(), &out);
+      }
+      for (const auto& frame : out) bus_.Send(frame);
+    }
+  }
+
+  haul::can::CanBus& bus_;
+  std::mutex mutex_;
+  od::AxisSim axes_[2];
+  std::vector<Seen> seen_;
+  std::atomic<bool> running_{true};
+  std::thread thread_;
+};
+
+class Check {
+ public:
+  Check(const Args& args, const haul::TeamConfig& team, const haul::RobotConfig& robot)
+      : args_(args), team_(team), robot_(robot) {}
+
+  int Run() {
+    auto bus = haul::can::OpenCanBus(args_.can);
+    Peer peer(*bus, robot_.can.left_node_id, robot_.can.right_node_id);
+    haul::dds::ParticipantOptions p;
+    p.domain_id = team_.dds.domain_id;
+    p.profiles_file = team_.dds.profiles_file;
+    p.name = "haul-agent-check";
+    haul::dds::Participant participant(p);
+    haul::msg::Publisher<haul::msg::RobotCommand> commands(participant);
+    haul::msg::Subscriber<haul::msg::RobotStatus> statuses(
+        participant, [this](const haul::msg::RobotStatus& s) {
+          if (s.robot_id != robot_.id) return;
+          std::lock_guard<std::mutex> lock(status_mutex_);
+          status_ = s;
+          ++statuses_;
+        });
+    peer_ = &peer;
+    commands_ = &commands;
+    if (!SpawnAgent()) return 1;
+    CheckStart();
+    CheckTwist();
+    CheckNanRejected();
+    CheckWatchdog();
+    CheckSilentController();
+    CheckShutdown();
+    if (agent_pid_ > 0) {
+      kill(agent_pid_, SIGKILL);
+      waitpid(agent_pid_, nullptr, 0);
+    }
+    std::printf("%s: %d checks failed\n", failures_ == 0 ? "PASSED" : "FAILED", failures_);
+    return failures_ == 0 ? 0 : 1;
+  }
+
+ private:
+  void Report(bool ok, const std::string& name, const std::string& detail) {
+    std::printf("%s %s: %s\n", ok ? "PASS" : "FAIL", name.c_str(), detail.c_str());
+    std::fflush(stdout);
+    if (!ok) ++failures_;
+  }
+
+  bool SpawnAgent() {
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, args_.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                     0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    const std::string robot = std::to_string(args_.robot);
+    std::vector<const char*> argv = {args_.agent.c_str(), "--config",    args_.config.c_str(),
+                                     "--robot",           robot.c_str(), "--can",
+                                     args_.can.c_str(),   nullptr};
+    const int rc = posix_spawn(&agent_pid_, args_.agent.c_str(), &actions, nullptr,
+                               const_cast<char* const*>(argv.data()), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc == 0) g_agent_pid = agent_pid_;
+    Report(rc == 0, "spawn",
+           args_.agent + (rc == 0 ? " started" : ": " + std::string(strerror(rc))));
+    return rc == 0;
+  }
+
+  // Polls `done` every 5 ms until it holds or `timeout_s` passes; meanwhile publishes a command
+  // every 20 ms when `twist` is given.
+  bool WaitFor(double timeout_s, const std::function<bool()>& done,
+               const haul::Twist2* twist = nullptr, double nan_at_s = -1.0) {
+    const int64_t end = mono_.NowNs() + static_cast<int64_t>(timeout_s * 1e9);
+    int64_t next_command = 0;
+    const int64_t start = mono_.NowNs();
+    bool nan_sent = false;
+    while (mono_.NowNs() < end) {
+      if (done()) return true;
+      if (twist != nullptr && mono_.NowNs() >= next_command) {
+        haul::Twist2 t = *twist;
+        if (nan_at_s >= 0 && !nan_sent && mono_.NowNs() - start >= nan_at_s * 1e9) {
+          t.linear_mps = std::numeric_limits<double>::quiet_NaN();
+          nan_sent = true;
+        }
+        Publish(t);
+        next_command = mono_.NowNs() + 20 * kMs;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return done();
+  }
+
+  void Publish(const haul::Twist2& twist) {
+    haul::msg::RobotCommand c;
+    c.robot_id = robot_.id;
+    c.sequence_number = ++sequence_;
+    c.created_at_ns = wall_.NowNs();
+    c.expires_ns = c.created_at_ns + 500 * kMs;
+    c.mode = haul::msg::RobotMode::kDrive;
+    c.twist = twist;
+    commands_->Publish(c);
+    last_publish_ns_ = mono_.NowNs();
+  }
+
+  haul::msg::RobotStatus Status(uint64_t* count = nullptr) {
+    std::lock_guard<std::mutex> lock(status_mutex_);
+    if (count != nullptr) *count = statuses_;
+    return status_;
+  }
+
+  uint32_t Node(int side) const {
+    return side == 0 ? robot_.can.left_node_id : robot_.can.right_node_id;
+  }
+  // Set_Input_Vel to the node as wheel rad/s, NaN when none since `since_ns`.
+  double LastWheel(int side, int64_t since_ns = 0) {
+    const std::vector<Seen> seen = peer_->Frames();
+    for (auto it = seen.rbegin(); it != seen.rend() && it->t_ns >= since_ns; ++it) {
+      if (od::NodeOf(it->frame.id) != Node(side)) continue;
+      if (const auto v = od::DecodeSetInputVel(it->frame)) return ToWheel(side, v->vel_rev_s);
+    }
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  double ToWheel(int side, double motor_rev_s) const {
+    const int dir = side == 0 ? robot_.left_direction : robot_.right_direction;
+    return motor_rev_s * kTwoPi / robot_.gear_ratio * dir;
+  }
+  // Time of the first frame since `since_ns` that `match` accepts; -1 when none.
+  int64_t FirstFrame(int64_t since_ns,
+                     const std::function<bool(const haul::can::CanFrame&)>& match) {
+    for (const Seen& s : peer_->Frames()) {
+      if (s.t_ns >= since_ns && match(s.frame)) return s.t_ns;
+    }
+    return -1;
+  }
+  int64_t FirstZero(int side, int64_t since_ns) {
+    return FirstFrame(since_ns, [&](const haul::can::CanFrame& f) {
+      const auto v = od::DecodeSetInputVel(f);
+      return od::NodeOf(f.id) == Node(side) && v && v->vel_rev_s == 0.0f;
+    });
+  }
+
+  static std::string Ms(int64_t ns) {
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.1f ms", static_cast<double>(ns) * 1e-6);
+    return text;
+  }
+
+  void CheckStart() {
+    const bool closed = WaitFor(10.0, [&] {
+      return peer_->State(0) == od::AxisState::kClosedLoopControl &&
+             peer_->State(1) == od::AxisState::kClosedLoopControl;
+    });
+    std::string order = "mode then closed loop on both nodes";
+    bool ok = closed;
+    for (int side : {0, 1}) {
+      const int64_t mode = FirstFrame(0, [&](const haul::can::CanFrame& f) {
+        return f == od::EncodeSetControllerMode(
+                        Node(side), {od::ControlMode::kVelocity, od::InputMode::kVelRamp});
+      });
+      const int64_t state = FirstFrame(0, [&](const haul::can::CanFrame& f) {
+        return f == od::EncodeSetAxisState(Node(side), od::AxisState::kClosedLoopControl);
+      });
+      if (mode < 0 || state < 0 || mode > state) {
+        ok = false;
+        order = "node " + std::to_string(Node(side)) + ": Set_Controller_Mode(velocity, ramp) " +
+                "then Set_Axis_State(CLOSED_LOOP_CONTROL) missing or out of order";
+      }
+    }
+    const bool idle = WaitFor(3.0, [&] {
+      uint64_t n = 0;
+      const auto s = Status(&n);
+      return n > 0 && s.state == haul::msg::AgentState::kIdle;
+    });
+    Report(ok && idle, "start",
+           order + (idle ? "; status idle"
+                         : "; no idle status (state " +
+                               std::string(haul::msg::ToString(Status().state)) + ")"));
+  }
+
+  void CheckTwist() {
+    const haul::Twist2 twist{0.1, 0.5};
+    const double half = 0.5 * robot_.wheel_separation_m;
+    const double want[2] = {(0.1 - 0.5 * half) / robot_.wheel_radius_m,
+                            (0.1 + 0.5 * half) / robot_.wheel_radius_m};
+    auto reached = [&] {
+      return std::abs(LastWheel(0) - want[0]) < 1e-4 && std::abs(LastWheel(1) - want[1]) < 1e-4 &&
+             Status().state == haul::msg::AgentState::kActive;
+    };
+    const bool ok = WaitFor(2.0, reached, &twist);
+    char detail[160];
+    std::snprintf(detail, sizeof(detail), "wheels %.4f / %.4f rad/s (want %.4f / %.4f), status %s",
+                  LastWheel(0), LastWheel(1), want[0], want[1],
+                  haul::msg::ToString(Status().state));
+    Report(ok, "twist", detail);
+  }
+
+  void CheckNanRejected() {
+    const haul::Twist2 twist{0.1, 0.5};
+    const double before = LastWheel(0);
+    const int64_t start = mono_.NowNs();
+    const bool flagged = WaitFor(
+        1.0, [&] { return (Status().fault_bits & haul::msg::kFaultBadCommand) != 0; }, &twist, 0.1);
+    bool finite = true;
+    for (const Seen& s : peer_->Frames()) {
+      if (const auto v = od::DecodeSetInputVel(s.frame))
+        finite = finite && std::isfinite(v->vel_rev_s);
+    }
+    const bool steady = std::abs(LastWheel(0, start) - before) < 1e-6;
+    Report(flagged && finite && steady, "nan",
+           std::string(flagged ? "FAULT_BAD_COMMAND reported" : "no FAULT_BAD_COMMAND") +
+               (finite ? ", every Set_Input_Vel finite" : ", a non-finite Set_Input_Vel was sent") +
+               (steady ? ", wheels unchanged" : ", wheels changed"));
+  }
+
+  // The watchdog runs on the agent's side from the moment the last command arrived; DDS
+  // delivery before that is not the agent's. So the last command carries a twist of its own,
+  // and the first frame with it marks when the agent had it.
+  void CheckWatchdog() {
+    const haul::Twist2 twist{0.1, 0.5};
+    WaitFor(
+        0.3, [] { return false; }, &twist);  // steady before the stop
+    const haul::Twist2 last{0.1, 0.52};
+    Publish(last);
+    const int64_t published = last_publish_ns_;
+    const double want_left =
+        (last.linear_mps - last.angular_radps * 0.5 * robot_.wheel_separation_m) /
+        robot_.wheel_radius_m;
+    const double budget_s =
+        robot_.cmd_timeout_s + 1.0 / robot_.agent.control_rate_hz + robot_.agent.stop_ramp_s;
+    WaitFor(budget_s + 1.0,
+            [&] { return FirstZero(0, published) >= 0 && FirstZero(1, published) >= 0; });
+    const int64_t acted = FirstFrame(published, [&](const haul::can::CanFrame& f) {
+      const auto v = od::DecodeSetInputVel(f);
+      return od::NodeOf(f.id) == Node(0) && v &&
+             std::abs(ToWheel(0, v->vel_rev_s) - want_left) < 1e-4;
+    });
+    const int64_t zero = std::max(FirstZero(0, published), FirstZero(1, published));
+    const bool seen = acted >= 0 && FirstZero(0, published) >= 0 && FirstZero(1, published) >= 0;
+    const bool ok = seen && zero - acted <= static_cast<int64_t>((budget_s + kSlackS) * 1e9);
+    Report(ok, "watchdog",
+           "first zero-speed frame on both wheels " + (seen ? Ms(zero - acted) : "never") +
+               " after the agent acted on the last command (" +
+               (acted >= 0 ? Ms(acted - published) : "never") +
+               " after it was published; cmd_timeout_s + one period + stop_ramp_s = " +
+               Ms(static_cast<int64_t>(budget_s * 1e9)) + ", slack " + Ms(kSlackS * 1e9) + ")");
+    const bool stale = (Status().fault_bits & haul::msg::kFaultCommandStale) != 0;
+    Report(stale, "watchdog-status", stale ? "FAULT_COMMAND_STALE reported" : "not reported");
+  }
+
+  void CheckSilentController() {
+    const haul::Twist2 twist{0.1, 0.0};
+    WaitFor(
+        1.0, [&] { return Status().state == haul::msg::AgentState::kActive && LastWheel(1) > 0.1; },
+        &twist);
+    peer_->SetSilent(0, true);
+    const int64_t silent = mono_.NowNs();
+    auto faulted = [&] {
+      return FirstFrame(silent,
+                        [&](const haul::can::CanFrame& f) {
+                          return f == od::EncodeEstop(Node(0));
+                        }) >= 0 &&
+             FirstZero(1, silent) >= 0 &&
+             (Status().fault_bits & haul::msg::kFaultLeftSilent) != 0 &&
+             Status().state == haul::msg::AgentState::kFault;
+    };
+    WaitFor(2.0, faulted, &twist);
+    const int64_t estop = FirstFrame(
+        silent, [&](const haul::can::CanFrame& f) { return f == od::EncodeEstop(Node(0)); });
+    const int64_t zero = FirstZero(1, silent);
+    const double budget_s = robot_.agent.heartbeat_timeout_s + 1.0 / robot_.agent.control_rate_hz;
+    const bool ok = faulted() && zero - silent <= static_cast<int64_t>((budget_s + kSlackS) * 1e9);
+    Report(ok, "silent-controller",
+           "left Estop " + (estop >= 0 ? Ms(estop - silent) : "never") + ", right zero speed " +
+               (zero >= 0 ? Ms(zero - silent) : "never") +
+               " after the left heartbeat stopped (heartbeat_timeout_s + one period = " +
+               Ms(static_cast<int64_t>(budget_s * 1e9)) + "), status " +
+               haul::msg::ToString(Status().state) + " bits " +
+               std::to_string(Status().fault_bits));
+  }
+
+  void CheckShutdown() {
+    const int64_t asked = mono_.NowNs();
+    kill(agent_pid_, SIGTERM);
+    int status = 0;
+    pid_t done = 0;
+    WaitFor(5.0, [&] { return (done = waitpid(agent_pid_, &status, WNOHANG)) == agent_pid_; });
+    const bool exited = done == agent_pid_ && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (done == agent_pid_) agent_pid_ = -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const int64_t zero = FirstZero(1, asked);
+    const int64_t idle = FirstFrame(asked, [&](const haul::can::CanFrame& f) {
+      return f == od::EncodeSetAxisState(Node(1), od::AxisState::kIdle);
+    });
+    const bool ok = exited && zero >= 0 && idle >= zero;
+    Report(ok, "shutdown",
+           std::string(exited ? "agent exited 0" : "agent did not exit 0 within 5 s") +
+               (zero >= 0 && idle >= zero ? ", right: Set_Input_Vel 0 then Set_Axis_State IDLE"
+                                          : ", no zero-then-idle on the right axis"));
+  }
+
+  static constexpr double kSlackS = 0.03;  // scheduling and DDS delivery on a loaded host
+
+  const Args& args_;
+  const haul::TeamConfig& team_;
+  const haul::RobotConfig& robot_;
+  haul::MonotonicClock mono_;
+  haul::WallClock wall_;
+  Peer* peer_ = nullptr;
+  haul::msg::Publisher<haul::msg::RobotCommand>* commands_ = nullptr;
+  std::mutex status_mutex_;
+  haul::msg::RobotStatus status_;
+  uint64_t statuses_ = 0;
+  uint64_t sequence_ = 0;
+  int64_t last_publish_ns_ = 0;
+  pid_t agent_pid_ = -1;
+  int failures_ = 0;
+};
+
+[[noreturn]] void Usage(const std::string& error) {
+  std::fprintf(stderr,
+               "haul-agent-check: %s\nusage: haul-agent-check --agent PATH --config FILE "
+               "--robot ID --can BUS --log FILE\n",
+               error.c_str());
+  std::exit(2);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (i + 1 >= argc) Usage(flag + ": missing value");
+    const std::string value = argv[++i];
+    if (flag == "--agent")
+      args.agent = value;
+    else if (flag == "--config")
+      args.config = value;
+    else if (flag == "--can")
+      args.can = value;
+    else if (flag == "--log")
+      args.log = value;
+    else if (flag == "--robot")
+      args.robot = static_cast<uint32_t>(std::atoi(value.c_str()));
+    else
+      Usage("unknown flag " + flag);
+  }
+  if (args.agent.empty() || args.config.empty() || args.can.empty() || args.log.empty() ||
+      args.robot == 0) {
+    Usage("every flag is required");
+  }
+  std::signal(SIGALRM, OnAlarm);
+  alarm(60);  // the bound: SIGALRM ends a hung run, agent included
+  try {
+    const haul::TeamConfig team = haul::LoadTeamConfig(args.config);
+    const haul::RobotConfig* robot = team.FindRobot(args.robot);
+    if (robot == nullptr) Usage("no robot " + std::to_string(args.robot) + " in " + args.config);
+    Check check(args, team, *robot);
+    return check.Run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "haul-agent-check: %s\n", e.what());
+    return 1;
+  }
+}
