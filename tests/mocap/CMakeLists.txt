@@ -10,3 +10,42 @@ add_executable(haul_mocap_listen listen.cc)
 set_target_properties(haul_mocap_listen PROPERTIES OUTPUT_NAME haul-mocap-listen)
 target_link_libraries(haul_mocap_listen PRIVATE haul::mocap_bridge haul::idl)
 haul_warnings(haul_mocap_listen)
+
+if(HAUL_BUILD_TESTS)
+  # The capture served over real UDP to the bridge (unicast on 127.0.0.1), in both layouts.
+  foreach(version 4.1 3.1)
+    string(REPLACE "." "" tag ${version})
+    add_test(NAME mocap_replay_test_v${tag}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mocap_replay_test.sh
+              $<TARGET_FILE:haul_mocap_bridge_main> $<TARGET_FILE:haul_natnet_replay>
+              $<TARGET_FILE:haul_mocap_make_capture> $<TARGET_FILE:haul_mocap_listen>
+              ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml ${version})
+    set_tests_properties(mocap_replay_test_v${tag} PROPERTIES TIMEOUT 45
+      LABELS "integration;dds;mocap")
+  endforeach()
+
+  # libFuzzer over the decoder: compiled by clang++ on its own (the decoder needs only the
+  # standard library), run for a bounded time by ctest.
+  find_program(HAUL_CLANGXX NAMES clang++-14 clang++)
+  if(HAUL_CLANGXX)
+    set(fuzzer ${CMAKE_CURRENT_BINARY_DIR}/haul-natnet-fuzzer)
+    set(encoder ${PROJECT_SOURCE_DIR}/mocap_bridge/src/natnet_encode.cc)
+    add_custom_command(OUTPUT ${fuzzer}
+      COMMAND ${HAUL_CLANGXX} -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined
+              -fno-sanitize-recover=undefined -I${HAUL_MOCAP_INCLUDE_DIR}
+              ${CMAKE_CURRENT_SOURCE_DIR}/natnet_fuzz.cc ${HAUL_NATNET_DECODER_SOURCE} ${encoder}
+              -o ${fuzzer}
+      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/natnet_fuzz.cc ${HAUL_NATNET_DECODER_SOURCE} ${encoder}
+              ${HAUL_MOCAP_INCLUDE_DIR}/haul/mocap_bridge/natnet.h
+              ${HAUL_MOCAP_INCLUDE_DIR}/haul/mocap_bridge/natnet_encoder.h
+      COMMENT "clang++ -fsanitize=fuzzer,address,undefined: the NatNet decoder fuzzer"
+      VERBATIM)
+    add_custom_target(haul_natnet_fuzzer ALL DEPENDS ${fuzzer})
+    add_test(NAME mocap_natnet_fuzz
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/natnet_fuzz_test.sh ${fuzzer}
+              $<TARGET_FILE:haul_mocap_make_capture> 30)
+    set_tests_properties(mocap_natnet_fuzz PROPERTIES TIMEOUT 120 LABELS "fuzz;mocap")
+  else()
+    message(STATUS "clang++ not found: the NatNet decoder fuzzer is not built")
+  endif()
+endif()

@@ -4,6 +4,10 @@
 //
 //   haul-mocap-make-capture --out FILE [--frames N] [--natnet-version 4.1|3.1]
 //                           [--command-port 1510] [--data-port 1511]
+//   haul-mocap-make-capture --fuzz-seeds DIR
+//
+// --fuzz-seeds writes the fuzzer's seed corpus instead: one file per packet, its first byte
+// the version selector of tests/mocap/natnet_fuzz.cc (0 none, 2: 3.1, 3: 4.0, 4: 4.1).
 //
 // The bodies, in Motive's Y-up frame, for frame k (frame_number 1000 + k, timestamp k/120 s):
 //   id 1 "payload": position (1 + 0.01 k, 0.25, -2), turned 0.01 k rad about +Y, tracked
@@ -16,7 +20,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "haul/mocap_bridge/natnet_encoder.h"
 #include "haul/mocap_bridge/pcap_udp.h"
@@ -55,6 +61,46 @@ m::FrameOfData Frame(int k) {
   return f;
 }
 
+m::ServerInfo MakeServerInfo(const m::NatNetVersion& version, int data_port) {
+  m::ServerInfo info;
+  info.app_name = "Motive";
+  info.app_version = {3, 1, 0, 0};
+  info.natnet_version = version;
+  info.has_connection_info = true;
+  info.clock_frequency_hz = 1000000;
+  info.data_port = static_cast<uint16_t>(data_port);
+  return info;
+}
+
+m::ModelDef MakeModelDef() {
+  m::ModelDef models;
+  models.rigid_bodies = {
+      {"payload", 1, -1, {}}, {"robot1", 2, -1, {}}, {"robot2", 3, -1, {}}, {"chair", 9, -1, {}}};
+  return models;
+}
+
+void WriteSeed(const std::string& path, uint8_t selector, const std::vector<uint8_t>& packet) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) throw std::runtime_error(path + ": cannot create");
+  std::fputc(selector, f);
+  std::fwrite(packet.data(), 1, packet.size(), f);
+  std::fclose(f);
+}
+
+void WriteSeeds(const std::string& dir) {
+  const std::pair<uint8_t, m::NatNetVersion> versions[] = {
+      {2, {3, 1, 0, 0}}, {3, {4, 0, 0, 0}}, {4, {4, 1, 0, 0}}};
+  for (const auto& [selector, v] : versions) {
+    const std::string tag = dir + "/v" + std::to_string(v.major) + std::to_string(v.minor);
+    WriteSeed(tag + "_frame0", selector, m::EncodeFrameOfData(Frame(0), v));
+    WriteSeed(tag + "_frame5", selector, m::EncodeFrameOfData(Frame(5), v));
+    WriteSeed(tag + "_empty", selector, m::EncodeFrameOfData(m::FrameOfData{}, v));
+    WriteSeed(tag + "_modeldef", selector, m::EncodeModelDef(MakeModelDef(), v));
+    WriteSeed(tag + "_serverinfo", 0, m::EncodeServerInfo(MakeServerInfo(v, 1511)));
+  }
+  WriteSeed(dir + "/keepalive", 0, m::EncodeEmpty(m::NatNetMessage::kKeepAlive));
+}
+
 [[noreturn]] void Usage(const std::string& error) {
   std::fprintf(stderr,
                "haul-mocap-make-capture: %s\nusage: haul-mocap-make-capture --out FILE "
@@ -82,6 +128,14 @@ int main(int argc, char** argv) {
       command_port = std::atoi(value.c_str());
     } else if (flag == "--data-port") {
       data_port = std::atoi(value.c_str());
+    } else if (flag == "--fuzz-seeds") {
+      try {
+        WriteSeeds(value);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "haul-mocap-make-capture: error: %s\n", e.what());
+        return 1;
+      }
+      return 0;
     } else {
       Usage("unknown flag '" + flag + "'");
     }
@@ -107,8 +161,8 @@ int main(int argc, char** argv) {
         {"payload", 1, -1, {}}, {"robot1", 2, -1, {}}, {"robot2", 3, -1, {}}, {"chair", 9, -1, {}}};
     const auto cmd = static_cast<uint16_t>(command_port);
     const auto data = static_cast<uint16_t>(data_port);
-    write(t0, cmd, data, m::EncodeServerInfo(info));
-    write(t0 + 1000000, cmd, data, m::EncodeModelDef(models, version));
+    write(t0, cmd, data, m::EncodeServerInfo(MakeServerInfo(version, data_port)));
+    write(t0 + 1000000, cmd, data, m::EncodeModelDef(MakeModelDef(), version));
     write(t0 + 1500000, 40000, 40001, {1, 2, 3});  // unrelated traffic: skipped by the replay
     for (int k = 0; k < frames; ++k) {
       write(t0 + 2000000 + k * 8333333LL, data, data, m::EncodeFrameOfData(Frame(k), version));
