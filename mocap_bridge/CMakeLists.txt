@@ -38,3 +38,9 @@ target_link_libraries(haul_natnet_replay PRIVATE haul::mocap_bridge)
 haul_warnings(haul_natnet_replay)
 
 haul_add_test(mocap_natnet_test SOURCES test/natnet_test.cc LIBS haul::mocap_bridge)
+
+# Speed figures (prints, asserts nothing): decoder frames/s, bridge latency to the DDS write.
+add_executable(haul_mocap_bench bench/mocap_bench.cc)
+set_target_properties(haul_mocap_bench PROPERTIES OUTPUT_NAME haul-mocap-bench)
+target_link_libraries(haul_mocap_bench PRIVATE haul::mocap_bridge Threads::Threads)
+haul_warnings(haul_mocap_bench)
