@@ -122,6 +122,10 @@ void ObstacleSegmentCost::Set(const Vec2& center_W, double safety_radius_m, doub
   inv_sigma_ = 1.0 / sigma;
 }
 
+double ObstacleSegmentCost::Intrusion(const double* a, const double* b) const {
+  return radius_m_ - SegmentDistance({a[0], a[1]}, {b[0], b[1]}, center_W_);
+}
+
 bool ObstacleSegmentCost::Evaluate(double const* const* parameters, double* residuals,
                                    double** jacobians) const {
   const Vec2 a{parameters[0][0], parameters[0][1]};

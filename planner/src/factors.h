@@ -84,6 +84,10 @@ class ObstacleSegmentCost final : public ceres::SizedCostFunction<1, 3, 3> {
  public:
   ObstacleSegmentCost() = default;
   void Set(const Vec2& center_W, double safety_radius_m, double sigma);
+  // Multiplies the residual (and so its Jacobian) by `factor` (penalty rounds).
+  void Stiffen(double factor) { inv_sigma_ *= factor; }
+  // Distance by which the segment [a, b] cuts into the safety radius (<= 0 when clear).
+  double Intrusion(const double* a, const double* b) const;
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 

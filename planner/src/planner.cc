@@ -77,6 +77,8 @@ struct FactorGraphPlanner::Impl {
   void SyncObstacles(int n);
   void SyncStatePriors(int first);
   void SyncProblem(const PlanRequest& request, int first, bool settling);
+  void Solve(SolveSummary* summary);
+  bool StiffenViolatedObstacles();
   PlanResult Extract(int first, const SolveSummary& summary) const;
 
   FactorGraphOptions options;
@@ -187,9 +189,10 @@ void FactorGraphPlanner::Impl::SyncObstacles(int n) {
     const Obstacle& obstacle = task.obstacles[o];
     const size_t slot = n * task.obstacles.size() + o;
     const bool active = ObstacleActive(n, obstacle);
+    // Every solve starts from the preset's weight; penalty rounds stiffen it afresh.
+    obstacle_costs[slot].Set(obstacle.center_W, SafetyRadius(obstacle),
+                             options.problem.noise.obstacle);
     if (active && obstacle_ids[slot] == nullptr) {
-      obstacle_costs[slot].Set(obstacle.center_W, SafetyRadius(obstacle),
-                               options.problem.noise.obstacle);
       obstacle_ids[slot] =
           problem->AddResidualBlock(&obstacle_costs[slot], nullptr, PoseBlock(n), PoseBlock(n + 1));
     } else if (!active && obstacle_ids[slot] != nullptr) {
@@ -281,17 +284,50 @@ PlanResult FactorGraphPlanner::Plan(const PlanRequest& request) {
       m.obstacle_ids.size() - std::count(m.obstacle_ids.begin(), m.obstacle_ids.end(), nullptr));
   summary.setup_time_s = SecondsSince(setup_start);
 
-  ceres::Solver::Summary ceres_summary;
-  const auto solve_start = Clock::now();
-  ceres::Solve(m.ceres_options, m.problem.get(), &ceres_summary);
-  summary.solve_time_s = SecondsSince(solve_start);
-  // Ceres lists iteration 0 (the initial evaluation) too; count only the LM steps tried.
-  summary.iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
-  summary.initial_cost = ceres_summary.initial_cost;
-  summary.final_cost = ceres_summary.final_cost;
-  summary.termination = ceres::TerminationTypeToString(ceres_summary.termination_type);
-  summary.usable = ceres_summary.IsSolutionUsable();
+  m.Solve(&summary);
   return m.Extract(first, summary);
+}
+
+// One LM solve, then penalty rounds while obstacle terms are still violated. Times, iterations
+// and the final cost cover all rounds; the initial cost is the first round's.
+void FactorGraphPlanner::Impl::Solve(SolveSummary* summary) {
+  for (int round = 0;; ++round) {
+    ceres::Solver::Summary ceres_summary;
+    const auto solve_start = Clock::now();
+    ceres::Solve(ceres_options, problem.get(), &ceres_summary);
+    summary->solve_time_s += SecondsSince(solve_start);
+    // Ceres lists iteration 0 (the initial evaluation) too; count only the LM steps tried.
+    summary->iterations += static_cast<int>(ceres_summary.iterations.size()) - 1;
+    if (round == 0) summary->initial_cost = ceres_summary.initial_cost;
+    summary->final_cost = ceres_summary.final_cost;
+    summary->termination = ceres::TerminationTypeToString(ceres_summary.termination_type);
+    summary->usable = ceres_summary.IsSolutionUsable();
+    summary->penalty_rounds = round;
+    if (!summary->usable || round >= options.problem.max_penalty_rounds) return;
+    if (!StiffenViolatedObstacles()) return;
+  }
+}
+
+// A violated active term is stiffened; a violated inactive one (the solve moved the path
+// toward it) is added. True when anything changed.
+bool FactorGraphPlanner::Impl::StiffenViolatedObstacles() {
+  bool changed = false;
+  const size_t M = task.obstacles.size();
+  for (size_t slot = built_first * M; slot < obstacle_ids.size(); ++slot) {
+    const int n = static_cast<int>(slot / M);
+    internal::ObstacleSegmentCost& cost = obstacle_costs[slot];
+    if (cost.Intrusion(PoseBlock(n), PoseBlock(n + 1)) <= options.problem.obstacle_tolerance_m) {
+      continue;
+    }
+    if (obstacle_ids[slot] == nullptr) {
+      obstacle_ids[slot] =
+          problem->AddResidualBlock(&cost, nullptr, PoseBlock(n), PoseBlock(n + 1));
+    } else {
+      cost.Stiffen(10.0);
+    }
+    changed = true;
+  }
+  return changed;
 }
 
 std::vector<std::string> PlannerMethods() { return {"fg"}; }

@@ -95,6 +95,8 @@ bool ProblemOptions::IsValid(std::string* error) const {
          CheckNonNegative("safety_margin_m", safety_margin_m, error) &&
          CheckNonNegative("activation_margin_m", activation_margin_m, error) &&
          CheckNonNegative("detour_buffer_m", detour_buffer_m, error) &&
+         CheckNonNegative("obstacle_tolerance_m", obstacle_tolerance_m, error) &&
+         CheckNonNegative("max_penalty_rounds", max_penalty_rounds, error) &&
          CheckSigmas(noise.state, "state", error) &&
          CheckSigmas(noise.terminal, "terminal", error) &&
          CheckSigmas(noise.control, "control", error) && CheckSigmas(noise.motion, "motion", error);

@@ -144,6 +144,62 @@ TEST(FactorGraphPlanner, PastTheHorizonPlansOneStepToTheGoal) {
   EXPECT_NEAR(plan.poses_W[1].y_m, 0.0, 1e-3);
 }
 
+TEST(FactorGraphPlanner, SeesAnObstacleThatOnlyTheCurrentPathComesNear) {
+  Task task;
+  task.start_W = {0.0, 0.0, 0.0};
+  task.goal_W = {10.0, 0.0, 0.0};
+  task.steps = 10;
+  // 1.4 m off the reference line: beyond the safety radius plus the activation margin, so the
+  // straight reference alone would never activate it.
+  task.obstacles = {{{4.8, 1.4}, 0.0}};
+  FactorGraphOptions options = PaperOptions();
+  FactorGraphPlanner planner(options);
+  planner.Reset(task);
+  const Pose2 pushed{4.0, 2.0, 0.0};  // a push put the payload beside the obstacle
+  const PlanResult plan = planner.Plan({pushed, 4, 0.0});
+  ASSERT_TRUE(plan.summary.usable);
+  EXPECT_GT(plan.summary.active_obstacle_terms, 0);
+  const double R = options.problem.system_radius_m + options.problem.safety_margin_m;
+  for (size_t n = 0; n + 1 < plan.poses_W.size(); ++n) {
+    // The way straight back to the line would pass 0.45 m from the obstacle.
+    EXPECT_GT(SegmentDistance(Position(plan.poses_W[n]), Position(plan.poses_W[n + 1]),
+                              task.obstacles[0].center_W),
+              R - 1.1e-3)
+        << "segment " << n;
+  }
+}
+
+TEST(FactorGraphPlanner, SoftObstacleTermsAloneCutIntoTheSafetyRadius) {
+  // The same push with the penalty rounds off: the paper's soft terms give way to the priors.
+  Task task;
+  task.start_W = {0.0, 0.0, 0.0};
+  task.goal_W = {10.0, 0.0, 0.0};
+  task.steps = 10;
+  task.obstacles = {{{4.8, 1.4}, 0.0}};
+  FactorGraphOptions options = PaperOptions();
+  options.problem.max_penalty_rounds = 0;
+  FactorGraphPlanner planner(options);
+  planner.Reset(task);
+  const PlanResult plan = planner.Plan({{4.0, 2.0, 0.0}, 4, 0.0});
+  EXPECT_EQ(plan.summary.penalty_rounds, 0);
+  EXPECT_LT(SegmentDistance(Position(plan.poses_W[0]), Position(plan.poses_W[1]), {4.8, 1.4}),
+            0.75 - 0.02);
+}
+
+TEST(FactorGraphPlanner, FirstIntervalShrinksForTheContinuousLoop) {
+  Task task = Experiment1Task();
+  task.obstacles.clear();
+  FactorGraphPlanner planner(PaperOptions());
+  planner.Reset(task);
+  const Pose2 X{-1.9, 0.0, 0.0};
+  const PlanResult plan = planner.Plan({X, 0, 2.0});  // 2 s left to waypoint 1
+  ASSERT_GE(plan.controls_W.size(), 1u);
+  EXPECT_NEAR(plan.poses_W[1].x_m, X.x_m + 2.0 * plan.controls_W[0].vx_mps, 1e-4);
+  // It heads for waypoint 1 (x = -1.55) in 2 s; the soft priors leave it a little short.
+  EXPECT_GT(plan.poses_W[1].x_m, -1.65);
+  EXPECT_LT(plan.poses_W[1].x_m, -1.5);
+}
+
 TEST(FactorGraphPlanner, RejectsInvalidOptionsNamingTheField) {
   FactorGraphOptions options;
   options.problem.time_step_s = -1.0;

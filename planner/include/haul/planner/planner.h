@@ -26,6 +26,7 @@ struct SolveSummary {
   double setup_time_s = 0.0;  // wall time spent updating the problem before the solve
   int residual_blocks = 0;
   int active_obstacle_terms = 0;
+  int penalty_rounds = 0;  // extra solves with stiffened obstacle terms (see ProblemOptions)
 };
 
 struct PlanRequest {

@@ -83,6 +83,12 @@ struct ProblemOptions {
   // paper always used the straight line; false reproduces that.
   bool route_around_obstacles = true;
   double detour_buffer_m = 0.1;
+  // Obstacle terms are soft (weight 1 / noise.obstacle^2). When a solution still cuts into a
+  // safety radius by more than obstacle_tolerance_m, the weights of the violated terms are
+  // raised tenfold and the solve repeated, at most max_penalty_rounds times (an exterior
+  // penalty method). 0 rounds keeps the paper's purely soft terms.
+  double obstacle_tolerance_m = 1e-3;
+  int max_penalty_rounds = 4;
   bool IsValid(std::string* error) const;
 };
 
