@@ -13,6 +13,7 @@ add_library(haul_can
 )
 add_library(haul::can ALIAS haul_can)
 target_include_directories(haul_can PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(haul_can PUBLIC haul::common Threads::Threads)
 haul_warnings(haul_can)
 
 # haul::robot_agent: the agent's logic (commands, limits, watchdog, protocol seam); no threads,

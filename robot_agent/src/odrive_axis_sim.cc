@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace haul::can::odrive {
 
@@ -52,6 +53,52 @@ void AxisSim::Advance(int64_t now_ns, std::vector<CanFrame>* out) {
     out->push_back(EncodeEncoderEstimates(
         options_.node_id, {static_cast<float>(pos_rev_), static_cast<float>(vel_rev_s_)}));
     next_encoder_ns_ = now_ns + static_cast<int64_t>(options_.encoder_period_s * 1e9);
+  }
+}
+
+AxisSimPeer::AxisSimPeer(CanBus& bus, const Clock& clock, const std::vector<AxisSimOptions>& axes,
+                         OnFrame on_frame)
+    : bus_(bus), clock_(clock), on_frame_(std::move(on_frame)) {
+  for (const AxisSimOptions& o : axes) axes_.emplace_back(o);
+  thread_ = std::thread([this] { Run(); });
+}
+
+AxisSimPeer::~AxisSimPeer() {
+  running_ = false;
+  thread_.join();
+}
+
+void AxisSimPeer::SetSilent(size_t axis, bool silent) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  axes_.at(axis).SetSilent(silent);
+}
+
+void AxisSimPeer::SetAxisError(size_t axis, uint32_t axis_error) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  axes_.at(axis).SetAxisError(axis_error);
+}
+
+AxisState AxisSimPeer::axis_state(size_t axis) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return axes_.at(axis).axis_state();
+}
+
+void AxisSimPeer::Run() {
+  std::vector<CanFrame> out;
+  while (running_) {
+    CanFrame f;
+    while (bus_.Receive(&f, 1) == ReceiveResult::kFrame) {
+      const int64_t t = clock_.NowNs();
+      if (on_frame_) on_frame_(t, f);
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (AxisSim& a : axes_) a.Handle(f);
+    }
+    out.clear();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (AxisSim& a : axes_) a.Advance(clock_.NowNs(), &out);
+    }
+    for (const CanFrame& frame : out) bus_.Send(frame);
   }
 }
 

@@ -37,6 +37,20 @@ if [[ "$bus" == socketcan:* ]] && command -v candump >/dev/null; then
   candump_pid=$!
 fi
 
+# Play systemd's notify socket: the agent must say READY=1, ping WATCHDOG=1 from its loop and
+# say STOPPING=1.
+python3 - "$work/notify.sock" "$work/notify.log" <<'PY' &
+import socket, sys
+s = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
+s.bind(sys.argv[1])
+s.settimeout(90)
+with open(sys.argv[2], "w", buffering=1) as log:
+    while True:
+        log.write(s.recv(4096).decode() + "\n")
+PY
+for _ in $(seq 50); do [[ -S "$work/notify.sock" ]] && break; sleep 0.1; done
+export NOTIFY_SOCKET="$work/notify.sock" WATCHDOG_USEC=1000000
+
 status=0
 timeout -k 5 80 "$check" --agent "$agent" --config "$work/team.yaml" --robot 1 --can "$bus" \
   --log "$work/agent.log" >"$work/check.log" 2>&1 || status=$?
@@ -47,6 +61,10 @@ echo "--- haul-agent-check"; cat "$work/check.log"
 fail() { echo "agent_behaviour_test ($bus): FAILED: $*"; exit 1; }
 [[ $status -eq 0 ]] || fail "haul-agent-check exited with status $status"
 grep -q "CAN transport $bus" "$work/agent.log" || fail "the agent did not say which transport it uses"
+echo "--- sd_notify: $(sort "$work/notify.log" | uniq -c | tr -s ' \n' ' ')"
+grep -q "^READY=1" "$work/notify.log" || fail "no READY=1 on the notify socket"
+[[ $(grep -c "^WATCHDOG=1" "$work/notify.log") -ge 3 ]] || fail "fewer than 3 WATCHDOG=1 pings"
+grep -q "^STOPPING=1" "$work/notify.log" || fail "no STOPPING=1 on the notify socket"
 if [[ -n "$candump_pid" ]]; then
   kill "$candump_pid" 2>/dev/null || true
   wait "$candump_pid" 2>/dev/null || true

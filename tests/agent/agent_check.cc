@@ -61,26 +61,18 @@ struct Seen {
   haul::can::CanFrame frame;
 };
 
-// The two axes on the bus, answered from a thread of their own every millisecond.
+// The two axes on the bus, with every frame the agent sent recorded.
 class Peer {
  public:
-  Peer(haul::can::CanBus& bus, uint32_t left, uint32_t right)
-      : bus_(bus), axes_{od::AxisSim(Options(left)), od::AxisSim(Options(right))} {
-    thread_ = std::thread([this] { Run(); });
-  }
-  ~Peer() {
-    running_ = false;
-    thread_.join();
-  }
+  Peer(haul::can::CanBus& bus, const haul::Clock& clock, uint32_t left, uint32_t right)
+      : sim_(bus, clock, {Options(left), Options(right)},
+             [this](int64_t t, const haul::can::CanFrame& f) {
+               std::lock_guard<std::mutex> lock(mutex_);
+               seen_.push_back({t, f});
+             }) {}
 
-  void SetSilent(int side, bool silent) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    axes_[side].SetSilent(silent);
-  }
-  od::AxisState State(int side) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return axes_[side].axis_state();
-  }
+  void SetSilent(int side, bool silent) { sim_.SetSilent(static_cast<size_t>(side), silent); }
+  od::AxisState State(int side) { return sim_.axis_state(static_cast<size_t>(side)); }
   std::vector<Seen> Frames() {
     std::lock_guard<std::mutex> lock(mutex_);
     return seen_;
@@ -92,31 +84,10 @@ class Peer {
     o.node_id = node;
     return o;
   }
-  void Run() {
-    haul::MonotonicClock mono;
-    std::vector<haul::can::CanFrame> out;
-    while (running_) {
-      haul::can::CanFrame f;
-      while (bus_.Receive(&f, 1) == haul::can::ReceiveResult::kFrame) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        seen_.push_back({mono.NowNs(), f});
-        for (auto& a : axes_) a.Handle(f);
-      }
-      out.clear();
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        for (auto& a : axes_) a.Advance(mono.NowNs(), &out);
-      }
-      for (const auto& frame : out) bus_.Send(frame);
-    }
-  }
 
-  haul::can::CanBus& bus_;
   std::mutex mutex_;
-  od::AxisSim axes_[2];
   std::vector<Seen> seen_;
-  std::atomic<bool> running_{true};
-  std::thread thread_;
+  od::AxisSimPeer sim_;  // last: its thread stops before the record goes
 };
 
 class Check {
@@ -126,7 +97,7 @@ class Check {
 
   int Run() {
     auto bus = haul::can::OpenCanBus(args_.can);
-    Peer peer(*bus, robot_.can.left_node_id, robot_.can.right_node_id);
+    Peer peer(*bus, mono_, robot_.can.left_node_id, robot_.can.right_node_id);
     haul::dds::ParticipantOptions p;
     p.domain_id = team_.dds.domain_id;
     p.profiles_file = team_.dds.profiles_file;

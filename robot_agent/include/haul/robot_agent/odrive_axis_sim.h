@@ -9,8 +9,14 @@
 // The motor follows the velocity setpoint at `vel_ramp_rev_s2` while in CLOSED_LOOP_CONTROL
 // and coasts to a stop (same ramp) otherwise. Not thread-safe.
 
+#include <atomic>
 #include <cstdint>
+#include <functional>
+#include <mutex>
+#include <thread>
 #include <vector>
+
+#include "haul/common/clock.h"
 
 #include "haul/robot_agent/odrive_can_simple.h"
 
@@ -61,6 +67,35 @@ class AxisSim {
   int64_t next_heartbeat_ns_ = 0;
   int64_t next_encoder_ns_ = 0;
   uint64_t frames_handled_ = 0;
+};
+
+// Plays several axes on a real bus from a thread of its own: every millisecond it hands the
+// frames received to the axes, calls `on_frame` with each (receive time on `clock`), advances
+// the axes and sends their cyclic frames. `bus` and `clock` must outlive the peer; the
+// destructor stops the thread. Methods are thread-safe; `on_frame` runs on the peer's thread.
+class AxisSimPeer {
+ public:
+  using OnFrame = std::function<void(int64_t t_ns, const CanFrame& frame)>;
+  AxisSimPeer(CanBus& bus, const Clock& clock, const std::vector<AxisSimOptions>& axes,
+              OnFrame on_frame = {});
+  ~AxisSimPeer();
+  AxisSimPeer(const AxisSimPeer&) = delete;
+  AxisSimPeer& operator=(const AxisSimPeer&) = delete;
+
+  void SetSilent(size_t axis, bool silent);
+  void SetAxisError(size_t axis, uint32_t axis_error);
+  AxisState axis_state(size_t axis) const;
+
+ private:
+  void Run();
+
+  CanBus& bus_;
+  const Clock& clock_;
+  OnFrame on_frame_;
+  mutable std::mutex mutex_;
+  std::vector<AxisSim> axes_;
+  std::atomic<bool> running_{true};
+  std::thread thread_;
 };
 
 }  // namespace haul::can::odrive
