@@ -169,15 +169,38 @@ void ReadPlanner(const YamlNode& root, Scenario* s) {
   p.max_speed_mps = planner::TeamMaxSpeed(s->robots);
   p.max_yaw_rate_radps = planner::TeamMaxYawRate(s->robots);
   s->planner.prior_to_previous_solution = root.BoolOr("prior_to_previous_solution", false);
+  p.route_around_obstacles = root.BoolOr("route_around_obstacles", p.route_around_obstacles);
+  if (const auto rounds = root.OptionalChild("max_penalty_rounds")) {
+    const int64_t value = rounds->AsInteger();
+    if (value < 0 || value > 20)
+      rounds->Fail("expected an integer in [0, 20], got " + rounds->Describe());
+    p.max_penalty_rounds = static_cast<int>(value);
+  }
   std::string error;
   if (!s->planner.IsValid(&error)) root.Fail(error);
 }
 
 Scenario Parse(const YamlNode& root) {
-  root.ExpectKeys({"name", "start", "goal", "steps", "preset", "obstacles", "formation",
-                   "disturbance", "time_step_s", "system_radius_m", "robot_radius_m",
-                   "safety_margin_m", "robot", "solver", "noise", "sim", "loop",
-                   "prior_to_previous_solution"});
+  root.ExpectKeys({"name",
+                   "start",
+                   "goal",
+                   "steps",
+                   "preset",
+                   "obstacles",
+                   "formation",
+                   "disturbance",
+                   "time_step_s",
+                   "system_radius_m",
+                   "robot_radius_m",
+                   "safety_margin_m",
+                   "robot",
+                   "solver",
+                   "noise",
+                   "sim",
+                   "loop",
+                   "prior_to_previous_solution",
+                   "route_around_obstacles",
+                   "max_penalty_rounds"});
   Scenario s;
   s.name = root.StringOr("name", root.source());
   s.task.start_W = ReadPose(root.Child("start"));

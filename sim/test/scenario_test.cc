@@ -49,6 +49,8 @@ solver: {max_iterations: 50, linear_solver: dense_qr, time_budget_s: 0.01, threa
 noise: {state: [1, 1, 0.1], obstacle: 0.2}
 sim: {dt_s: 0.01, motor_time_constant_s: 0.2, wheel_speed_noise_radps: 0.1, seed: 9}
 loop: {mode: continuous, tick_s: 2, goal_tolerance_m: 0.002, max_extra_steps: 5}
+route_around_obstacles: false
+max_penalty_rounds: 0
 )",
                                    "s.yaml");
   EXPECT_EQ(s.name, "full");
@@ -66,6 +68,8 @@ loop: {mode: continuous, tick_s: 2, goal_tolerance_m: 0.002, max_extra_steps: 5}
   EXPECT_EQ(s.sim.seed, 9u);
   EXPECT_EQ(s.loop.mode, LoopMode::kContinuous);
   EXPECT_EQ(s.loop.max_extra_steps, 5);
+  EXPECT_FALSE(s.planner.problem.route_around_obstacles);
+  EXPECT_EQ(s.planner.problem.max_penalty_rounds, 0);
 }
 
 TEST(Scenario, RejectsUnknownKeysNamingThem) {
@@ -115,6 +119,8 @@ TEST(Scenario, RejectsBadFilesNamingTheField) {
        "s.yaml: noise.motion[1]: expected a positive number, got 0"},
       {base + "loop: {mode: fast}\n",
        "s.yaml: loop.mode: unknown loop mode 'fast' (known: step, continuous)"},
+      {base + "max_penalty_rounds: -1\n",
+       "s.yaml: max_penalty_rounds: expected an integer in [0, 20], got -1"},
       {base + "robot: {wheel_radius_m: -0.03}\n",
        "s.yaml: robot.wheel_radius_m: expected a positive number, got -0.03"},
   };
