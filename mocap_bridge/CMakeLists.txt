@@ -44,3 +44,9 @@ add_executable(haul_mocap_bench bench/mocap_bench.cc)
 set_target_properties(haul_mocap_bench PROPERTIES OUTPUT_NAME haul-mocap-bench)
 target_link_libraries(haul_mocap_bench PRIVATE haul::mocap_bridge Threads::Threads)
 haul_warnings(haul_mocap_bench)
+
+haul_add_test(mocap_natnet_session_test SOURCES test/natnet_session_test.cc
+  LIBS haul::mocap_bridge)
+haul_add_test(mocap_frame_mapper_test SOURCES test/frame_mapper_test.cc LIBS haul::mocap_bridge)
+haul_add_test(mocap_sources_test SOURCES test/sources_test.cc LIBS haul::mocap_bridge Threads::Threads
+  TIMEOUT 60)
