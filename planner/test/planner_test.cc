@@ -144,19 +144,28 @@ TEST(FactorGraphPlanner, PastTheHorizonPlansOneStepToTheGoal) {
   EXPECT_NEAR(plan.poses_W[1].y_m, 0.0, 1e-3);
 }
 
-TEST(FactorGraphPlanner, SeesAnObstacleThatOnlyTheCurrentPathComesNear) {
+// (0, 0) to (10, 0) in 10 steps with an obstacle 1.4 m off the line: beyond the safety radius
+// plus the activation margin, so the straight reference alone would never activate it.
+Task LineWithObstacleAside() {
   Task task;
   task.start_W = {0.0, 0.0, 0.0};
   task.goal_W = {10.0, 0.0, 0.0};
   task.steps = 10;
-  // 1.4 m off the reference line: beyond the safety radius plus the activation margin, so the
-  // straight reference alone would never activate it.
   task.obstacles = {{{4.8, 1.4}, 0.0}};
-  FactorGraphOptions options = PaperOptions();
+  return task;
+}
+
+// At step 4 a push has put the payload beside the obstacle.
+PlanResult PlanAfterPushBesideTheObstacle(const FactorGraphOptions& options) {
   FactorGraphPlanner planner(options);
-  planner.Reset(task);
-  const Pose2 pushed{4.0, 2.0, 0.0};  // a push put the payload beside the obstacle
-  const PlanResult plan = planner.Plan({pushed, 4, 0.0});
+  planner.Reset(LineWithObstacleAside());
+  return planner.Plan({{4.0, 2.0, 0.0}, 4, 0.0});
+}
+
+TEST(FactorGraphPlanner, SeesAnObstacleThatOnlyTheCurrentPathComesNear) {
+  const Task task = LineWithObstacleAside();
+  const FactorGraphOptions options = PaperOptions();
+  const PlanResult plan = PlanAfterPushBesideTheObstacle(options);
   ASSERT_TRUE(plan.summary.usable);
   EXPECT_GT(plan.summary.active_obstacle_terms, 0);
   const double R = options.problem.system_radius_m + options.problem.safety_margin_m;
@@ -171,16 +180,9 @@ TEST(FactorGraphPlanner, SeesAnObstacleThatOnlyTheCurrentPathComesNear) {
 
 TEST(FactorGraphPlanner, SoftObstacleTermsAloneCutIntoTheSafetyRadius) {
   // The same push with the penalty rounds off: the paper's soft terms give way to the priors.
-  Task task;
-  task.start_W = {0.0, 0.0, 0.0};
-  task.goal_W = {10.0, 0.0, 0.0};
-  task.steps = 10;
-  task.obstacles = {{{4.8, 1.4}, 0.0}};
   FactorGraphOptions options = PaperOptions();
   options.problem.max_penalty_rounds = 0;
-  FactorGraphPlanner planner(options);
-  planner.Reset(task);
-  const PlanResult plan = planner.Plan({{4.0, 2.0, 0.0}, 4, 0.0});
+  const PlanResult plan = PlanAfterPushBesideTheObstacle(options);
   EXPECT_EQ(plan.summary.penalty_rounds, 0);
   EXPECT_LT(SegmentDistance(Position(plan.poses_W[0]), Position(plan.poses_W[1]), {4.8, 1.4}),
             0.75 - 0.02);
