@@ -46,8 +46,7 @@ haul_warnings(haul_agent)
 # Latency, CPU and memory of a running haul-agent at 50 Hz (prints figures; not a test).
 add_executable(haul_agent_bench bench/agent_bench.cc)
 set_target_properties(haul_agent_bench PROPERTIES OUTPUT_NAME haul-agent-bench)
-target_link_libraries(haul_agent_bench PRIVATE haul::can haul::idl haul::common
-                      Threads::Threads)
+target_link_libraries(haul_agent_bench PRIVATE haul::can haul::idl haul::common)
 haul_warnings(haul_agent_bench)
 
 haul_add_test(robot_agent_can_codec_test SOURCES test/odrive_can_simple_test.cc LIBS haul::can)

@@ -100,16 +100,10 @@ class Process {
     dds::ReaderEvents events;
     events.on_liveliness_changed = [this](int alive, int) {
       agent_->OnPlannerLiveliness(alive, mono_.NowNs());
-      Wake();
     };
     events.on_deadline_missed = [this](uint32_t) { agent_->OnDeadlineMissed(); };
     msg::Subscriber<msg::RobotCommand> commands(
-        participant,
-        [this](const msg::RobotCommand& c) {
-          agent_->OnCommand(c, mono_.NowNs());
-          if (c.robot_id == loaded_.robot.id) Wake();
-        },
-        {}, events);
+        participant, [this](const msg::RobotCommand& c) { OnCommand(c); }, {}, events);
     Say("command reader QoS: " + commands.QosSummary());
 
     std::thread reader([this] { ReadBus(); });
@@ -121,22 +115,22 @@ class Process {
   }
 
  private:
+  // The periodic side of the loop: steps when no command has for a period, publishes the
+  // status, pings systemd's watchdog and watches the start-up.
   int Loop(msg::Publisher<msg::RobotStatus>& status) {
-    const int64_t period_ns = static_cast<int64_t>(1e9 / loaded_.robot.agent.control_rate_hz);
     uint64_t watchdog_us = 0;
     const bool watchdog = sd_watchdog_enabled(0, &watchdog_us) > 0;
     int64_t last_ping_ns = 0;
     bool notified_ready = false;
-    int64_t next_ns = mono_.NowNs();
-    agent_->Start(next_ns);
+    {
+      std::lock_guard<std::mutex> lock(step_mutex_);
+      next_step_ns_ = mono_.NowNs();
+      agent_->Start(next_step_ns_);
+    }
     int exit_code = 0;
     while (*stop_ == 0) {
-      const bool by_command = WaitUntil(next_ns);
+      if (WaitForStepOrCommand()) StepAndRecord(mono_.NowNs());
       const int64_t now = mono_.NowNs();
-      const StepReport report = agent_->Step(now);
-      if (report.command_rx_ns >= 0 && latencies_ns_.size() < 1000000) {
-        latencies_ns_.push_back(mono_.NowNs() - report.command_rx_ns);
-      }
       status.Publish(agent_->Status(now));
       PrintLog();
       if (watchdog && now - last_ping_ns >= static_cast<int64_t>(watchdog_us) * 250) {
@@ -152,31 +146,53 @@ class Process {
         exit_code = 1;
         break;
       }
-      next_ns = by_command ? now + period_ns : std::max(next_ns + period_ns, now);
     }
     sd_notify(0, "STOPPING=1");
     const int64_t now = mono_.NowNs();
-    agent_->Stop(now);
+    {
+      std::lock_guard<std::mutex> lock(step_mutex_);
+      stopping_ = true;
+      agent_->Stop(now);
+    }
     status.Publish(agent_->Status(now));
     PrintLog();
     return exit_code;
   }
 
-  // True when woken by a command (or planner event) rather than by the period.
-  bool WaitUntil(int64_t deadline_ns) {
-    std::unique_lock<std::mutex> lock(wake_mutex_);
-    const auto deadline =
-        std::chrono::steady_clock::time_point(std::chrono::nanoseconds(deadline_ns));
-    wake_cv_.wait_until(lock, deadline, [this] { return woken_ || *stop_ != 0; });
-    return std::exchange(woken_, false);
-  }
-
-  void Wake() {
+  // A command for this robot is acted on at once, on the DDS thread (Step does not block or
+  // throw), so its frames leave without waiting for the loop's thread to be scheduled; the
+  // periodic step is then due one period later.
+  void OnCommand(const msg::RobotCommand& c) {
+    agent_->OnCommand(c, mono_.NowNs());
+    if (c.robot_id != loaded_.robot.id) return;
+    StepAndRecord(mono_.NowNs());
     {
       std::lock_guard<std::mutex> lock(wake_mutex_);
-      woken_ = true;
+      commanded_ = true;
     }
     wake_cv_.notify_one();
+  }
+
+  // Returns true when the periodic step is due, false when woken because a command stepped.
+  bool WaitForStepOrCommand() {
+    std::unique_lock<std::mutex> lock(wake_mutex_);
+    for (;;) {
+      const int64_t due = next_step_ns_.load();
+      if (*stop_ != 0 || std::exchange(commanded_, false)) return false;
+      if (mono_.NowNs() >= due) return true;
+      wake_cv_.wait_until(lock,
+                          std::chrono::steady_clock::time_point(std::chrono::nanoseconds(due)));
+    }
+  }
+
+  void StepAndRecord(int64_t now) {
+    std::lock_guard<std::mutex> lock(step_mutex_);
+    if (stopping_) return;
+    const StepReport report = agent_->Step(now);
+    next_step_ns_ = now + period_ns_;
+    if (report.command_rx_ns >= 0 && latencies_ns_.size() < 1000000) {
+      latencies_ns_.push_back(mono_.NowNs() - report.command_rx_ns);
+    }
   }
 
   void ReadBus() {
@@ -230,9 +246,13 @@ class Process {
   std::unique_ptr<can::CanBus> bus_;
   std::unique_ptr<Agent> agent_;
   std::atomic<bool> reading_{true};
+  const int64_t period_ns_ = static_cast<int64_t>(1e9 / loaded_.robot.agent.control_rate_hz);
+  std::mutex step_mutex_;  // one Step at a time; guards latencies_ns_ and stopping_
+  bool stopping_ = false;
+  std::atomic<int64_t> next_step_ns_{0};
   std::mutex wake_mutex_;
   std::condition_variable wake_cv_;
-  bool woken_ = false;
+  bool commanded_ = false;
   std::vector<int64_t> latencies_ns_;
 };
 
