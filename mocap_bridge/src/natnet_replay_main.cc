@@ -140,9 +140,10 @@ int Play(const Args& args) {
                capture.models.rigid_bodies.size());
   const int64_t wait_until =
       haul::mocap::MonoNowNs() + static_cast<int64_t>(args.wait_client_s * 1e9);
-  while (!g_stop && server.clients() == 0 && haul::mocap::MonoNowNs() < wait_until)
+  while (!g_stop && server.connects() == 0 && haul::mocap::MonoNowNs() < wait_until) {
     server.Poll(0.05);
-  if (server.clients() == 0 && args.server.multicast_group.empty()) {
+  }
+  if (server.connects() == 0 && args.server.multicast_group.empty()) {
     std::fprintf(stderr, "haul-natnet-replay: no client connected within %.1f s\n",
                  args.wait_client_s);
     return 1;
@@ -155,8 +156,9 @@ int Play(const Args& args) {
     server.Poll(0);
     if (server.Send(d.payload) > 0) ++sent;
   }
-  std::fprintf(stderr, "haul-natnet-replay: sent %zu of %zu frames to %zu clients\n", sent,
-               capture.frames.size(), server.clients());
+  std::fprintf(stderr, "haul-natnet-replay: sent %zu of %zu frames to %zu unicast clients%s\n",
+               sent, capture.frames.size(), server.clients(),
+               args.server.multicast_group.empty() ? "" : " and the multicast group");
   return 0;
 }
 

@@ -16,6 +16,7 @@ struct NatNetServer::Impl {
   UdpEndpoint group;
   bool multicast = false;
   uint64_t answered = 0;
+  uint64_t connects = 0;
   std::vector<uint8_t> buffer;
 
   void Answer(const UdpEndpoint& from) {
@@ -26,7 +27,8 @@ struct NatNetServer::Impl {
     }
     switch (p.message) {
       case NatNetMessage::kConnect:
-        Remember(from);
+        ++connects;
+        if (!multicast) Remember(from);  // a multicast server streams to the group only
         socket->SendTo(from, EncodeServerInfo(options.server_info));
         ++answered;
         break;
@@ -35,7 +37,7 @@ struct NatNetServer::Impl {
         ++answered;
         break;
       case NatNetMessage::kKeepAlive:
-        Remember(from);
+        if (!multicast) Remember(from);
         break;
       case NatNetMessage::kDisconnect:
         clients.erase(std::remove(clients.begin(), clients.end(), from), clients.end());
@@ -98,6 +100,7 @@ void NatNetServer::set_model_def(const ModelDef& model_def) {
 }
 size_t NatNetServer::clients() const { return impl_->clients.size(); }
 uint64_t NatNetServer::requests_answered() const { return impl_->answered; }
+uint64_t NatNetServer::connects() const { return impl_->connects; }
 const ServerInfo& NatNetServer::server_info() const { return impl_->options.server_info; }
 
 }  // namespace haul::mocap

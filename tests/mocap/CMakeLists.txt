@@ -1,5 +1,6 @@
 # Cross-process tests of mocap_bridge (issue 6): a capture written by the test replayed over
-# real UDP through the bridge onto DDS, the --decode contract, and the NatNet decoder fuzzer.
+# real UDP (unicast and multicast) through the bridge onto DDS, the --decode contract, and the
+# NatNet decoder fuzzer.
 
 add_executable(haul_mocap_make_capture make_capture.cc)
 set_target_properties(haul_mocap_make_capture PROPERTIES OUTPUT_NAME haul-mocap-make-capture)
@@ -23,6 +24,14 @@ if(HAUL_BUILD_TESTS)
     set_tests_properties(mocap_replay_test_v${tag} PROPERTIES TIMEOUT 45
       LABELS "integration;dds;mocap")
   endforeach()
+  # Multicast on loopback (239.255.42.99) needs the private network namespace; skipped without.
+  add_test(NAME mocap_replay_test_multicast
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mocap_replay_test.sh
+            $<TARGET_FILE:haul_mocap_bridge_main> $<TARGET_FILE:haul_natnet_replay>
+            $<TARGET_FILE:haul_mocap_make_capture> $<TARGET_FILE:haul_mocap_listen>
+            ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml 4.1 multicast)
+  set_tests_properties(mocap_replay_test_multicast PROPERTIES TIMEOUT 45 SKIP_RETURN_CODE 77
+    LABELS "integration;dds;mocap")
 
   # libFuzzer over the decoder: compiled by clang++ on its own (the decoder needs only the
   # standard library), run for a bounded time by ctest.

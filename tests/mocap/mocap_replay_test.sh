@@ -9,8 +9,10 @@
 # It stops by itself within 30 s. When it may (root or user namespaces), it runs inside a
 # private network namespace with only loopback up, so no traffic leaves the machine.
 #   usage: mocap_replay_test.sh BRIDGE REPLAY MAKE_CAPTURE LISTEN PROFILES_XML [NATNET_VERSION]
+#                               [unicast|multicast]
 #   (the paths of haul-mocap-bridge, haul-natnet-replay, haul-mocap-make-capture and
-#   haul-mocap-listen; NATNET_VERSION of the capture, 4.1 by default)
+#   haul-mocap-listen; NATNET_VERSION of the capture, 4.1 by default; multicast sends the
+#   frames to 239.255.42.99 on loopback, which needs the private namespace: exit 77 = skipped)
 set -euo pipefail
 bridge_bin=$1
 replay_bin=$2
@@ -18,6 +20,7 @@ make_capture_bin=$3
 listen_bin=$4
 profiles=$5
 version=${6:-4.1}
+mode=${7:-unicast}
 
 if [[ "${HAUL_IN_NETNS:-}" != 1 ]] && unshare -n true 2>/dev/null; then
   export HAUL_IN_NETNS=1
@@ -26,8 +29,13 @@ fi
 if [[ "${HAUL_IN_NETNS:-}" == 1 ]]; then
   ip link set lo up
   echo "mocap_replay_test: running in a private network namespace (loopback only)"
+  if [[ $mode == multicast ]]; then
+    ip link set lo multicast on
+    ip route add 224.0.0.0/4 dev lo
+  fi
 else
   echo "mocap_replay_test: no rights for a private network namespace; using the host's loopback"
+  [[ $mode == unicast ]] || { echo "mocap_replay_test: SKIPPED: multicast needs the namespace"; exit 77; }
 fi
 
 work=$(mktemp -d)
@@ -84,13 +92,20 @@ echo "mocap_replay_test: --decode: $frames lines, every field as expected"
 timeout 30 "$listen_bin" --profiles "$profiles" --domain $domain --count 200 \
   --timeout-s 25 >"$work/listen.log" 2>&1 &
 listener=$!
-timeout 30 "$bridge_bin" --config "$work/team.yaml" \
-  --source natnet:unicast:127.0.0.1 >"$work/bridge.log" 2>&1 &
+if [[ $mode == multicast ]]; then
+  source_spec=natnet:multicast
+  replay_extra=(--multicast 239.255.42.99)
+else
+  source_spec=natnet:unicast:127.0.0.1
+  replay_extra=()
+fi
+timeout 30 "$bridge_bin" --config "$work/team.yaml" --source $source_spec \
+  >"$work/bridge.log" 2>&1 &
 bridge=$!
 sleep 1.5  # DDS discovery between bridge and listener before the first frame
 status=0
 timeout 25 "$replay_bin" --pcap "$work/capture.pcap" --bind 127.0.0.1 \
-  --command-port $command_port --data-port $data_port --wait-client-s 10 \
+  --command-port $command_port --data-port $data_port --wait-client-s 10 "${replay_extra[@]}" \
   >"$work/replay.log" 2>&1 || status=$?
 wait "$listener" || status=$?
 kill -TERM "$bridge" 2>/dev/null || true

@@ -1,7 +1,8 @@
 #pragma once
 // A minimal NatNet server, standing in for Motive: answers CONNECT with SERVERINFO and
-// REQUEST_MODELDEF with MODELDEF on its command port, remembers unicast clients (and their
-// keep-alives), and sends frames to every client and, when configured, to a multicast group.
+// REQUEST_MODELDEF with MODELDEF on its command port. Without a multicast group it remembers
+// the clients that CONNECT (or send keep-alives) and sends them the frames; with one, it sends
+// the frames to the group only.
 // Used by haul-natnet-replay and by the plant simulator. Not thread-safe: one thread polls and
 // sends.
 
@@ -38,7 +39,8 @@ class NatNetServer {
   int Send(const std::vector<uint8_t>& packet);
   void set_model_def(const ModelDef& model_def);
 
-  size_t clients() const;
+  size_t clients() const;     // unicast clients
+  uint64_t connects() const;  // CONNECT requests received
   uint64_t requests_answered() const;
   const ServerInfo& server_info() const;
 
