@@ -52,6 +52,7 @@ struct Traits<RobotCommand> {
     out.twist(t);
     out.target_heading_rad(m.target_heading_rad);
     out.expires_ns(m.expires_ns);
+    out.source_frame_number(m.source_frame_number);
   }
   static RobotCommand FromWire(const Wire& in) {
     RobotCommand m;
@@ -62,6 +63,7 @@ struct Traits<RobotCommand> {
     m.twist = {in.twist().linear_mps(), in.twist().angular_radps()};
     m.target_heading_rad = in.target_heading_rad();
     m.expires_ns = in.expires_ns();
+    m.source_frame_number = in.source_frame_number();
     return m;
   }
 };
@@ -159,6 +161,7 @@ struct Traits<PlanStatus> {
     out.termination(static_cast<w::PlanTermination>(m.termination));
     out.distance_to_goal_m(m.distance_to_goal_m);
     out.detail(m.detail);
+    out.mocap_frame_number(m.mocap_frame_number);
   }
   static PlanStatus FromWire(const Wire& in) {
     PlanStatus m;
@@ -174,6 +177,7 @@ struct Traits<PlanStatus> {
     m.termination = static_cast<PlanTermination>(static_cast<uint32_t>(in.termination()));
     m.distance_to_goal_m = in.distance_to_goal_m();
     m.detail = in.detail();
+    m.mocap_frame_number = in.mocap_frame_number();
     return m;
   }
 };

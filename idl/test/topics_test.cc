@@ -74,6 +74,7 @@ TEST(Topics, RobotCommandArrivesFieldForField) {
   c.twist = {0.0, -0.7};
   c.target_heading_rad = 1.25;
   c.expires_ns = 223456789;
+  c.source_frame_number = 4242;
   // Best effort: publish until one arrives.
   for (int i = 0; i < 50 && inbox.WaitFor(1, std::chrono::milliseconds(20)).empty(); ++i) {
     ASSERT_TRUE(pub.Publish(c));
@@ -87,6 +88,7 @@ TEST(Topics, RobotCommandArrivesFieldForField) {
   EXPECT_DOUBLE_EQ(got[0].twist.angular_radps, -0.7);
   EXPECT_DOUBLE_EQ(got[0].target_heading_rad, 1.25);
   EXPECT_EQ(got[0].expires_ns, 223456789);
+  EXPECT_EQ(got[0].source_frame_number, 4242u);
 }
 
 TEST(Topics, MocapFrameAndPlanStatusCarryTheirSequences) {
@@ -110,6 +112,7 @@ TEST(Topics, MocapFrameAndPlanStatusCarryTheirSequences) {
   p.horizon_poses = {{0, 0, 0}, {0.45, 0.1, 0.2}};
   p.termination = PlanTermination::kConverged;
   p.detail = "ok";
+  p.mocap_frame_number = 77;
   // Best effort: publish until one arrives.
   for (int i = 0; i < 50 && frames.WaitFor(1, std::chrono::milliseconds(20)).empty(); ++i) {
     frame_pub.Publish(f);
@@ -128,6 +131,7 @@ TEST(Topics, MocapFrameAndPlanStatusCarryTheirSequences) {
   EXPECT_DOUBLE_EQ(got_plans[0].horizon_poses[1].yaw_rad, 0.2);
   EXPECT_EQ(got_plans[0].termination, PlanTermination::kConverged);
   EXPECT_EQ(got_plans[0].detail, "ok");
+  EXPECT_EQ(got_plans[0].mocap_frame_number, 77u);
 }
 
 TEST(Participant, MissingProfilesFileIsNamed) {

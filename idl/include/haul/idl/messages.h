@@ -99,6 +99,7 @@ struct PlanStatus {
   PlanTermination termination = PlanTermination::kStopped;
   double distance_to_goal_m = 0.0;
   std::string detail;
+  uint64_t mocap_frame_number = 0;
 };
 
 // Enum names, one table each, for logs and tools ("stop", "pivot", "drive", ...).
