@@ -27,6 +27,7 @@ struct RobotCommand {
   Twist2 twist;                     // body frame
   double target_heading_rad = 0.0;  // world frame, for kPivot
   int64_t expires_ns = 0;           // wall clock; ignore the command after this
+  uint64_t source_frame_number = 0;  // mocap frame it was computed from (latency tracing)
 };
 
 enum class AgentState : uint32_t {
@@ -99,6 +100,7 @@ struct PlanStatus {
   PlanTermination termination = PlanTermination::kStopped;
   double distance_to_goal_m = 0.0;
   std::string detail;
+  uint64_t mocap_frame_number = 0;  // mocap frame the last plan started from
   uint64_t mocap_frame_number = 0;
 };
 
