@@ -1,4 +1,10 @@
 #include <linux/can/error.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 
 #include <cstdio>
 #include <cstring>
@@ -154,6 +160,27 @@ bool Passes(const CanFrame& frame, const CanBusOptions& options) {
     if ((frame.id & filter.mask) == (filter.id & filter.mask)) return true;
   }
   return false;
+}
+
+FdCanBus::~FdCanBus() {
+  if (fd_ >= 0) close(fd_);
+}
+
+ReceiveResult FdCanBus::ReceiveRecord(struct can_frame* raw, int timeout_ms) {
+  struct pollfd p = {fd_, POLLIN, 0};
+  const int ready = poll(&p, 1, std::max(0, timeout_ms));
+  if (ready == 0 || (ready < 0 && errno == EINTR)) return ReceiveResult::kTimeout;
+  if (ready < 0) {
+    last_error_ = ErrnoText(name_, "poll", errno);
+    return ReceiveResult::kError;
+  }
+  const ssize_t n = recv(fd_, raw, sizeof(*raw), MSG_DONTWAIT);
+  if (n < 0 && (errno == EAGAIN || errno == EINTR)) return ReceiveResult::kTimeout;
+  if (n != static_cast<ssize_t>(sizeof(*raw))) {
+    last_error_ = n < 0 ? ErrnoText(name_, "recv", errno) : name_ + ": recv: short record";
+    return ReceiveResult::kError;
+  }
+  return ReceiveResult::kFrame;
 }
 
 std::string ErrnoText(const std::string& bus, const std::string& call, int error_number) {

@@ -30,4 +30,28 @@ struct AtomicCounters {
   }
 };
 
+// What the SocketCAN and unixbus transports share: a non-blocking socket that carries one
+// `struct can_frame` per read, its name, last error and counters. Owns `fd` (closed here).
+class FdCanBus : public CanBus {
+ public:
+  FdCanBus(std::string name, std::string interface) : name_(name), interface_(interface) {}
+  ~FdCanBus() override;
+
+  std::string Name() const override { return name_; }
+  std::string InterfaceName() const override { return interface_; }
+  std::string last_error() const override { return last_error_; }
+  CanBusCounters counters() const override { return counters_.Snapshot(); }
+
+ protected:
+  // Waits up to `timeout_ms` for one record: kFrame with *raw filled, kTimeout, or kError
+  // with last_error_ naming the call.
+  ReceiveResult ReceiveRecord(struct can_frame* raw, int timeout_ms);
+
+  const std::string name_;
+  const std::string interface_;
+  int fd_ = -1;
+  std::string last_error_;
+  AtomicCounters counters_;
+};
+
 }  // namespace haul::can::internal

@@ -17,24 +17,18 @@
 namespace haul::can::internal {
 namespace {
 
-class SocketCanBus final : public CanBus {
+class SocketCanBus final : public FdCanBus {
  public:
   SocketCanBus(const std::string& interface, const CanBusOptions& options)
-      : name_("socketcan:" + interface), interface_(interface) {
+      : FdCanBus("socketcan:" + interface, interface) {
     fd_ = socket(PF_CAN, SOCK_RAW, CAN_RAW);
     if (fd_ < 0) {
       throw CanError(ErrnoText(name_, "socket(PF_CAN, SOCK_RAW, CAN_RAW)", errno) +
                      " (no SocketCAN in this kernel? try unixbus:NAME)");
     }
-    try {
-      Configure(options);
-      Bind();
-    } catch (...) {
-      close(fd_);
-      throw;
-    }
+    Configure(options);  // a throw here still closes fd_: the base is constructed
+    Bind();
   }
-  ~SocketCanBus() override { close(fd_); }
 
   SendResult Send(const CanFrame& frame) override {
     const struct can_frame raw = ToLinux(frame);
@@ -53,30 +47,14 @@ class SocketCanBus final : public CanBus {
   }
 
   ReceiveResult Receive(CanFrame* frame, int timeout_ms) override {
-    struct pollfd p = {fd_, POLLIN, 0};
-    const int ready = poll(&p, 1, timeout_ms);
-    if (ready == 0 || (ready < 0 && errno == EINTR)) return ReceiveResult::kTimeout;
-    if (ready < 0) {
-      last_error_ = ErrnoText(name_, "poll", errno);
-      return ReceiveResult::kError;
-    }
     struct can_frame raw;
-    const ssize_t n = recv(fd_, &raw, sizeof(raw), MSG_DONTWAIT);
-    if (n < 0 && (errno == EAGAIN || errno == EINTR)) return ReceiveResult::kTimeout;
-    if (n != static_cast<ssize_t>(sizeof(raw))) {
-      last_error_ = n < 0 ? ErrnoText(name_, "recv", errno) : name_ + ": recv: short frame";
-      return ReceiveResult::kError;
-    }
+    const ReceiveResult r = ReceiveRecord(&raw, timeout_ms);
+    if (r != ReceiveResult::kFrame) return r;
     *frame = FromLinux(raw);
     ++counters_.received;
     if (frame->error) ++counters_.error_frames;
-    return ReceiveResult::kFrame;
+    return r;
   }
-
-  std::string Name() const override { return name_; }
-  std::string InterfaceName() const override { return interface_; }
-  std::string last_error() const override { return last_error_; }
-  CanBusCounters counters() const override { return counters_.Snapshot(); }
 
  private:
   void Configure(const CanBusOptions& options) {
@@ -122,12 +100,6 @@ class SocketCanBus final : public CanBus {
       throw CanError(ErrnoText(name_, "bind", errno));
     }
   }
-
-  std::string name_;
-  std::string interface_;
-  int fd_ = -1;
-  std::string last_error_;
-  AtomicCounters counters_;
 };
 
 }  // namespace

@@ -45,10 +45,12 @@ sockaddr_un Address(const std::string& path) {
   return addr;
 }
 
-class UnixBus final : public CanBus {
+class UnixBus final : public FdCanBus {
  public:
   UnixBus(const std::string& name, const CanBusOptions& options)
-      : name_("unixbus:" + name), folder_(BusFolder(name)), options_(options) {
+      : FdCanBus("unixbus:" + name, "unixbus:" + name),
+        folder_(BusFolder(name)),
+        options_(options) {
     if (name.find('/') != std::string::npos || name == "." || name == "..") {
       throw CanError(name_ + ": a bus name is one word without '/', got '" + name + "'");
     }
@@ -64,19 +66,14 @@ class UnixBus final : public CanBus {
     const sockaddr_un addr = Address(own_path_);
     unlink(own_path_.c_str());
     if (bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) < 0) {
-      const int e = errno;
-      close(fd_);
-      throw CanError(ErrnoText(name_, "bind " + own_path_, e));
+      throw CanError(ErrnoText(name_, "bind " + own_path_, errno));
     }
     if (options.receive_buffer_bytes > 0) {
       setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &options.receive_buffer_bytes,
                  sizeof(options.receive_buffer_bytes));
     }
   }
-  ~UnixBus() override {
-    close(fd_);
-    unlink(own_path_.c_str());
-  }
+  ~UnixBus() override { unlink(own_path_.c_str()); }
 
   SendResult Send(const CanFrame& frame) override {
     const struct can_frame raw = ToLinux(frame);
@@ -107,37 +104,22 @@ class UnixBus final : public CanBus {
     return SendResult::kOk;
   }
 
+  // Frames that do not pass the filters are dropped here, as the kernel would.
   ReceiveResult Receive(CanFrame* frame, int timeout_ms) override {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
     for (;;) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
           deadline - std::chrono::steady_clock::now());
-      struct pollfd p = {fd_, POLLIN, 0};
-      const int ready = poll(&p, 1, std::max<int>(0, static_cast<int>(left.count())));
-      if (ready == 0 || (ready < 0 && errno == EINTR)) return ReceiveResult::kTimeout;
-      if (ready < 0) {
-        last_error_ = ErrnoText(name_, "poll", errno);
-        return ReceiveResult::kError;
-      }
       struct can_frame raw;
-      const ssize_t n = recv(fd_, &raw, sizeof(raw), MSG_DONTWAIT);
-      if (n < 0 && (errno == EAGAIN || errno == EINTR)) continue;
-      if (n != static_cast<ssize_t>(sizeof(raw))) {
-        last_error_ = n < 0 ? ErrnoText(name_, "recv", errno) : name_ + ": recv: short record";
-        return ReceiveResult::kError;
-      }
+      const ReceiveResult r = ReceiveRecord(&raw, static_cast<int>(left.count()));
+      if (r != ReceiveResult::kFrame) return r;
       const CanFrame f = FromLinux(raw);
       if (!Passes(f, options_)) continue;
       *frame = f;
       ++counters_.received;
-      return ReceiveResult::kFrame;
+      return r;
     }
   }
-
-  std::string Name() const override { return name_; }
-  std::string InterfaceName() const override { return name_; }
-  std::string last_error() const override { return last_error_; }
-  CanBusCounters counters() const override { return counters_.Snapshot(); }
 
  private:
   // Rescans the folder only when it changed (a node joined or left).
@@ -160,16 +142,12 @@ class UnixBus final : public CanBus {
     closedir(dir);
   }
 
-  std::string name_;
   std::string folder_;
   CanBusOptions options_;
   std::string own_path_;
-  int fd_ = -1;
   std::mutex send_mutex_;
   std::vector<std::string> peers_;
   int64_t folder_mtime_ns_ = -1;
-  std::string last_error_;
-  AtomicCounters counters_;
 };
 
 }  // namespace
