@@ -101,7 +101,6 @@ struct PlanStatus {
   double distance_to_goal_m = 0.0;
   std::string detail;
   uint64_t mocap_frame_number = 0;  // mocap frame the last plan started from
-  uint64_t mocap_frame_number = 0;
 };
 
 // Enum names, one table each, for logs and tools ("stop", "pivot", "drive", ...).
