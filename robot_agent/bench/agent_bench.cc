@@ -114,9 +114,9 @@ int Run(const Args& args) {
   haul::dds::Participant participant(p);
   haul::msg::Publisher<haul::msg::RobotCommand> commands(participant);
   const int64_t ready_by = mono.NowNs() + 15000000000LL;
-  while ((commands.MatchedReaders() < 1 ||
-          peer.axis_state(0) != od::AxisState::kClosedLoopControl) &&
-         mono.NowNs() < ready_by) {
+  while (
+      (commands.MatchedReaders() < 1 || peer.axis_state(0) != od::AxisState::kClosedLoopControl) &&
+      mono.NowNs() < ready_by) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   if (commands.MatchedReaders() < 1 || peer.axis_state(0) != od::AxisState::kClosedLoopControl) {
@@ -164,10 +164,11 @@ int Run(const Args& args) {
   std::lock_guard<std::mutex> lock(mutex);
   std::printf("haul-agent-bench: %d commands at %.0f Hz over %.1f s on %s\n", total, args.rate_hz,
               wall_s, args.can.c_str());
-  std::printf("  command published -> Set_Input_Vel on the bus: median %.3f ms, p99 %.3f ms, "
-              "max %.3f ms (%zu of %d matched)\n",
-              Percentile(latencies_ms, 0.5), Percentile(latencies_ms, 0.99),
-              Percentile(latencies_ms, 1.0), latencies_ms.size(), total);
+  std::printf(
+      "  command published -> Set_Input_Vel on the bus: median %.3f ms, p99 %.3f ms, "
+      "max %.3f ms (%zu of %d matched)\n",
+      Percentile(latencies_ms, 0.5), Percentile(latencies_ms, 0.99), Percentile(latencies_ms, 1.0),
+      latencies_ms.size(), total);
   std::printf("  agent CPU: %.2f %% of one core\n", 100.0 * cpu_s / wall_s);
   std::printf("  agent memory: VmRSS %.1f MB, VmHWM (peak) %.1f MB\n", StatusMb(args.pid, "VmRSS"),
               StatusMb(args.pid, "VmHWM"));
