@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "cli_number.h"
 #include "haul/common/clock.h"
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
@@ -75,12 +76,9 @@ struct Args {
 };
 
 double ParseNumber(const std::string& flag, const std::string& text, double lo, double hi) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !(v >= lo && v <= hi)) {
-    Usage(flag + ": expected a number in " + std::to_string(lo) + ".." + std::to_string(hi) +
-          ", got '" + text + "'");
-  }
+  double v = 0.0;
+  const std::string error = haul::mocap::ParseNumberArg(flag, text, lo, hi, &v);
+  if (!error.empty()) Usage(error);
   return v;
 }
 

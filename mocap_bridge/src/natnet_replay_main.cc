@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cli_number.h"
 #include "haul/mocap_bridge/natnet_server.h"
 #include "haul/mocap_bridge/pcap_udp.h"
 #include "haul/mocap_bridge/sources.h"
@@ -52,12 +53,9 @@ struct Args {
 };
 
 double Number(const std::string& flag, const std::string& text, double lo, double hi) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !(v >= lo && v <= hi)) {
-    Usage(flag + ": expected a number in " + std::to_string(lo) + ".." + std::to_string(hi) +
-          ", got '" + text + "'");
-  }
+  double v = 0.0;
+  const std::string error = haul::mocap::ParseNumberArg(flag, text, lo, hi, &v);
+  if (!error.empty()) Usage(error);
   return v;
 }
 

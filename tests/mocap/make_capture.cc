@@ -149,16 +149,6 @@ int main(int argc, char** argv) {
     auto write = [&](int64_t t, uint16_t src, uint16_t dst, std::vector<uint8_t> payload) {
       writer.Write({t, server, client, src, dst, std::move(payload)});
     };
-    m::ServerInfo info;
-    info.app_name = "Motive";
-    info.app_version = {3, 1, 0, 0};
-    info.natnet_version = version;
-    info.has_connection_info = true;
-    info.clock_frequency_hz = 1000000;
-    info.data_port = static_cast<uint16_t>(data_port);
-    m::ModelDef models;
-    models.rigid_bodies = {
-        {"payload", 1, -1, {}}, {"robot1", 2, -1, {}}, {"robot2", 3, -1, {}}, {"chair", 9, -1, {}}};
     const auto cmd = static_cast<uint16_t>(command_port);
     const auto data = static_cast<uint16_t>(data_port);
     write(t0, cmd, data, m::EncodeServerInfo(MakeServerInfo(version, data_port)));
