@@ -5,6 +5,7 @@
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -122,13 +123,19 @@ class UnixBus final : public FdCanBus {
   }
 
  private:
-  // Rescans the folder only when it changed (a node joined or left).
+  // Rescans the folder when it changed (a node joined or left). Some filesystems (hostfs under
+  // user-mode Linux) keep whole-second times, so a folder changed in the last two seconds is
+  // rescanned every time: a second change within the same second would not show in its time.
   void RefreshPeers() {
     struct stat st;
     if (stat(folder_.c_str(), &st) < 0) return;
     const int64_t mtime_ns =
         static_cast<int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
-    if (mtime_ns == folder_mtime_ns_) return;
+    struct timespec now;
+    clock_gettime(CLOCK_REALTIME, &now);
+    const int64_t now_ns = static_cast<int64_t>(now.tv_sec) * 1000000000 + now.tv_nsec;
+    const bool recent = now_ns - mtime_ns < 2000000000;
+    if (mtime_ns == folder_mtime_ns_ && !recent) return;
     folder_mtime_ns_ = mtime_ns;
     peers_.clear();
     DIR* dir = opendir(folder_.c_str());

@@ -372,5 +372,26 @@ TEST_F(AgentTest, FullTransmitQueueIsCountedNotFatal) {
   EXPECT_GT(LastWheel(1), 0.0);
 }
 
+TEST_F(AgentTest, ErrorFramesAreFlaggedAndBusOffIsAFault) {
+  StartAndWaitReady();
+  Drive(0.2, 0.0, 0.3);
+  can::CanFrame lost;
+  lost.error = true;
+  lost.id = 0x02;  // CAN_ERR_LOSTARB
+  lost.len = 8;
+  agent_.OnFrame(lost, now_);
+  Drive(0.2, 0.0, 0.1);
+  EXPECT_NE(Status().fault_bits & msg::kFaultCanBus, 0u);
+  EXPECT_EQ(Status().state, msg::AgentState::kActive) << "a lost arbitration is not a fault";
+  EXPECT_NE(log_.find("CAN error frame: lost arbitration"), std::string::npos) << log_;
+  can::CanFrame bus_off = lost;
+  bus_off.id = 0x40;  // CAN_ERR_BUSOFF
+  agent_.OnFrame(bus_off, now_);
+  Drive(0.2, 0.0, 0.1);
+  EXPECT_EQ(Status().state, msg::AgentState::kFault);
+  EXPECT_EQ(LastWheel(1), 0.0);
+  EXPECT_EQ(agent_.counters().bus_error_frames, 2u);
+}
+
 }  // namespace
 }  // namespace haul::agent

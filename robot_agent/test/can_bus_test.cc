@@ -140,6 +140,38 @@ TEST(SocketCan, FailureNamesTheBusAndTheCall) {
       << error;
 }
 
+// Runs where vcan0 is up (tests/vcan/run_in_vcan.sh sets HAUL_REQUIRE_VCAN=1 there, so a
+// missing vcan0 fails instead of skipping).
+TEST(SocketCan, BusSemanticsAndFiltersOnVcan0) {
+  std::unique_ptr<CanBus> a, b, c, filtered;
+  try {
+    a = OpenCanBus("socketcan:vcan0");
+  } catch (const CanError& e) {
+    if (std::getenv("HAUL_REQUIRE_VCAN") != nullptr) FAIL() << e.what();
+    GTEST_SKIP() << "no vcan0 here (" << e.what() << "); the vcan run covers this";
+  }
+  b = OpenCanBus("socketcan:vcan0");
+  c = OpenCanBus("vcan0");
+  CanBusOptions only_node_1;
+  only_node_1.filters = {odrive::NodeFilter(1)};
+  only_node_1.receive_buffer_bytes = 64 * 1024;
+  filtered = OpenCanBus("socketcan:vcan0", only_node_1);
+  EXPECT_EQ(a->InterfaceName(), "vcan0");
+  ExpectBusSemantics(*a, *b, *c);
+  CanFrame got;
+  EXPECT_EQ(filtered->Receive(&got, 50), ReceiveResult::kTimeout) << "0x123 is node 9";
+  a->Send(odrive::EncodeHeartbeat(1, {0, odrive::AxisState::kIdle}));
+  ASSERT_EQ(filtered->Receive(&got, 200), ReceiveResult::kFrame);
+  EXPECT_EQ(got, odrive::EncodeHeartbeat(1, {0, odrive::AxisState::kIdle}));
+  CanFrame extended = Frame(0x021, 1);
+  extended.extended = true;
+  a->Send(extended);
+  EXPECT_EQ(filtered->Receive(&got, 50), ReceiveResult::kTimeout) << "filters pass 11-bit only";
+  ASSERT_EQ(b->Receive(&got, 200), ReceiveResult::kFrame);  // the heartbeat
+  ASSERT_EQ(b->Receive(&got, 200), ReceiveResult::kFrame);
+  EXPECT_EQ(got, extended);
+}
+
 TEST(CanFrameText, ErrorFramesAreDescribed) {
   CanFrame f;
   f.error = true;
