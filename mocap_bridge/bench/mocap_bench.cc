@@ -168,12 +168,20 @@ void BenchLatency(const haul::TeamConfig& team, double seconds) {
   }
   done = true;
   server_thread.join();
+  // The same write back to back, caches and CPU warm: what the DDS write itself costs.
+  m::LatencySamples warm;
+  for (int i = 0; i < 2000; ++i) {
+    const int64_t t = mono.NowNs();
+    publisher.Publish(out);
+    warm.Add(mono.NowNs() - t);
+  }
   std::printf(
       "bridge latency, packet received -> DDS write returned (240 Hz, 10 bodies, %d "
       "matched reader): %s\n",
       publisher.MatchedReaders(), latency.Summary().c_str());
   std::printf("  of which received -> MocapFrame ready (decode, map): %s\n",
               before_write.Summary().c_str());
+  std::printf("  DDS write alone, back to back (warm): %s\n", warm.Summary().c_str());
   kill(child, SIGKILL);
   waitpid(child, nullptr, 0);
 }
