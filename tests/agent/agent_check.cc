@@ -331,7 +331,9 @@ class Check {
                (acted >= 0 ? Ms(acted - published) : "never") +
                " after it was published; cmd_timeout_s + one period + stop_ramp_s = " +
                Ms(static_cast<int64_t>(budget_s * 1e9)) + ", slack " + Ms(kSlackS * 1e9) + ")");
-    const bool stale = (Status().fault_bits & haul::msg::kFaultCommandStale) != 0;
+    // The status that says so follows over DDS.
+    const bool stale =
+        WaitFor(0.5, [&] { return (Status().fault_bits & haul::msg::kFaultCommandStale) != 0; });
     Report(stale, "watchdog-status", stale ? "FAULT_COMMAND_STALE reported" : "not reported");
   }
 
