@@ -187,7 +187,8 @@ int main(int argc, char** argv) {
   try {
     team = LoadConfig(args, &spec, &up);
   } catch (const std::exception& e) {  // ConfigError, invalid_argument: the user's to fix
-    Usage(e.what());
+    std::fprintf(stderr, "haul-mocap-bridge: %s\n", e.what());
+    return 2;
   }
   try {
     return Run(args, team, spec, up);

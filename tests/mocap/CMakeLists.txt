@@ -33,6 +33,11 @@ if(HAUL_BUILD_TESTS)
   set_tests_properties(mocap_replay_test_multicast PROPERTIES TIMEOUT 45 SKIP_RETURN_CODE 77
     LABELS "integration;dds;mocap")
 
+  add_test(NAME mocap_cli_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mocap_cli_test.sh
+            $<TARGET_FILE:haul_mocap_bridge_main>)
+  set_tests_properties(mocap_cli_test PROPERTIES TIMEOUT 60 LABELS "integration;mocap")
+
   # libFuzzer over the decoder: compiled by clang++ on its own (the decoder needs only the
   # standard library), run for a bounded time by ctest.
   find_program(HAUL_CLANGXX NAMES clang++-14 clang++)
