@@ -42,7 +42,8 @@ class PcapSource final : public FrameSource {
   std::string Stats() const override {
     return SessionStats(session_) + "; capture: " + std::to_string(other_ports_) +
            " UDP datagrams on other ports, " + std::to_string(reader_.skipped()) +
-           " non-UDP packets, " + std::to_string(reader_.fragments()) + " IP fragments skipped";
+           " packets skipped (not UDP/IPv4), " + std::to_string(reader_.fragments()) +
+           " IP fragments";
   }
 
  private:

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <thread>
 
@@ -146,8 +147,79 @@ TEST(PcapSource, ReplaysFramesAndCountsBadPacketsWithoutStopping) {
   EXPECT_EQ(source->Next(1.0), FrameSource::Status::kEnd);
   EXPECT_EQ(source->Stats(),
             "frames 2, dropped 1 (truncated 1); capture: 1 UDP datagrams on other ports, 0 "
-            "non-UDP packets, 0 IP fragments skipped");
+            "packets skipped (not UDP/IPv4), 0 IP fragments");
   std::remove(path.c_str());
+}
+
+TEST(PcapSource, ReassemblesAFrameLargerThanTheMtu) {
+  const std::string path = TempPath("fragments.pcap");
+  FrameOfData big = Frame(3, 0.5f);
+  big.rigid_bodies.resize(100, big.rigid_bodies[0]);  // 3.8 kB: three 1500-byte fragments
+  big.rigid_bodies[99].x = 7.0f;
+  {
+    PcapUdpWriter w(path, 1500);
+    ServerInfo info;
+    info.natnet_version = kV41;
+    w.Write({0, 1, 2, 1510, 1511, EncodeServerInfo(info)});
+    w.Write({1, 1, 2, 1511, 1511, EncodeFrameOfData(big, kV41)});
+  }
+  SourceOptions o;
+  o.replay_speed = 0.0;
+  auto source = MakeSource(ParseSourceSpec("pcap:" + path), o);
+  ASSERT_EQ(source->Next(1.0), FrameSource::Status::kFrame) << source->Stats();
+  ASSERT_EQ(source->frame().bodies.size(), 100u);
+  EXPECT_EQ(source->frame().bodies[99].x, 7.0);
+  EXPECT_NE(source->Stats().find(", 3 IP fragments"), std::string::npos) << source->Stats();
+  std::remove(path.c_str());
+}
+
+// A pcapng file (libpcap reads it, but only writes pcap): the pcap's packets re-wrapped in a
+// section header, an interface description and one enhanced packet block each.
+void PcapToPcapng(const std::string& pcap_path, const std::string& pcapng_path) {
+  std::ifstream in(pcap_path, std::ios::binary);
+  std::vector<uint8_t> pcap((std::istreambuf_iterator<char>(in)), {});
+  std::vector<uint8_t> out;
+  auto u32 = [&](uint32_t v) {
+    out.insert(out.end(), {uint8_t(v), uint8_t(v >> 8), uint8_t(v >> 16), uint8_t(v >> 24)});
+  };
+  u32(0x0A0D0D0A), u32(28), u32(0x1A2B3C4D), u32(1), u32(0xFFFFFFFF), u32(0xFFFFFFFF), u32(28);
+  u32(1), u32(20), u32(1), u32(65535), u32(20);  // interface: Ethernet, snaplen
+  for (size_t at = 24; at + 16 <= pcap.size();) {
+    uint32_t sec, usec, caplen;
+    std::memcpy(&sec, &pcap[at], 4);
+    std::memcpy(&usec, &pcap[at + 4], 4);
+    std::memcpy(&caplen, &pcap[at + 8], 4);
+    const uint64_t ts = uint64_t{sec} * 1000000 + usec;
+    const uint32_t padded = (caplen + 3) / 4 * 4;
+    u32(6), u32(32 + padded), u32(0), u32(uint32_t(ts >> 32)), u32(uint32_t(ts)), u32(caplen),
+        u32(caplen);
+    out.insert(out.end(), pcap.begin() + long(at + 16), pcap.begin() + long(at + 16 + caplen));
+    out.resize(out.size() + (padded - caplen), 0);
+    u32(32 + padded);
+    at += 16 + caplen;
+  }
+  std::ofstream(pcapng_path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(out.data()), static_cast<std::streamsize>(out.size()));
+}
+
+TEST(PcapSource, ReadsPcapng) {
+  const std::string pcap = TempPath("ng.pcap"), pcapng = TempPath("ng.pcapng");
+  {
+    PcapUdpWriter w(pcap);
+    ServerInfo info;
+    info.natnet_version = kV41;
+    w.Write({1000, 1, 2, 1510, 1511, EncodeServerInfo(info)});
+    w.Write({2000, 1, 2, 1511, 1511, EncodeFrameOfData(Frame(77, 1.25f), kV41)});
+  }
+  PcapToPcapng(pcap, pcapng);
+  SourceOptions o;
+  o.replay_speed = 0.0;
+  auto source = MakeSource(ParseSourceSpec("pcap:" + pcapng), o);
+  ASSERT_EQ(source->Next(1.0), FrameSource::Status::kFrame) << source->Stats();
+  EXPECT_EQ(source->frame().frame_number, 77u);
+  EXPECT_EQ(source->frame().bodies[0].x, 1.25);
+  std::remove(pcap.c_str());
+  std::remove(pcapng.c_str());
 }
 
 TEST(CsvSource, GroupsRowsIntoFrames) {

@@ -19,7 +19,8 @@ struct UdpDatagram {
 
 // Reads the UDP/IPv4 datagrams of a capture, skipping everything else (and counting it).
 // Link types: Ethernet (with or without one VLAN tag), Linux cooked (SLL), raw IP, BSD loopback.
-// IP fragments cannot be reassembled here: they are skipped and counted.
+// IP fragments (a NatNet frame larger than the MTU) are reassembled, in any order; a datagram
+// whose fragments never all arrive is dropped (at most 64 are pending at once).
 class PcapUdpReader {
  public:
   // Throws std::runtime_error naming the file and libpcap's reason.
@@ -31,7 +32,7 @@ class PcapUdpReader {
   // The next UDP datagram; false at the end of the file (or on a read error, see error()).
   bool Next(UdpDatagram* out);
   uint64_t skipped() const { return skipped_; }      // not IPv4/UDP, or truncated headers
-  uint64_t fragments() const { return fragments_; }  // IP fragments, skipped
+  uint64_t fragments() const { return fragments_; }  // IP fragments read (and reassembled)
   const std::string& error() const { return error_; }
 
  private:
@@ -45,8 +46,11 @@ class PcapUdpReader {
 // Writes UDP/IPv4 datagrams as Ethernet frames into a pcap file with libpcap's pcap_dump.
 class PcapUdpWriter {
  public:
-  // Throws std::runtime_error naming the file when it cannot be created.
-  explicit PcapUdpWriter(const std::string& file_path);
+  // `mtu_bytes` 0: every datagram in one IP packet (don't-fragment set); else datagrams whose
+  // IP packet would exceed it are written as IP fragments, as they are on the wire.
+  // Throws std::runtime_error naming the file when it cannot be created, std::invalid_argument
+  // for an MTU below 68.
+  explicit PcapUdpWriter(const std::string& file_path, size_t mtu_bytes = 0);
   ~PcapUdpWriter();  // flushes and closes
   PcapUdpWriter(const PcapUdpWriter&) = delete;
   PcapUdpWriter& operator=(const PcapUdpWriter&) = delete;
