@@ -90,10 +90,28 @@ RobotConfig ParseRobot(const YamlNode& n) {
   return r;
 }
 
+// haul-planner's online-loop keys.
+void ParseOnlineLoop(const YamlNode& n, PlannerSettings* p) {
+  p->start_timeout_s = n.PositiveNumberOr("start_timeout_s", p->start_timeout_s);
+  if (n.Has("on_robot_loss")) {
+    const YamlNode v = n.Child("on_robot_loss");
+    if (!FromString(v.AsString(), &p->on_robot_loss)) {
+      v.Fail("expected stop or replan, got " + v.Describe());
+    }
+  }
+  p->heading_tolerance_rad = n.PositiveNumberOr("heading_tolerance_rad", p->heading_tolerance_rad);
+  p->heading_gain = n.NonNegativeNumberOr("heading_gain", p->heading_gain);
+  p->along_track_gain = n.NonNegativeNumberOr("along_track_gain", p->along_track_gain);
+  p->command_expiry_s = n.PositiveNumberOr("command_expiry_s", p->command_expiry_s);
+  p->goal_hold_s = n.NonNegativeNumberOr("goal_hold_s", p->goal_hold_s);
+}
+
 PlannerSettings ParsePlanner(const YamlNode& n) {
   n.ExpectKeys({"control_rate_hz", "steps", "step_time_s", "preset", "goal", "goal_tolerance_m",
                 "system_radius_m", "safety_margin_m", "mocap_timeout_s", "formation_tolerance_m",
-                "robot_status_timeout_s"});
+                "robot_status_timeout_s", "start_timeout_s", "on_robot_loss",
+                "heading_tolerance_rad", "heading_gain", "along_track_gain", "command_expiry_s",
+                "goal_hold_s"});
   PlannerSettings p;
   p.control_rate_hz = n.PositiveNumberOr("control_rate_hz", p.control_rate_hz);
   if (n.Has("steps")) {
@@ -113,6 +131,7 @@ PlannerSettings ParsePlanner(const YamlNode& n) {
   p.mocap_timeout_s = n.PositiveNumberOr("mocap_timeout_s", p.mocap_timeout_s);
   p.formation_tolerance_m = n.PositiveNumberOr("formation_tolerance_m", p.formation_tolerance_m);
   p.robot_status_timeout_s = n.PositiveNumberOr("robot_status_timeout_s", p.robot_status_timeout_s);
+  ParseOnlineLoop(n, &p);
   return p;
 }
 
@@ -244,6 +263,25 @@ void ValidateAgent(const TeamConfig& c, const std::string& at, const RobotConfig
   }
 }
 
+// A command must outlive one planner period, or every command dies before the next one.
+void ValidateOnlineLoop(const TeamConfig& c) {
+  const PlannerSettings& p = c.planner;
+  const double period_s = 1.0 / p.control_rate_hz;
+  if (p.command_expiry_s < period_s) {
+    Fail(c, "planner.command_expiry_s",
+         "expected at least one control period (" + std::to_string(period_s) + " s), got " +
+             std::to_string(p.command_expiry_s));
+  }
+  if (p.start_timeout_s > 600.0) {
+    Fail(c, "planner.start_timeout_s",
+         "expected at most 600 s, got " + std::to_string(p.start_timeout_s));
+  }
+  if (p.heading_tolerance_rad >= kPi / 2) {
+    Fail(c, "planner.heading_tolerance_rad",
+         "expected less than pi/2, got " + std::to_string(p.heading_tolerance_rad));
+  }
+}
+
 }  // namespace
 
 const char* ToString(CanProtocol protocol) {
@@ -258,6 +296,26 @@ bool FromString(const std::string& text, CanProtocol* protocol) {
   for (CanProtocol p : {CanProtocol::kOdriveCanSimple}) {
     if (text == ToString(p)) {
       *protocol = p;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* ToString(RobotLossPolicy policy) {
+  switch (policy) {
+    case RobotLossPolicy::kStop:
+      return "stop";
+    case RobotLossPolicy::kReplan:
+      return "replan";
+  }
+  return "unknown";
+}
+
+bool FromString(const std::string& text, RobotLossPolicy* policy) {
+  for (RobotLossPolicy p : {RobotLossPolicy::kStop, RobotLossPolicy::kReplan}) {
+    if (text == ToString(p)) {
+      *policy = p;
       return true;
     }
   }
@@ -347,6 +405,7 @@ void Validate(const TeamConfig& c) {
              std::to_string(1.0 / c.planner.control_rate_hz) + " s), got " +
              std::to_string(c.planner.mocap_timeout_s));
   }
+  ValidateOnlineLoop(c);
 }
 
 }  // namespace haul

@@ -231,5 +231,50 @@ TEST(TeamConfig, BadMocapValuesAreNamed) {
             "team.yaml: mocap.stream_timeout_s: expected a positive number, got 0");
 }
 
+TEST(TeamConfig, OnlineLoopKeysHaveDefaultsAndParse) {
+  const TeamConfig defaults = ParseTeamConfig(kGood, "team.yaml");
+  EXPECT_EQ(defaults.planner.on_robot_loss, RobotLossPolicy::kStop);
+  EXPECT_DOUBLE_EQ(defaults.planner.command_expiry_s, 0.1);
+  const TeamConfig c = ParseTeamConfig(
+      Replace(kGood, "planner: {goal: [5, 3, 0]}",
+              "planner: {goal: [5, 3, 0], on_robot_loss: replan, start_timeout_s: 4, "
+              "heading_tolerance_rad: 0.1, heading_gain: 3, along_track_gain: 0, "
+              "command_expiry_s: 0.2, goal_hold_s: 1}"),
+      "team.yaml");
+  EXPECT_EQ(c.planner.on_robot_loss, RobotLossPolicy::kReplan);
+  EXPECT_DOUBLE_EQ(c.planner.start_timeout_s, 4.0);
+  EXPECT_DOUBLE_EQ(c.planner.heading_tolerance_rad, 0.1);
+  EXPECT_DOUBLE_EQ(c.planner.heading_gain, 3.0);
+  EXPECT_DOUBLE_EQ(c.planner.along_track_gain, 0.0);
+  EXPECT_DOUBLE_EQ(c.planner.command_expiry_s, 0.2);
+  EXPECT_DOUBLE_EQ(c.planner.goal_hold_s, 1.0);
+}
+
+TEST(TeamConfig, RobotLossPolicyNamesRoundTrip) {
+  for (RobotLossPolicy p : {RobotLossPolicy::kStop, RobotLossPolicy::kReplan}) {
+    RobotLossPolicy back = RobotLossPolicy::kStop;
+    ASSERT_TRUE(FromString(ToString(p), &back));
+    EXPECT_EQ(back, p);
+  }
+  RobotLossPolicy unused;
+  EXPECT_FALSE(FromString("retry", &unused));
+}
+
+TEST(TeamConfig, BadOnlineLoopValuesAreNamed) {
+  auto error = [](const std::string& keys) {
+    return ErrorOf(
+        Replace(kGood, "planner: {goal: [5, 3, 0]}", "planner: {goal: [5, 3, 0], " + keys + "}"));
+  };
+  EXPECT_EQ(error("on_robot_loss: retry"),
+            "team.yaml: planner.on_robot_loss: expected stop or replan, got retry");
+  EXPECT_EQ(error("command_expiry_s: 0.01"),
+            "team.yaml: planner.command_expiry_s: expected at least one control period "
+            "(0.020000 s), got 0.010000");
+  EXPECT_EQ(error("heading_tolerance_rad: 2"),
+            "team.yaml: planner.heading_tolerance_rad: expected less than pi/2, got 2.000000");
+  EXPECT_EQ(error("start_timeout_s: 0"),
+            "team.yaml: planner.start_timeout_s: expected a positive number, got 0");
+}
+
 }  // namespace
 }  // namespace haul

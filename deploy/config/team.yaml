@@ -88,6 +88,14 @@ planner:
   mocap_timeout_s: 0.1         # no fresh mocap for this long: stop the team
   formation_tolerance_m: 0.05  # measured vs configured formation at start
   robot_status_timeout_s: 0.3  # no status from a robot for this long: stop the team
+  start_timeout_s: 10.0        # haul-planner waits this long for every mocap body and agent
+  on_robot_loss: stop          # robot lost (liveliness, status timeout, fault bit): stop the
+                               #   team and exit 3 | replan: drop it, re-measure, continue
+  heading_tolerance_rad: 0.05  # robots pivot until this close to the travel heading
+  heading_gain: 2.0            # 1/s: heading-correction yaw rate per rad of error (driving)
+  along_track_gain: 0.5        # 1/s: extra speed per m behind the plan (driving)
+  command_expiry_s: 0.1        # >= one control period; agents drop older commands
+  goal_hold_s: 0.5             # STOP this long at the goal, then exit 0
 
 obstacles:                     # circles in the world frame; radius 0 is a point obstacle
   - {x_m: 2.5, y_m: 1.9, radius_m: 0.0}

@@ -59,6 +59,12 @@ struct Obstacle {
   double radius_m = 0.0;  // 0: a point obstacle
 };
 
+// What haul-planner does when a robot is lost (liveliness, status timeout or a fault bit):
+// stop the team and exit, or stop, drop the robot, re-measure the formation and continue.
+enum class RobotLossPolicy : uint32_t { kStop = 0, kReplan = 1 };
+const char* ToString(RobotLossPolicy policy);                       // "stop", "replan"
+bool FromString(const std::string& text, RobotLossPolicy* policy);  // false: no such policy
+
 struct PlannerSettings {
   double control_rate_hz = 50.0;
   int steps = 20;                      // N, waypoints from start to goal
@@ -71,6 +77,14 @@ struct PlannerSettings {
   double mocap_timeout_s = 0.1;         // planner stops the team when mocap is older than this
   double formation_tolerance_m = 0.05;  // measured vs configured formation at start
   double robot_status_timeout_s = 0.3;
+  // haul-planner's online loop (planner/include/haul/planner/online.h).
+  double start_timeout_s = 10.0;  // bounded wait for every mocap body and agent at start
+  RobotLossPolicy on_robot_loss = RobotLossPolicy::kStop;
+  double heading_tolerance_rad = 0.05;  // robots pivot until within this of the travel heading
+  double heading_gain = 2.0;            // 1/s: yaw rate per rad of heading error while driving
+  double along_track_gain = 0.5;        // 1/s: speed per m of lag behind the plan
+  double command_expiry_s = 0.1;        // RobotCommand::expires_ns = created + this
+  double goal_hold_s = 0.5;             // STOP commands this long at the goal, then exit
 };
 
 struct DdsSettings {
