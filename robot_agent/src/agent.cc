@@ -363,7 +363,11 @@ class Agent::State {
     if (phase_ != Phase::kFault) fault_since_ns_ = now;
     phase_ = Phase::kFault;
     setpoint_ = {};
-    Log("", "FAULT: " + why + "; stopping the other wheel", now);
+    Log("",
+        "FAULT: " + why +
+            (failed_side >= 0 ? "; Estop sent to it, the other wheel held at zero"
+                              : "; wheels held at zero"),
+        now);
   }
 
   // ---- helpers ----

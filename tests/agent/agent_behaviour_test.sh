@@ -73,4 +73,17 @@ if [[ -n "$candump_pid" ]]; then
   grep -q " 02B#0200000002000000$" "$work/candump.log" || fail "candump saw no Set_Controller_Mode to node 1"
   grep -q " 027#0800000000000000$" "$work/candump.log" || fail "candump saw no CLOSED_LOOP_CONTROL to node 1"
 fi
+
+# No motor controllers on the bus: the start-up wait is bounded and says why, exit status 1.
+# (Last, so the notify socket above saw only the first run.)
+unset NOTIFY_SOCKET WATCHDOG_USEC
+lonely=$bus
+[[ "$bus" == unixbus:* ]] && lonely=unixbus:nobody-here
+start_status=0
+timeout 20 "$agent" --config "$work/team.yaml" --robot 1 --can "$lonely" >"$work/lonely.log" 2>&1 ||
+  start_status=$?
+echo "--- haul-agent without controllers (exit $start_status)"; cat "$work/lonely.log"
+[[ $start_status -eq 1 ]] || fail "without controllers the agent exited $start_status, not 1"
+grep -q "start failed: left motor controller (node 1) did not report closed-loop control within 3.0 s: no heartbeat heard; right motor controller (node 2) did not report" \
+  "$work/lonely.log" || fail "the start-up error does not name the silent controllers"
 echo "agent_behaviour_test ($bus): PASSED"
