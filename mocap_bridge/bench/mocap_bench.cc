@@ -118,6 +118,26 @@ void BenchSessionAndMapper(const haul::TeamConfig& team) {
   std::_Exit(0);
 }
 
+// Motive's part: frames of 10 bodies at 240 Hz to every client, until `done`.
+void ServeFrames(const haul::TeamConfig& team, const std::atomic<bool>& done) {
+  m::NatNetServerOptions options;
+  options.command_port = static_cast<uint16_t>(team.mocap.command_port);
+  options.data_port = static_cast<uint16_t>(team.mocap.data_port);
+  options.server_info.app_name = "bench";
+  options.server_info.natnet_version = {4, 1, 0, 0};
+  options.model_def = TenNames();
+  m::NatNetServer server(options);
+  std::vector<uint8_t> packet;
+  auto next = std::chrono::steady_clock::now();
+  for (int32_t k = 0; !done; ++k) {
+    server.Poll(0);
+    m::EncodeFrameOfData(TenBodies(k), options.server_info.natnet_version, &packet);
+    server.Send(packet);
+    next += std::chrono::microseconds(4167);  // 240 Hz
+    std::this_thread::sleep_until(next);
+  }
+}
+
 void BenchLatency(const haul::TeamConfig& team, double seconds) {
   const pid_t child = fork();
   if (child == 0) RunSubscriber(team);
@@ -125,25 +145,8 @@ void BenchLatency(const haul::TeamConfig& team, double seconds) {
       {team.dds.domain_id, team.dds.profiles_file, "haul_participant", "bench-bridge"});
   haul::msg::Publisher<haul::msg::MocapFrame> publisher(participant);
 
-  m::NatNetServerOptions server_options;
-  server_options.command_port = static_cast<uint16_t>(team.mocap.command_port);
-  server_options.data_port = static_cast<uint16_t>(team.mocap.data_port);
-  server_options.server_info.app_name = "bench";
-  server_options.server_info.natnet_version = {4, 1, 0, 0};
-  server_options.model_def = TenNames();
   std::atomic<bool> done{false};
-  std::thread server_thread([&] {
-    m::NatNetServer server(server_options);
-    std::vector<uint8_t> packet;
-    auto next = std::chrono::steady_clock::now();
-    for (int32_t k = 0; !done; ++k) {
-      server.Poll(0);
-      m::EncodeFrameOfData(TenBodies(k), server_options.server_info.natnet_version, &packet);
-      server.Send(packet);
-      next += std::chrono::microseconds(4167);  // 240 Hz
-      std::this_thread::sleep_until(next);
-    }
-  });
+  std::thread server_thread([&] { ServeFrames(team, done); });
 
   m::SourceOptions options;
   options.mocap = team.mocap;

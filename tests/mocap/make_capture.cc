@@ -101,6 +101,26 @@ void WriteSeeds(const std::string& dir) {
   WriteSeed(dir + "/keepalive", 0, m::EncodeEmpty(m::NatNetMessage::kKeepAlive));
 }
 
+// SERVERINFO and MODELDEF as the server's replies, a datagram of unrelated traffic, then the
+// frames at 120 Hz.
+void WriteCapture(const std::string& out, int frames, const m::NatNetVersion& version,
+                  int command_port, int data_port) {
+  m::PcapUdpWriter writer(out);
+  const uint32_t server = 0x0A000001, client = 0x0A000002;  // 10.0.0.1 -> 10.0.0.2
+  const int64_t t0 = 1700000000LL * 1000000000LL;
+  auto write = [&](int64_t t, uint16_t src, uint16_t dst, std::vector<uint8_t> payload) {
+    writer.Write({t, server, client, src, dst, std::move(payload)});
+  };
+  const auto cmd = static_cast<uint16_t>(command_port);
+  const auto data = static_cast<uint16_t>(data_port);
+  write(t0, cmd, data, m::EncodeServerInfo(MakeServerInfo(version, data_port)));
+  write(t0 + 1000000, cmd, data, m::EncodeModelDef(MakeModelDef(), version));
+  write(t0 + 1500000, 40000, 40001, {1, 2, 3});  // unrelated traffic: skipped by the replay
+  for (int k = 0; k < frames; ++k) {
+    write(t0 + 2000000 + k * 8333333LL, data, data, m::EncodeFrameOfData(Frame(k), version));
+  }
+}
+
 [[noreturn]] void Usage(const std::string& error) {
   std::fprintf(stderr,
                "haul-mocap-make-capture: %s\nusage: haul-mocap-make-capture --out FILE "
@@ -142,21 +162,7 @@ int main(int argc, char** argv) {
   }
   if (out.empty() || frames < 1 || argc % 2 == 0) Usage("--out FILE is required");
   try {
-    const m::NatNetVersion version = m::ParseNatNetVersion(version_text);
-    m::PcapUdpWriter writer(out);
-    const uint32_t server = 0x0A000001, client = 0x0A000002;  // 10.0.0.1 -> 10.0.0.2
-    const int64_t t0 = 1700000000LL * 1000000000LL;
-    auto write = [&](int64_t t, uint16_t src, uint16_t dst, std::vector<uint8_t> payload) {
-      writer.Write({t, server, client, src, dst, std::move(payload)});
-    };
-    const auto cmd = static_cast<uint16_t>(command_port);
-    const auto data = static_cast<uint16_t>(data_port);
-    write(t0, cmd, data, m::EncodeServerInfo(MakeServerInfo(version, data_port)));
-    write(t0 + 1000000, cmd, data, m::EncodeModelDef(MakeModelDef(), version));
-    write(t0 + 1500000, 40000, 40001, {1, 2, 3});  // unrelated traffic: skipped by the replay
-    for (int k = 0; k < frames; ++k) {
-      write(t0 + 2000000 + k * 8333333LL, data, data, m::EncodeFrameOfData(Frame(k), version));
-    }
+    WriteCapture(out, frames, m::ParseNatNetVersion(version_text), command_port, data_port);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "haul-mocap-make-capture: error: %s\n", e.what());
     return 1;
