@@ -161,11 +161,14 @@ class Process {
 
   // A command for this robot is acted on at once, on the DDS thread (Step does not block or
   // throw), so its frames leave without waiting for the loop's thread to be scheduled; the
-  // periodic step is then due one period later.
+  // periodic step is then due one period later. Commands faster than twice the control rate
+  // wait for the periodic step, so a runaway planner cannot flood the bus.
   void OnCommand(const msg::RobotCommand& c) {
-    agent_->OnCommand(c, mono_.NowNs());
+    const int64_t now = mono_.NowNs();
+    agent_->OnCommand(c, now);
     if (c.robot_id != loaded_.robot.id) return;
-    StepAndRecord(mono_.NowNs());
+    if (now - last_step_ns_.load() < period_ns_ / 2) return;
+    StepAndRecord(now);
     {
       std::lock_guard<std::mutex> lock(wake_mutex_);
       commanded_ = true;
@@ -189,6 +192,7 @@ class Process {
     std::lock_guard<std::mutex> lock(step_mutex_);
     if (stopping_) return;
     const StepReport report = agent_->Step(now);
+    last_step_ns_ = now;
     next_step_ns_ = now + period_ns_;
     if (report.command_rx_ns >= 0 && latencies_ns_.size() < 1000000) {
       latencies_ns_.push_back(mono_.NowNs() - report.command_rx_ns);
@@ -250,6 +254,7 @@ class Process {
   std::mutex step_mutex_;  // one Step at a time; guards latencies_ns_ and stopping_
   bool stopping_ = false;
   std::atomic<int64_t> next_step_ns_{0};
+  std::atomic<int64_t> last_step_ns_{0};
   std::mutex wake_mutex_;
   std::condition_variable wake_cv_;
   bool commanded_ = false;
