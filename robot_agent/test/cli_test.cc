@@ -75,5 +75,18 @@ TEST(AgentDryRun, RejectsATwistTheAgentWouldRejectAndAnUnknownRobot) {
                             " (ids: 1, 2, 3, 4)\n");
 }
 
+TEST(AgentDryRun, UnknownBusTransportIsNamedWithTheFlag) {
+  CliOptions o;
+  ASSERT_EQ(ParseCli({"--config", HAUL_TEAM_FILE, "--robot", "1", "--can", "udp:x", "--dry-run",
+                      "--twist", "0,0"},
+                     &o),
+            "");
+  std::ostringstream out, err;
+  EXPECT_EQ(RunDryRun(o, out, err), 2);
+  EXPECT_EQ(err.str(),
+            "haul-agent: --can: CAN bus 'udp:x': unknown transport 'udp' (expected "
+            "socketcan:IFACE or unixbus:NAME)\n");
+}
+
 }  // namespace
 }  // namespace haul::agent
