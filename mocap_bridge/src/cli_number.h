@@ -20,4 +20,13 @@ inline std::string ParseNumberArg(const std::string& flag, const std::string& te
   return flag + ": expected a number in " + range + ", got '" + text + "'";
 }
 
+// The number, or `usage(error)` (which exits) when it is not one in [lo, hi].
+inline double NumberOrUsage(const std::string& flag, const std::string& text, double lo, double hi,
+                            void (*usage)(const std::string&)) {
+  double v = 0.0;
+  const std::string error = ParseNumberArg(flag, text, lo, hi, &v);
+  if (!error.empty()) usage(error);
+  return v;
+}
+
 }  // namespace haul::mocap

@@ -19,6 +19,8 @@
 
 namespace {
 
+using haul::mocap::NumberOrUsage;
+
 volatile std::sig_atomic_t g_stop = 0;
 void OnSignal(int) { g_stop = 1; }
 
@@ -75,13 +77,6 @@ struct Args {
   long max_frames = 0;
 };
 
-double ParseNumber(const std::string& flag, const std::string& text, double lo, double hi) {
-  double v = 0.0;
-  const std::string error = haul::mocap::ParseNumberArg(flag, text, lo, hi, &v);
-  if (!error.empty()) Usage(error);
-  return v;
-}
-
 Args Parse(int argc, char** argv) {
   Args a;
   for (int i = 1; i < argc; ++i) {
@@ -98,10 +93,11 @@ Args Parse(int argc, char** argv) {
     const std::string value = argv[++i];
     if (flag == "--config") a.config_file = value;
     if (flag == "--source") a.source = value;
-    if (flag == "--speed") a.speed = ParseNumber(flag, value, 0.0, 1000.0);
+    if (flag == "--speed") a.speed = NumberOrUsage(flag, value, 0.0, 1000.0, Usage);
     if (flag == "--natnet-version") a.natnet_version = value;
     if (flag == "--up-axis") a.up_axis = value;
-    if (flag == "--max-frames") a.max_frames = static_cast<long>(ParseNumber(flag, value, 0, 1e12));
+    if (flag == "--max-frames")
+      a.max_frames = static_cast<long>(NumberOrUsage(flag, value, 0, 1e12, Usage));
   }
   if (!a.decode && a.config_file.empty()) Usage("--config is required to publish (or --decode)");
   return a;

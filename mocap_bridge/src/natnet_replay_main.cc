@@ -16,6 +16,8 @@
 
 namespace {
 
+using haul::mocap::NumberOrUsage;
+
 volatile std::sig_atomic_t g_stop = 0;
 void OnSignal(int) { g_stop = 1; }
 
@@ -52,13 +54,6 @@ struct Args {
   double wait_client_s = 10.0;
 };
 
-double Number(const std::string& flag, const std::string& text, double lo, double hi) {
-  double v = 0.0;
-  const std::string error = haul::mocap::ParseNumberArg(flag, text, lo, hi, &v);
-  if (!error.empty()) Usage(error);
-  return v;
-}
-
 Args Parse(int argc, char** argv) {
   Args a;
   for (int i = 1; i < argc; ++i) {
@@ -71,17 +66,17 @@ Args Parse(int argc, char** argv) {
     } else if (flag == "--bind") {
       a.server.bind_address = v;
     } else if (flag == "--command-port") {
-      a.server.command_port = static_cast<uint16_t>(Number(flag, v, 1, 65535));
+      a.server.command_port = static_cast<uint16_t>(NumberOrUsage(flag, v, 1, 65535, Usage));
     } else if (flag == "--data-port") {
-      a.server.data_port = static_cast<uint16_t>(Number(flag, v, 1, 65535));
+      a.server.data_port = static_cast<uint16_t>(NumberOrUsage(flag, v, 1, 65535, Usage));
     } else if (flag == "--multicast") {
       a.server.multicast_group = v;
     } else if (flag == "--speed") {
-      a.speed = Number(flag, v, 0, 1000);
+      a.speed = NumberOrUsage(flag, v, 0, 1000, Usage);
     } else if (flag == "--natnet-version") {
       a.natnet_version = v;
     } else if (flag == "--wait-client-s") {
-      a.wait_client_s = Number(flag, v, 0, 3600);
+      a.wait_client_s = NumberOrUsage(flag, v, 0, 3600, Usage);
     } else {
       Usage("unknown flag '" + flag + "'");
     }
