@@ -30,3 +30,22 @@ haul_warnings(haul_baselines)
 haul_add_test(planner_mpc_test SOURCES test/mpc_test.cc LIBS haul::baselines)
 target_include_directories(planner_mpc_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 haul_add_test(planner_formation_test SOURCES test/formation_test.cc LIBS haul::planner)
+
+# haul::planner_online: haul-planner's receding-horizon loop on measured poses (DDS-free, driven
+# by the clock it is given), and the haul-planner process around it.
+add_library(haul_planner_online src/online.cc src/online_inputs.cc)
+add_library(haul::planner_online ALIAS haul_planner_online)
+target_include_directories(haul_planner_online
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(haul_planner_online PUBLIC haul::planner haul::idl haul::common)
+haul_warnings(haul_planner_online)
+# TeamWorld: a kinematic team under a payload for the online tests, the fake team of
+# tests/planner and the benchmark.
+add_library(haul_planner_team_world STATIC test/team_world.cc)
+target_include_directories(haul_planner_team_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/test)
+target_link_libraries(haul_planner_team_world PUBLIC haul::idl haul::common)
+haul_warnings(haul_planner_team_world)
+haul_add_test(planner_online_test SOURCES test/online_test.cc
+  LIBS haul::planner_online haul_planner_team_world)
+
