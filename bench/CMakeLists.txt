@@ -3,11 +3,17 @@ add_library(haul_bench
   src/json_writer.cc
   src/report.cc
   src/cli.cc
+  src/compare.cc
+  src/flags.cc
+  src/svg_plot.cc
+  src/sweep.cc
 )
 add_library(haul::bench ALIAS haul_bench)
 target_include_directories(haul_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(haul_bench PUBLIC haul::sim haul::planner haul::common)
+target_link_libraries(haul_bench PUBLIC haul::sim haul::planner haul::baselines haul::common)
 haul_warnings(haul_bench)
+target_compile_definitions(haul_bench PRIVATE
+  HAUL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/bench/scenarios")
 
 add_executable(haul_bench_cli src/main.cc)
 set_target_properties(haul_bench_cli PROPERTIES OUTPUT_NAME haul-bench)
@@ -16,4 +22,7 @@ haul_warnings(haul_bench_cli)
 
 haul_add_test(bench_cli_test SOURCES test/cli_test.cc LIBS haul::bench)
 target_compile_definitions(bench_cli_test PRIVATE
+  HAUL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/bench/scenarios")
+haul_add_test(bench_compare_test SOURCES test/compare_test.cc LIBS haul::bench TIMEOUT 300)
+target_compile_definitions(bench_compare_test PRIVATE
   HAUL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/bench/scenarios")

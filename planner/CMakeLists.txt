@@ -20,7 +20,7 @@ haul_add_test(planner_planner_test SOURCES test/planner_test.cc LIBS haul::plann
 
 # haul::baselines: the paper's MPC-C and MPC-P baselines on NLopt (AUGLAG and COBYLA), behind
 # the same Planner interface as the factor graph.
-add_library(haul_baselines src/mpc.cc)
+add_library(haul_baselines src/mpc.cc src/methods.cc)
 add_library(haul::baselines ALIAS haul_baselines)
 target_include_directories(haul_baselines
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -49,3 +49,7 @@ haul_warnings(haul_planner_team_world)
 haul_add_test(planner_online_test SOURCES test/online_test.cc
   LIBS haul::planner_online haul_planner_team_world)
 
+add_executable(haul_planner_main src/planner_main.cc)
+set_target_properties(haul_planner_main PROPERTIES OUTPUT_NAME haul-planner)
+target_link_libraries(haul_planner_main PRIVATE haul::planner_online haul::idl haul::common)
+haul_warnings(haul_planner_main)

@@ -9,66 +9,19 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "compare.h"
+#include "flags.h"
 #include "haul/common/yaml_config.h"
 #include "haul/planner/formation.h"
+#include "haul/planner/methods.h"
 #include "haul/planner/planner.h"
 #include "haul/sim/metrics.h"
 #include "haul/sim/mission.h"
 #include "report.h"
+#include "sweep.h"
 
 namespace haul::bench {
 namespace {
-
-// A usage error: reported with the usage hint and exit code 2.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-struct ParsedFlags {
-  std::map<std::string, std::string> values;
-  std::set<std::string> switches;
-};
-
-// Accepts "--flag value" for `valued` flags and "--flag" for `switches`.
-ParsedFlags ParseFlags(const std::vector<std::string>& args, size_t first,
-                       const std::set<std::string>& valued, const std::set<std::string>& switches) {
-  ParsedFlags parsed;
-  for (size_t i = first; i < args.size(); ++i) {
-    const std::string& flag = args[i];
-    if (switches.count(flag) != 0) {
-      parsed.switches.insert(flag);
-    } else if (valued.count(flag) != 0) {
-      if (i + 1 >= args.size()) throw UsageError(flag + " needs a value");
-      parsed.values[flag] = args[++i];
-    } else {
-      throw UsageError("unknown flag '" + flag + "'");
-    }
-  }
-  return parsed;
-}
-
-int ParseCount(const ParsedFlags& flags, const std::string& flag, int fallback) {
-  const auto it = flags.values.find(flag);
-  if (it == flags.values.end()) return fallback;
-  size_t used = 0;
-  long value = 0;
-  try {
-    value = std::stol(it->second, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != it->second.size() || value < 1 || value > 100000000) {
-    throw UsageError(flag + " expects a whole number >= 1, got '" + it->second + "'");
-  }
-  return static_cast<int>(value);
-}
-
-void WriteFile(const std::string& path, const std::string& text) {
-  std::ofstream file(path);
-  file << text;
-  if (!file) throw std::runtime_error("cannot write --json file '" + path + "'");
-}
 
 sim::Scenario ScenarioFromFlags(const ParsedFlags& flags) {
   const auto file = flags.values.find("--scenario");
@@ -130,7 +83,7 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   out << MetricsTable(report);
   if (repeats > 1) out << RepeatLine(totals_ms);
   if (const auto json = flags.values.find("--json"); json != flags.values.end()) {
-    WriteFile(json->second, MetricsJson(report));
+    WriteTextFile("--json", json->second, MetricsJson(report));
   }
   return kExitOk;
 }
@@ -176,15 +129,40 @@ std::string UsageText() {
 Commands:
   run       run one offline mission and print its metrics
   mapping   time the per-robot mapping (ns per robot)
+  table1    the paper's Table I: Experiment 1 with fg and the four MPC variants, interleaved
+  scalability  the paper's Fig. 4: time against robots and against obstacles (tables, SVG)
+  sweep     exhaustive parameter search over a YAML grid, best set per method
 
 run flags:
   --scenario FILE   scenario YAML (required; format in bench/scenarios/README.md)
-  --method NAME     planning method; known: fg (default fg)
+  --method NAME     planning method: fg (default), mpc-c-g, mpc-c-gf, mpc-p-g, mpc-p-gf
   --json OUT        also write the metrics as one JSON object to OUT
   --steps N         override the scenario's number of steps N (whole number >= 1)
   --loop MODE       override the loop: step (the paper's) or continuous
   --repeat K        run the mission K times in-process (warm caches); report the last run
                     and every run's solver total (default 1: one cold run)
+  --quiet           no progress on stderr
+
+table1 flags:
+  --scenario FILE   default bench/scenarios/exp1_table1.yaml (the paper's straight reference)
+  --repeat K        interleaved runs per method (default 5); times are medians
+  --json OUT        a list of objects with the run --json keys, one per method
+  --quiet           no progress on stderr
+
+scalability flags:
+  --scenario FILE   default bench/scenarios/exp1_table1.yaml
+  --robots LIST     robot counts (default 4,8,16,32,64,128; five obstacles)
+  --obstacles LIST  obstacle counts in 1..7 (default 1,...,7; the five paper obstacles in
+                    order, then (6, -0.4) and (1.5, 0.35); four robots)
+  --methods LIST    default fg,mpc-c-g,mpc-p-g (fg first: percentages are relative to it)
+  --repeat K        interleaved runs per cell (default 5); times are medians
+  --json OUT        one object per cell and method
+  --svg-dir DIR     write fig4_time_vs_robots.svg and fig4_time_vs_obstacles.svg there
+  --quiet           no progress on stderr
+
+sweep flags:
+  --grid FILE       the grid (format in bench/src/sweep.h and bench/scenarios/README.md)
+  --json OUT        best set per method as JSON
   --quiet           no progress on stderr
 
 mapping flags:
@@ -215,7 +193,11 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
     }
     if (args[0] == "run") return Run(args, out, err);
     if (args[0] == "mapping") return Mapping(args, out);
-    throw UsageError("unknown command '" + args[0] + "' (known: run, mapping)");
+    if (args[0] == "table1") return Table1(args, out, err);
+    if (args[0] == "scalability") return Scalability(args, out, err);
+    if (args[0] == "sweep") return Sweep(args, out, err);
+    throw UsageError("unknown command '" + args[0] +
+                     "' (known: run, mapping, table1, scalability, sweep)");
   } catch (const UsageError& e) {
     err << "haul-bench: " << e.what() << "\n(see haul-bench --help)\n";
     return kExitUsage;

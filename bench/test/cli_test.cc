@@ -52,7 +52,7 @@ TEST(Cli, UnknownFlagsAndBadValuesExitWithTwo) {
   EXPECT_NE(o.err.find("unknown flag '--fast'"), std::string::npos) << o.err;
   o = Cli({"run", "--scenario", kExp2, "--method", "mpc"});
   EXPECT_EQ(o.code, kExitUsage);
-  EXPECT_NE(o.err.find("--method: unknown method 'mpc' (known: fg)"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("--method: unknown method 'mpc' (known: fg, mpc-c-g, mpc-c-gf, mpc-p-g, mpc-p-gf)"), std::string::npos) << o.err;
   o = Cli({"run", "--scenario", kExp2, "--steps", "ten"});
   EXPECT_EQ(o.code, kExitUsage);
   EXPECT_NE(o.err.find("--steps expects a whole number >= 1, got 'ten'"), std::string::npos);

@@ -330,14 +330,4 @@ bool FactorGraphPlanner::Impl::StiffenViolatedObstacles() {
   return changed;
 }
 
-std::vector<std::string> PlannerMethods() { return {"fg"}; }
-
-std::unique_ptr<Planner> MakePlanner(std::string_view method, const FactorGraphOptions& options) {
-  if (method == "fg") return std::make_unique<FactorGraphPlanner>(options);
-  std::string known;
-  for (const std::string& name : PlannerMethods()) known += (known.empty() ? "" : ", ") + name;
-  throw std::invalid_argument("unknown method '" + std::string(method) + "' (known: " + known +
-                              ")");
-}
-
 }  // namespace haul::planner

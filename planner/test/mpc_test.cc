@@ -1,5 +1,7 @@
 #include "haul/planner/mpc.h"
 
+#include "haul/planner/methods.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
@@ -160,6 +162,19 @@ TEST(MpcPlanner, ConstrainedGradientStepKeepsClearanceAndFollowsTheModel) {
   EXPECT_NEAR(r.poses_W[1].y_m, 8.0 * r.controls_W[0].vy_mps, 1e-3);
   EXPECT_GT(r.summary.iterations, 0);
   EXPECT_GT(r.summary.solve_time_s, 0.0);
+}
+
+TEST(MakePlanner, BuildsEveryMethodByNameAndRejectsUnknownOnes) {
+  for (const std::string& method : PlannerMethods()) {
+    EXPECT_EQ(MakePlanner(method, FactorGraphOptions{})->name(), method);
+  }
+  try {
+    MakePlanner("mpc-c", FactorGraphOptions{});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "unknown method 'mpc-c' (known: fg, mpc-c-g, mpc-c-gf, mpc-p-g, mpc-p-gf)");
+  }
 }
 
 }  // namespace

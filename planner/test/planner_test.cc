@@ -251,16 +251,6 @@ TEST(Presets, PaperTableUsesTheTableVariances) {
   EXPECT_EQ(PresetNoise(Preset::kReferenceCode).terminal[0], 1e-3);
 }
 
-TEST(MakePlanner, RejectsUnknownMethodsByName) {
-  EXPECT_EQ(MakePlanner("fg", FactorGraphOptions{})->name(), "fg");
-  try {
-    MakePlanner("mpc-c", FactorGraphOptions{});
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "unknown method 'mpc-c' (known: fg)");
-  }
-}
-
 TEST(PlanningReference, GoesAroundBlockingObstaclesAndKeepsTheStraightLineOtherwise) {
   ProblemOptions options;
   Task task = Experiment1Task();

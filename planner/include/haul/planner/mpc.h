@@ -43,7 +43,9 @@ struct MpcWeights {
 struct MpcOptions {
   MpcFormulation formulation = MpcFormulation::kConstrained;
   MpcAlgorithm algorithm = MpcAlgorithm::kGradient;
-  MpcLocalOptimizer local_optimizer = MpcLocalOptimizer::kLbfgs;
+  // MMA, because on Experiment 1's overlapping safety discs AUGLAG + L-BFGS ends in FAILURE
+  // and halts the mission, and AUGLAG + SLSQP runs away (both measured); MMA reaches the goal.
+  MpcLocalOptimizer local_optimizer = MpcLocalOptimizer::kMma;
   MpcTerminalTarget terminal_target = MpcTerminalTarget::kReferenceAtHorizon;
   int horizon_steps = 2;  // h (the paper's 2)
   MpcWeights weights;

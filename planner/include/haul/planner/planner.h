@@ -89,9 +89,4 @@ class FactorGraphPlanner final : public Planner {
   std::unique_ptr<Impl> impl_;
 };
 
-// Names accepted by MakePlanner; "fg" is the only method so far.
-std::vector<std::string> PlannerMethods();
-// Throws std::invalid_argument naming the unknown method and the known ones.
-std::unique_ptr<Planner> MakePlanner(std::string_view method, const FactorGraphOptions& options);
-
 }  // namespace haul::planner
