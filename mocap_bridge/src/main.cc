@@ -3,9 +3,11 @@
 // 1 runtime failure (socket, file, DDS), 2 bad arguments or configuration.
 
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "cli_number.h"
@@ -53,6 +55,8 @@ constexpr const char* kUsage =
     "  --natnet-version V      auto (from SERVERINFO; default) or 3.1, 4.1, ... for captures\n"
     "                          without SERVERINFO (overrides mocap.natnet_version)\n"
     "  --up-axis y|z           the axis Motive streams as up (overrides mocap.up_axis)\n"
+    "  --command-port P        Motive's command port (overrides mocap.command_port)\n"
+    "  --data-port P           Motive's data port (overrides mocap.data_port)\n"
     "  --max-frames N          stop after N frames (0: no limit)\n"
     "  --help                  this text\n";
 
@@ -74,6 +78,8 @@ struct Args {
   double speed = 1.0;
   std::optional<std::string> natnet_version;
   std::optional<std::string> up_axis;
+  std::optional<uint32_t> command_port;
+  std::optional<uint32_t> data_port;
   long max_frames = 0;
 };
 
@@ -87,7 +93,8 @@ Args Parse(int argc, char** argv) {
       continue;
     }
     const bool known = flag == "--config" || flag == "--source" || flag == "--speed" ||
-                       flag == "--natnet-version" || flag == "--up-axis" || flag == "--max-frames";
+                       flag == "--natnet-version" || flag == "--up-axis" ||
+                       flag == "--max-frames" || flag == "--command-port" || flag == "--data-port";
     if (!known) Usage("unknown flag '" + flag + "'");
     if (i + 1 >= argc) Usage(flag + ": missing value");
     const std::string value = argv[++i];
@@ -96,6 +103,12 @@ Args Parse(int argc, char** argv) {
     if (flag == "--speed") a.speed = NumberOrUsage(flag, value, 0.0, 1000.0, Usage);
     if (flag == "--natnet-version") a.natnet_version = value;
     if (flag == "--up-axis") a.up_axis = value;
+    if (flag == "--command-port") {
+      a.command_port = static_cast<uint32_t>(NumberOrUsage(flag, value, 1, 65535, Usage));
+    }
+    if (flag == "--data-port") {
+      a.data_port = static_cast<uint32_t>(NumberOrUsage(flag, value, 1, 65535, Usage));
+    }
     if (flag == "--max-frames")
       a.max_frames = static_cast<long>(NumberOrUsage(flag, value, 0, 1e12, Usage));
   }
@@ -113,6 +126,14 @@ haul::TeamConfig LoadConfig(const Args& args, haul::mocap::SourceSpec* spec,
     team.mocap.natnet_version = *args.natnet_version;
   }
   if (args.up_axis) team.mocap.up_axis = *args.up_axis;
+  if (args.command_port) team.mocap.command_port = *args.command_port;
+  if (args.data_port) team.mocap.data_port = *args.data_port;
+  if (team.mocap.command_port == team.mocap.data_port) {
+    throw std::invalid_argument(
+        "--command-port and --data-port: expected two different ports, "
+        "both are " +
+        std::to_string(team.mocap.data_port));
+  }
   if (!haul::mocap::FromString(team.mocap.up_axis, up)) {
     throw std::invalid_argument("--up-axis: expected y or z, got '" + team.mocap.up_axis + "'");
   }
