@@ -41,7 +41,21 @@ if(HAUL_BUILD_TESTS)
   # libFuzzer over the decoder: compiled by clang++ on its own (the decoder needs only the
   # standard library), run for a bounded time by ctest.
   find_program(HAUL_CLANGXX NAMES clang++-14 clang++)
-  if(HAUL_CLANGXX)
+  if(HAUL_CLANGXX AND NOT DEFINED HAUL_CLANG_FUZZER_WORKS)
+    # clang without its libFuzzer runtime (libclang-rt-*-dev) would break the whole build.
+    set(probe ${CMAKE_CURRENT_BINARY_DIR}/fuzzer_probe.cc)
+    file(WRITE ${probe} "#include <cstdint>\n#include <cstddef>\nextern \"C\" int "
+         "LLVMFuzzerTestOneInput(const uint8_t*, size_t) { return 0; }\n")
+    execute_process(
+      COMMAND ${HAUL_CLANGXX} -fsanitize=fuzzer,address,undefined ${probe} -o ${probe}.bin
+      RESULT_VARIABLE probe_status OUTPUT_QUIET ERROR_QUIET)
+    if(probe_status EQUAL 0)
+      set(HAUL_CLANG_FUZZER_WORKS ON CACHE INTERNAL "clang++ links -fsanitize=fuzzer")
+    else()
+      set(HAUL_CLANG_FUZZER_WORKS OFF CACHE INTERNAL "clang++ links -fsanitize=fuzzer")
+    endif()
+  endif()
+  if(HAUL_CLANGXX AND HAUL_CLANG_FUZZER_WORKS)
     set(fuzzer ${CMAKE_CURRENT_BINARY_DIR}/haul-natnet-fuzzer)
     set(encoder ${PROJECT_SOURCE_DIR}/mocap_bridge/src/natnet_encode.cc)
     add_custom_command(OUTPUT ${fuzzer}
@@ -60,6 +74,6 @@ if(HAUL_BUILD_TESTS)
               $<TARGET_FILE:haul_mocap_make_capture> 30)
     set_tests_properties(mocap_natnet_fuzz PROPERTIES TIMEOUT 120 LABELS "fuzz;mocap")
   else()
-    message(STATUS "clang++ not found: the NatNet decoder fuzzer is not built")
+    message(STATUS "no clang++ with libFuzzer: the NatNet decoder fuzzer is not built")
   endif()
 endif()
