@@ -53,3 +53,8 @@ add_executable(haul_planner_main src/planner_main.cc)
 set_target_properties(haul_planner_main PROPERTIES OUTPUT_NAME haul-planner)
 target_link_libraries(haul_planner_main PRIVATE haul::planner_online haul::idl haul::common)
 haul_warnings(haul_planner_main)
+
+add_executable(haul_planner_main src/planner_main.cc)
+set_target_properties(haul_planner_main PROPERTIES OUTPUT_NAME haul-planner)
+target_link_libraries(haul_planner_main PRIVATE haul::planner_online haul::idl haul::common)
+haul_warnings(haul_planner_main)

@@ -591,6 +591,15 @@ OnlineOutputs OnlineController::Tick(const OnlineTime& now, const OnlineInputs& 
   return out;
 }
 
+void OnlineController::Abort(int exit_code, const std::string& why) {
+  Impl& s = *impl_;
+  if (s.done || s.state == OnlineState::kGoal || s.state == OnlineState::kStopped) return;
+  OnlineOutputs unused;
+  s.out = &unused;
+  s.End(OnlineState::kStopped, exit_code, why);
+  s.out = nullptr;
+}
+
 OnlineState OnlineController::state() const { return impl_->state; }
 bool OnlineController::done() const { return impl_->done; }
 int OnlineController::exit_code() const { return impl_->exit_code; }

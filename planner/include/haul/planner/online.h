@@ -128,6 +128,9 @@ class OnlineController {
   OnlineController& operator=(const OnlineController&) = delete;
 
   OnlineOutputs Tick(const OnlineTime& now, const OnlineInputs& inputs);
+  // Ends the mission from outside (a signal, a time limit): the next ticks send STOP for
+  // goal_hold_s, then done() with `exit_code` and `why`. No effect once stopping or done.
+  void Abort(int exit_code, const std::string& why);
 
   OnlineState state() const;
   bool done() const;                        // nothing more to send; the process may exit

@@ -1,0 +1,270 @@
+// haul-planner: the team's online receding-horizon planner (planner/include/haul/planner/online.h)
+// on DDS. Reads MocapFrame and every RobotStatus, runs OnlineController at planner.control_rate_hz
+// and publishes one RobotCommand per robot per tick and a PlanStatus.
+//
+//   haul-planner --config FILE [--max-duration-s S] [--domain ID]
+//
+// Exit codes: 0 goal reached; 3 mission stopped by a fault (team stopped); 2 usage, config, or a
+// measured formation that disagrees with the config; 1 other failure (signal, time limit, DDS).
+// Every exit prints one line "haul-planner: exit N: why" on stderr, after a timing summary.
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "haul/common/clock.h"
+#include "haul/common/team_config.h"
+#include "haul/common/yaml_config.h"
+#include "haul/idl/topics.h"
+#include "haul/planner/online.h"
+
+namespace {
+
+using haul::planner::OnlineController;
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+void OnSignal(int signal) { g_stop_signal = signal; }
+
+struct Args {
+  std::string config;
+  double max_duration_s = 0.0;  // 0: no limit
+  int domain_id = -1;           // -1: the team file's
+};
+
+constexpr const char* kUsage =
+    "usage: haul-planner --config FILE [--max-duration-s S] [--domain ID]\n"
+    "  --config FILE       team file (deploy/config/team.yaml)\n"
+    "  --max-duration-s S  stop the team and exit 1 after S seconds (default: no limit)\n"
+    "  --domain ID         DDS domain 0..232 (default: dds.domain_id of the team file)\n"
+    "exit: 0 goal reached, 3 stopped by a fault, 2 usage/config/formation error, 1 other\n";
+
+[[noreturn]] void UsageError(const std::string& error) {
+  std::fprintf(stderr, "haul-planner: %s\n%s", error.c_str(), kUsage);
+  std::fprintf(stderr, "haul-planner: exit 2: %s\n", error.c_str());
+  std::exit(haul::planner::kExitConfig);
+}
+
+double ParseNumber(const std::string& flag, const std::string& text, double lo, double hi) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(v >= lo && v <= hi)) {
+    UsageError(flag + ": expected a number in " + std::to_string(lo) + ".." + std::to_string(hi) +
+               ", got '" + text + "'");
+  }
+  return v;
+}
+
+Args Parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") {
+      std::printf("%s", kUsage);
+      std::exit(0);
+    }
+    if (flag != "--config" && flag != "--max-duration-s" && flag != "--domain") {
+      UsageError("unknown flag '" + flag + "'");
+    }
+    if (i + 1 >= argc) UsageError(flag + ": missing value");
+    const std::string value = argv[++i];
+    if (flag == "--config") a.config = value;
+    if (flag == "--max-duration-s") a.max_duration_s = ParseNumber(flag, value, 0.001, 1e6);
+    if (flag == "--domain") a.domain_id = static_cast<int>(ParseNumber(flag, value, 0, 232));
+    if (flag == "--domain" && value.find('.') != std::string::npos) {
+      UsageError("--domain: expected an integer, got '" + value + "'");
+    }
+  }
+  if (a.config.empty()) UsageError("--config FILE is required");
+  return a;
+}
+
+// The latest inputs, written by DDS callbacks and copied by the loop once per tick.
+class InputStore {
+ public:
+  explicit InputStore(const haul::Clock& mono) : mono_(mono) {}
+  void OnMocap(const haul::msg::MocapFrame& frame) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    inputs_.mocap = {true, frame, mono_.NowNs()};
+  }
+  void OnStatus(const haul::msg::RobotStatus& status) {
+    if (!haul::msg::CheckRobotStatus(status).empty()) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++rejected_statuses_;  // counted, not used: a bad status ages like a missing one
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    inputs_.statuses[status.robot_id] = {status, mono_.NowNs()};
+  }
+  haul::planner::OnlineInputs Snapshot() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return inputs_;
+  }
+  uint64_t rejected_statuses() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return rejected_statuses_;
+  }
+
+ private:
+  const haul::Clock& mono_;
+  mutable std::mutex mutex_;
+  haul::planner::OnlineInputs inputs_;
+  uint64_t rejected_statuses_ = 0;
+};
+
+double Percentile(std::vector<double> values, double fraction) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const size_t at = static_cast<size_t>(fraction * static_cast<double>(values.size() - 1) + 0.5);
+  return values[std::min(at, values.size() - 1)];
+}
+
+double CpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + t.tv_usec * 1e-6; };
+  return s(usage.ru_utime) + s(usage.ru_stime);
+}
+
+struct LoopStats {
+  std::vector<double> tick_ms;   // whole tick: copy inputs, controller, publish
+  std::vector<double> solve_ms;  // around the solver only (SolveSummary), ticks that solved
+  int overruns = 0;              // ticks longer than the control period
+  double wall_s = 0.0;
+  double cpu_s = 0.0;
+
+  void Print(int solves) const {
+    std::fprintf(stderr,
+                 "haul-planner: summary: %zu ticks in %.1f s, tick median %.3f ms p99 %.3f ms "
+                 "max %.3f ms, %d solves, solve median %.3f ms p99 %.3f ms, %d overruns, CPU "
+                 "%.1f %% of one core\n",
+                 tick_ms.size(), wall_s, Percentile(tick_ms, 0.5), Percentile(tick_ms, 0.99),
+                 Percentile(tick_ms, 1.0), solves, Percentile(solve_ms, 0.5),
+                 Percentile(solve_ms, 0.99), overruns, wall_s > 0 ? 100.0 * cpu_s / wall_s : 0.0);
+  }
+};
+
+struct Io {
+  haul::msg::Publisher<haul::msg::RobotCommand>& commands;
+  haul::msg::Publisher<haul::msg::PlanStatus>& status;
+  const InputStore& inputs;
+};
+
+// Checks the stopping tests that come from outside the controller.
+void CheckOutsideStops(const Args& args, double elapsed_s, OnlineController* controller) {
+  if (g_stop_signal != 0) {
+    controller->Abort(haul::planner::kExitFailure,
+                      std::string("stopped by ") +
+                          (g_stop_signal == SIGINT ? "SIGINT" : "SIGTERM") + " before the goal");
+  }
+  if (args.max_duration_s > 0 && elapsed_s > args.max_duration_s) {
+    controller->Abort(
+        haul::planner::kExitFailure,
+        "--max-duration-s " + std::to_string(args.max_duration_s) + " s passed before the goal");
+  }
+}
+
+LoopStats RunLoop(const Args& args, double rate_hz, OnlineController* controller, Io io) {
+  const haul::MonotonicClock mono;
+  const haul::WallClock wall;
+  const auto period = std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz));
+  const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = CpuSeconds();
+  LoopStats stats;
+  auto next = start;
+  while (!controller->done()) {
+    const auto tick_start = std::chrono::steady_clock::now();
+    CheckOutsideStops(args, std::chrono::duration<double>(tick_start - start).count(), controller);
+    const haul::planner::OnlineOutputs out =
+        controller->Tick({mono.NowNs(), wall.NowNs()}, io.inputs.Snapshot());
+    for (const haul::msg::RobotCommand& c : out.commands) io.commands.Publish(c);
+    if (!controller->done()) io.status.Publish(out.status);
+    for (const std::string& e : out.events) std::fprintf(stderr, "haul-planner: %s\n", e.c_str());
+    const double tick_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tick_start)
+            .count();
+    stats.tick_ms.push_back(tick_ms);
+    if (out.status.solve_time_ms > 0.0) stats.solve_ms.push_back(out.status.solve_time_ms);
+    if (tick_ms * 1e6 > static_cast<double>(period.count())) ++stats.overruns;
+    next += period;
+    const auto now = std::chrono::steady_clock::now();
+    if (next < now) next = now;  // late: do not burst to catch up
+    std::this_thread::sleep_until(next);
+  }
+  stats.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  stats.cpu_s = CpuSeconds() - cpu_start;
+  return stats;
+}
+
+int Run(const Args& args, const haul::TeamConfig& config) {
+  haul::dds::ParticipantOptions po;
+  po.domain_id = args.domain_id >= 0 ? static_cast<uint32_t>(args.domain_id) : config.dds.domain_id;
+  po.profiles_file = config.dds.profiles_file;
+  po.name = "haul-planner " + config.team_name;
+  haul::dds::Participant participant(po);
+  const haul::MonotonicClock mono;
+  InputStore store(mono);
+  OnlineController controller(config);
+  haul::msg::Publisher<haul::msg::RobotCommand> commands(participant);
+  haul::msg::Publisher<haul::msg::PlanStatus> status(participant);
+  haul::dds::ReaderEvents status_events;
+  status_events.on_liveliness_changed = [](int alive, int not_alive) {
+    std::fprintf(stderr, "haul-planner: RobotStatus writers alive %d, not alive %d\n", alive,
+                 not_alive);
+  };
+  haul::msg::Subscriber<haul::msg::MocapFrame> mocap(
+      participant, [&store](const haul::msg::MocapFrame& f) { store.OnMocap(f); });
+  haul::msg::Subscriber<haul::msg::RobotStatus> statuses(
+      participant, [&store](const haul::msg::RobotStatus& s) { store.OnStatus(s); }, {},
+      status_events);
+  std::fprintf(stderr,
+               "haul-planner: team %s, %zu robots, domain %u, profiles %s\n"
+               "haul-planner: command writer QoS: %s\n"
+               "haul-planner: mocap reader QoS: %s\n"
+               "haul-planner: status reader QoS: %s\n",
+               config.team_name.c_str(), config.robots.size(), po.domain_id,
+               participant.profiles_file().empty() ? "(none: Fast DDS defaults)"
+                                                   : participant.profiles_file().c_str(),
+               commands.QosSummary().c_str(), mocap.QosSummary().c_str(),
+               statuses.QosSummary().c_str());
+  const LoopStats stats =
+      RunLoop(args, config.planner.control_rate_hz, &controller, {commands, status, store});
+  stats.Print(controller.solves());
+  if (store.rejected_statuses() > 0) {
+    std::fprintf(stderr, "haul-planner: %llu malformed RobotStatus samples were dropped\n",
+                 static_cast<unsigned long long>(store.rejected_statuses()));
+  }
+  std::fprintf(stderr, "haul-planner: exit %d: %s\n", controller.exit_code(),
+               controller.exit_message().c_str());
+  return controller.exit_code();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = Parse(argc, argv);
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  haul::TeamConfig config;
+  try {
+    config = haul::LoadTeamConfig(args.config);
+  } catch (const haul::ConfigError& e) {
+    std::fprintf(stderr, "haul-planner: exit 2: %s\n", e.what());
+    return haul::planner::kExitConfig;
+  }
+  try {
+    return Run(args, config);
+  } catch (const haul::dds::DdsError& e) {
+    std::fprintf(stderr, "haul-planner: exit 1: DDS: %s\n", e.what());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "haul-planner: exit 1: %s\n", e.what());
+  }
+  return haul::planner::kExitFailure;
+}
