@@ -11,7 +11,6 @@
 //                           one row per body, consecutive rows of one frame_number are a frame
 // Replays run at the recorded speed times `replay_speed` (0: as fast as possible).
 
-#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
