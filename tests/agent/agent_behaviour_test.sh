@@ -52,8 +52,8 @@ for _ in $(seq 50); do [[ -S "$work/notify.sock" ]] && break; sleep 0.1; done
 export NOTIFY_SOCKET="$work/notify.sock" WATCHDOG_USEC=1000000
 
 status=0
-timeout -k 5 80 "$check" --agent "$agent" --config "$work/team.yaml" --robot 1 --can "$bus" \
-  --log "$work/agent.log" >"$work/check.log" 2>&1 || status=$?
+timeout -k 5 80 "$check" "$agent" "$work/team.yaml" 1 "$bus" "$work/agent.log" \
+  >"$work/check.log" 2>&1 || status=$?
 
 echo "--- haul-agent"; cat "$work/agent.log" || true
 echo "--- haul-agent-check"; cat "$work/check.log"

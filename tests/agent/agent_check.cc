@@ -2,7 +2,7 @@
 // checks what it does, playing the planner (RobotCommand over DDS) and the robot's two ODrive
 // axes (heartbeats, encoder estimates, axis states) on the bus.
 //
-//   haul-agent-check --agent PATH --config FILE --robot ID --can BUS --log FILE
+//   haul-agent-check AGENT CONFIG ROBOT_ID BUS AGENT_LOG
 //
 // It starts the agent itself and runs, in one go: start sequence, twist to wheel frames, NaN
 // rejection, watchdog (stale commands), a motor controller that goes silent, and shutdown.
@@ -406,45 +406,25 @@ class Check {
   int failures_ = 0;
 };
 
-[[noreturn]] void Usage(const std::string& error) {
-  std::fprintf(stderr,
-               "haul-agent-check: %s\nusage: haul-agent-check --agent PATH --config FILE "
-               "--robot ID --can BUS --log FILE\n",
-               error.c_str());
-  std::exit(2);
-}
-
 }  // namespace
 
+// Positional arguments: the tool is run by agent_behaviour_test.sh only.
 int main(int argc, char** argv) {
-  Args args;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (i + 1 >= argc) Usage(flag + ": missing value");
-    const std::string value = argv[++i];
-    if (flag == "--agent")
-      args.agent = value;
-    else if (flag == "--config")
-      args.config = value;
-    else if (flag == "--can")
-      args.can = value;
-    else if (flag == "--log")
-      args.log = value;
-    else if (flag == "--robot")
-      args.robot = static_cast<uint32_t>(std::atoi(value.c_str()));
-    else
-      Usage("unknown flag " + flag);
+  if (argc != 6 || std::atoi(argv[3]) <= 0) {
+    std::fprintf(stderr, "usage: haul-agent-check AGENT CONFIG ROBOT_ID BUS AGENT_LOG\n");
+    return 2;
   }
-  if (args.agent.empty() || args.config.empty() || args.can.empty() || args.log.empty() ||
-      args.robot == 0) {
-    Usage("every flag is required");
-  }
+  const Args args{argv[1], argv[2], argv[4], argv[5], static_cast<uint32_t>(std::atoi(argv[3]))};
   std::signal(SIGALRM, OnAlarm);
   alarm(60);  // the bound: SIGALRM ends a hung run, agent included
   try {
     const haul::TeamConfig team = haul::LoadTeamConfig(args.config);
     const haul::RobotConfig* robot = team.FindRobot(args.robot);
-    if (robot == nullptr) Usage("no robot " + std::to_string(args.robot) + " in " + args.config);
+    if (robot == nullptr) {
+      std::fprintf(stderr, "haul-agent-check: no robot %u in %s\n", args.robot,
+                   args.config.c_str());
+      return 2;
+    }
     Check check(args, team, *robot);
     return check.Run();
   } catch (const std::exception& e) {
