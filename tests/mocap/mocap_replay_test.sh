@@ -5,7 +5,8 @@
 #   2. served over UDP on 127.0.0.1 by haul-natnet-replay (CONNECT / SERVERINFO / MODELDEF /
 #      keep-alive, then the frames at their recorded 120 Hz), received by the bridge in unicast
 #      mode, published on DDS, and every pose received by haul-mocap-listen checked against the
-#      values the capture was made from (haul's z-up frame).
+#      values the capture was made from (haul's z-up frame); when the replay ends, the reader
+#      must see the deadline missed and the writer's liveliness lost.
 # It stops by itself within 30 s. When it may (root or user namespaces), it runs inside a
 # private network namespace with only loopback up, so no traffic leaves the machine.
 #   usage: mocap_replay_test.sh BRIDGE REPLAY MAKE_CAPTURE LISTEN PROFILES_XML [NATNET_VERSION]
@@ -90,7 +91,7 @@ echo "mocap_replay_test: --decode: $frames lines, every field as expected"
 
 # --- 2. the real UDP path: replay server -> bridge (unicast) -> DDS -> listener ---------------
 timeout 30 "$listen_bin" --profiles "$profiles" --domain $domain --count 200 \
-  --timeout-s 25 >"$work/listen.log" 2>&1 &
+  --timeout-s 25 --expect-stall >"$work/listen.log" 2>&1 &
 listener=$!
 if [[ $mode == multicast ]]; then
   source_spec=natnet:multicast
@@ -112,13 +113,17 @@ kill -TERM "$bridge" 2>/dev/null || true
 wait "$bridge" || status=$?
 
 for f in replay bridge; do echo "--- $f"; cat "$work/$f.log"; done
-echo "--- listen (first lines)"; head -12 "$work/listen.log"; tail -2 "$work/listen.log"
+echo "--- listen (first lines)"; head -12 "$work/listen.log"; grep "^listen:" "$work/listen.log"
 [[ $status -eq 0 ]] || fail "a process exited with status $status"
 
 grep -q "listen: reader QoS: best_effort, keep_last 1, deadline 0.05 s" "$work/listen.log" \
   || fail "the mocap_frame reader profile was not applied"
 grep -q "mocap frame writer QoS: best_effort, keep_last 1, deadline 0.05 s" "$work/bridge.log" \
   || fail "the mocap_frame writer profile was not applied"
+# When the frames stop (the replay ended) the bridge writes nothing more, not a stale frame:
+# the reader sees the deadline missed and the writer's liveliness lost while the bridge runs.
+grep -q "listen: deadline missed" "$work/listen.log" || fail "the reader saw no deadline missed"
+grep -q "listen: writer not alive" "$work/listen.log" || fail "the reader saw the writer alive"
 grep -q "server Motive speaks NatNet $version" "$work/bridge.log" \
   || fail "the bridge did not learn the NatNet version from SERVERINFO"
 [[ $(grep -c "rigid body 'chair' (id 9) is not in the team config" "$work/bridge.log") -eq 1 ]] \
