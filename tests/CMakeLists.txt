@@ -17,3 +17,4 @@ endif()
 # Each module's cross-process tests live in a folder of their own.
 add_subdirectory(agent)
 add_subdirectory(mocap)
+add_subdirectory(planner)

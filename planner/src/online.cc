@@ -198,8 +198,10 @@ std::vector<const RobotConfig*> OnlineController::Impl::Members() const {
   return members;
 }
 
+// Logs state changes only: a reason that changes every tick (the age of a stalled frame) would
+// flood the log; PlanStatus::detail carries the current one.
 void OnlineController::Impl::Enter(OnlineState next, const std::string& why) {
-  if (next != state || why != reason) {
+  if (next != state) {
     Event(std::string(ToString(state)) + " -> " + ToString(next) + (why.empty() ? "" : ": ") + why);
   }
   state = next;

@@ -1,0 +1,15 @@
+# haul-planner across processes: the real planner against haul-fake-team over DDS.
+add_executable(haul_fake_team fake_team.cc)
+set_target_properties(haul_fake_team PROPERTIES OUTPUT_NAME haul-fake-team)
+target_link_libraries(haul_fake_team PRIVATE haul_planner_team_world haul::idl haul::common)
+haul_warnings(haul_fake_team)
+
+if(HAUL_BUILD_TESTS)
+  # Goal reached (exit 0), a robot with no agent (named, team stopped), a mocap stall (STOP
+  # held, mission resumes), each bounded; inside a private network namespace when possible.
+  add_test(NAME planner_mission_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/planner_mission_test.sh
+            $<TARGET_FILE:haul_planner_main> $<TARGET_FILE:haul_fake_team>
+            ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml)
+  set_tests_properties(planner_mission_test PROPERTIES TIMEOUT 200 LABELS "integration;dds")
+endif()

@@ -1,0 +1,102 @@
+#!/usr/bin/env bash
+# Cross-process test of haul-planner: the real planner against haul-fake-team (mocap and agents
+# on DDS, kinematic robots) with haul's QoS profiles, on a random domain, inside a private
+# network namespace with only loopback up when the test may make one. Three runs, each bounded
+# by `timeout`:
+#   goal      2 robots, 1 m: the payload reaches the goal and the planner exits 0
+#   no_agent  robot 2's agent never starts: the planner exits 3 naming robot 2 within 10 s
+#   stall     mocap stops for 1 s mid-mission: every command is STOP from mocap_timeout_s plus
+#             one tick on, the planner holds, resumes when frames return and reaches the goal
+#   usage: planner_mission_test.sh HAUL_PLANNER HAUL_FAKE_TEAM PROFILES_XML
+set -euo pipefail
+planner=$1
+team=$2
+profiles=$(realpath "$3")
+
+if [[ "${HAUL_IN_NETNS:-}" != 1 ]] && unshare -n true 2>/dev/null; then
+  export HAUL_IN_NETNS=1
+  exec unshare -n bash "$0" "$@"
+fi
+if [[ "${HAUL_IN_NETNS:-}" == 1 ]]; then
+  ip link set lo up
+  echo "planner_mission_test: running in a private network namespace (loopback only)"
+else
+  echo "planner_mission_test: no rights for a private network namespace; using the host's loopback"
+fi
+
+work=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
+domain=$((RANDOM % 200 + 1))
+fail() { echo "planner_mission_test: FAILED: $*"; exit 1; }
+
+cat >"$work/team.yaml" <<YAML
+team_name: pair
+payload: {mocap_body: payload}
+dds: {profiles_file: $profiles}
+robots:
+  - {id: 1, mocap_body: robot1, formation: {x_m: 0.5, y_m: 0.0},
+     can: {interface: vcan0, left_node_id: 1, right_node_id: 2}}
+  - {id: 2, mocap_body: robot2, formation: {x_m: -0.5, y_m: 0.0},
+     can: {interface: vcan0, left_node_id: 3, right_node_id: 4}}
+planner:
+  steps: 5
+  step_time_s: 1.5
+  goal: [1.0, 0.0, 0.0]
+  goal_tolerance_m: 0.02
+  start_timeout_s: 3.0
+  goal_hold_s: 0.3
+YAML
+
+# run NAME TEAM_ARGS...: the fake team in the background, the planner in the foreground; sets
+# rc (the planner's exit status) and elapsed (s).
+run() {
+  local name=$1
+  shift
+  timeout 60 "$team" --config "$work/team.yaml" --domain "$domain" --duration-s 55 "$@" \
+    >"$work/$name.team.log" 2>&1 &
+  local team_pid=$!
+  local start=$SECONDS
+  rc=0
+  timeout 60 "$planner" --config "$work/team.yaml" --domain "$domain" --max-duration-s 45 \
+    >"$work/$name.planner.log" 2>&1 || rc=$?
+  elapsed=$((SECONDS - start))
+  sleep 0.3  # the team integrates the last STOP commands
+  kill -TERM "$team_pid" 2>/dev/null || true
+  wait "$team_pid" || true
+  echo "--- $name: planner exit $rc after ${elapsed} s"
+  cat "$work/$name.planner.log"
+  grep -v ": t " "$work/$name.team.log" || true
+  domain=$((domain % 200 + 1))  # a fresh domain per run: no late samples from the last one
+}
+
+final_distance() { sed -n 's/.*final payload .* \([0-9.]*\) m from the goal/\1/p' "$1"; }
+
+run goal
+[[ $rc -eq 0 ]] || fail "goal: planner exited $rc, expected 0"
+grep -q "haul-planner: command writer QoS: best_effort, keep_last 1, deadline 0.1 s, liveliness manual_by_topic lease 0.5 s" \
+  "$work/goal.planner.log" || fail "goal: the XML profile was not applied to the command writer"
+grep -q "haul-planner: exit 0: goal reached" "$work/goal.planner.log" || fail "goal: no exit line"
+grep -q "haul-planner: summary: " "$work/goal.planner.log" || fail "goal: no timing summary"
+d=$(final_distance "$work/goal.team.log")
+awk -v d="$d" 'BEGIN { exit !(d != "" && d <= 0.03) }' || fail "goal: payload ends $d m from the goal"
+
+run no_agent --no-agent 2
+[[ $rc -eq 3 ]] || fail "no_agent: planner exited $rc, expected 3"
+grep -q "haul-planner: exit 3: team not ready after 3.[0-9] s (start_timeout_s 3.0); robot 2: no RobotStatus received (is its haul-agent running?)" \
+  "$work/no_agent.planner.log" || fail "no_agent: the exit line does not name robot 2"
+[[ $elapsed -le 10 ]] || fail "no_agent: took ${elapsed} s"
+
+run stall --stall-at-s 1.5 --stall-for-s 1.0
+[[ $rc -eq 0 ]] || fail "stall: planner exited $rc, expected 0"
+grep -q "running -> hold: mocap stalled: last frame" "$work/stall.planner.log" ||
+  fail "stall: the planner did not hold"
+grep -q "hold -> running: fresh mocap frame" "$work/stall.planner.log" ||
+  fail "stall: the planner did not resume"
+last=$(sed -n 's/.*last moving command \(-\{0,1\}[0-9.]*\) s after the stall began.*/\1/p' \
+  "$work/stall.team.log")
+# mocap_timeout_s 0.1 + one tick 0.02 + loopback latency and the team's 10 ms step.
+awk -v t="$last" 'BEGIN { exit !(t != "" && t <= 0.15) }' ||
+  fail "stall: a moving command arrived $last s into the stall"
+d=$(final_distance "$work/stall.team.log")
+awk -v d="$d" 'BEGIN { exit !(d != "" && d <= 0.03) }' || fail "stall: payload ends $d m from the goal"
+echo "planner_mission_test: PASSED"
