@@ -19,3 +19,26 @@ target_compile_definitions(sim_mission_test PRIVATE
 haul_add_test(sim_scenario_test SOURCES test/scenario_test.cc LIBS haul::sim)
 target_compile_definitions(sim_scenario_test PRIVATE
   HAUL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/bench/scenarios")
+
+# haul::plant (issue 7): the plant simulator's model (ODrive axes on CAN, robots, payload,
+# mocap frames, scheduled faults) and haul-sim, the process that plays it in real time on a
+# CAN bus and over NatNet/UDP in place of the robots and Motive (see sim/scenarios/README.md).
+add_library(haul_plant
+  src/plant_scenario.cc
+  src/plant_axis.cc
+  src/plant_mocap.cc
+  src/plant.cc
+)
+add_library(haul::plant ALIAS haul_plant)
+target_include_directories(haul_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(haul_plant PUBLIC haul::sim haul::can haul::mocap_bridge haul::common)
+haul_warnings(haul_plant)
+
+add_executable(haul_sim_main src/haul_sim_main.cc)
+set_target_properties(haul_sim_main PROPERTIES OUTPUT_NAME haul-sim)
+target_link_libraries(haul_sim_main PRIVATE haul::plant)
+haul_warnings(haul_sim_main)
+
+haul_add_test(sim_plant_scenario_test SOURCES test/plant_scenario_test.cc LIBS haul::plant)
+haul_add_test(sim_plant_test SOURCES test/plant_test.cc LIBS haul::plant haul::robot_agent)

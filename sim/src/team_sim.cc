@@ -29,6 +29,10 @@ bool TeamSimOptions::IsValid(std::string* error) const {
   return planner::CheckPositive("sim.dt_s", dt_s, error) &&
          planner::CheckNonNegative("sim.motor_time_constant_s", motor_time_constant_s, error) &&
          planner::CheckNonNegative("sim.wheel_speed_noise_radps", wheel_speed_noise_radps, error) &&
+         planner::CheckNonNegative("sim.slip_fraction", slip_fraction, error) &&
+         (slip_fraction < 1.0 ||
+          planner::FailWith(error, "sim.slip_fraction must be < 1, got " +
+                                       planner::FormatValue(slip_fraction))) &&
          (!disturbance ||
           planner::CheckNonNegative("disturbance.time_s", disturbance->time_s, error));
 }
@@ -63,12 +67,17 @@ TeamSim::TeamSim(std::vector<planner::RobotSpec> robots, const Pose2& X_WP_start
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument("TeamSim: " + error);
   if (robots_.empty()) throw std::invalid_argument("TeamSim: formation needs at least one robot");
+  const std::vector<double>& yaws = options_.robot_start_yaw_rad;
+  if (!yaws.empty() && yaws.size() != robots_.size()) {
+    throw std::invalid_argument("TeamSim: robot_start_yaw_rad has " + std::to_string(yaws.size()) +
+                                " values for " + std::to_string(robots_.size()) + " robots");
+  }
   for (size_t i = 0; i < robots_.size(); ++i) {
     if (!robots_[i].IsValid("formation[" + std::to_string(i) + "]", &error)) {
       throw std::invalid_argument("TeamSim: " + error);
     }
     const Vec2 p = TransformPoint(X_WP_start, robots_[i].offset_P);
-    X_WR_.push_back({p.x_m, p.y_m, X_WP_start.yaw_rad});
+    X_WR_.push_back({p.x_m, p.y_m, yaws.empty() ? X_WP_start.yaw_rad : WrapAngle(yaws[i])});
   }
   actual_.assign(robots_.size(), {});
 }
@@ -95,6 +104,8 @@ void TeamSim::Step(const std::vector<planner::WheelSpeeds>& commands, double dt_
     a.left_radps += blend * (commands[i].left_radps - a.left_radps);
     a.right_radps += blend * (commands[i].right_radps - a.right_radps);
     planner::WheelSpeeds driven = a;
+    driven.left_radps *= 1.0 - options_.slip_fraction;
+    driven.right_radps *= 1.0 - options_.slip_fraction;
     if (sigma > 0.0) {
       driven.left_radps += sigma * noise_(rng_);
       driven.right_radps += sigma * noise_(rng_);
@@ -112,14 +123,17 @@ void TeamSim::ApplyDisturbanceIfDue() {
   if (!options_.disturbance || disturbance_applied_ || time_s_ < options_.disturbance->time_s) {
     return;
   }
-  const Vec2 d = options_.disturbance->shift_W;
-  for (Pose2& X : X_WR_) {
-    X.x_m += d.x_m;
-    X.y_m += d.y_m;
-  }
-  X_WP_.x_m += d.x_m;
-  X_WP_.y_m += d.y_m;
+  Push(options_.disturbance->shift_W);
   disturbance_applied_ = true;
+}
+
+void TeamSim::Push(const Vec2& shift_W) {
+  for (Pose2& X : X_WR_) {
+    X.x_m += shift_W.x_m;
+    X.y_m += shift_W.y_m;
+  }
+  X_WP_.x_m += shift_W.x_m;
+  X_WP_.y_m += shift_W.y_m;
 }
 
 }  // namespace haul::sim

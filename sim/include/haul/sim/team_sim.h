@@ -27,6 +27,11 @@ struct TeamSimOptions {
   double dt_s = 0.05;                    // integration sub-step
   double motor_time_constant_s = 0.0;    // first-order wheel lag; 0 = ideal motors
   double wheel_speed_noise_radps = 0.0;  // std. dev. of additive noise per wheel and sub-step
+  // Fraction of the wheel's rim speed lost to slip on the ground: the robot moves as if its
+  // wheels turned (1 - slip_fraction) times as fast. 0..1 (exclusive); 0 = no slip.
+  double slip_fraction = 0.0;
+  // Initial heading of each robot (one per robot); empty = every robot faces the payload yaw.
+  std::vector<double> robot_start_yaw_rad;
   uint64_t seed = 1;
   std::optional<Disturbance> disturbance;
   // False on success; `error` names the bad field and its value.
@@ -42,12 +47,16 @@ class TeamSim {
 
   // Drives robot i at `commands[i]` (its commanded wheel speeds) for `duration_s`.
   void Drive(const std::vector<planner::WheelSpeeds>& commands, double duration_s);
+  // Shifts the payload and every robot by `shift_W` at once (a push), now.
+  void Push(const Vec2& shift_W);
 
   const Pose2& payload_W() const { return X_WP_; }
   const std::vector<Pose2>& robots_W() const { return X_WR_; }
   const std::vector<planner::RobotSpec>& robots() const { return robots_; }
   double time_s() const { return time_s_; }
   bool disturbance_applied() const { return disturbance_applied_; }
+  // Wheel speeds as the wheels turn (after the motor lag, before noise and slip), per robot.
+  const std::vector<planner::WheelSpeeds>& wheel_speeds() const { return actual_; }
 
  private:
   void Step(const std::vector<planner::WheelSpeeds>& commands, double dt_s);

@@ -1,0 +1,313 @@
+// haul-sim: the plant simulator. Plays every robot's two ODrive motor controllers on one CAN
+// bus, moves the robots and the payload, and streams NatNet mocap frames over UDP as Motive
+// would, in real time. See --help and sim/scenarios/README.md.
+// Exit status: 0 stopped by a signal or --duration-s, 1 runtime failure, 2 bad arguments/files.
+
+#include <cinttypes>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "haul/common/clock.h"
+#include "haul/common/team_config.h"
+#include "haul/common/yaml_config.h"
+#include "haul/mocap_bridge/natnet_encoder.h"
+#include "haul/mocap_bridge/natnet_server.h"
+#include "haul/robot_agent/can_bus.h"
+#include "haul/robot_agent/odrive_can_simple.h"
+#include "haul/sim/plant.h"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void OnSignal(int) { g_stop = 1; }
+
+constexpr const char* kUsage =
+    "usage: haul-sim --config TEAM.yaml --scenario SCENARIO.yaml --bus SPEC [options]\n"
+    "\n"
+    "Plays the team's motor controllers (ODrive CAN Simple, one axis per wheel) on the bus SPEC\n"
+    "(socketcan:vcan0, unixbus:NAME), moves the robots and the payload, and serves NatNet mocap\n"
+    "frames over UDP as Motive would (unicast to clients that CONNECT, or to a multicast group),\n"
+    "in real time until SIGINT/SIGTERM or --duration-s.\n"
+    "\n"
+    "options:\n"
+    "  --config FILE              team config (robots, node ids, wheels, mocap bodies)\n"
+    "  --scenario FILE            start poses, obstacles, mocap and motor models, events\n"
+    "  --bus SPEC                 the CAN bus every controller is played on\n"
+    "  --natnet-address ADDR      IPv4 address of the NatNet command socket (127.0.0.1)\n"
+    "  --natnet-command-port P    NatNet command port (1510)\n"
+    "  --natnet-data-port P       data port announced in SERVERINFO, multicast port (1511)\n"
+    "  --natnet-multicast GROUP   stream to GROUP:data-port instead of unicast clients\n"
+    "  --truth FILE.csv           ground truth every 20 ms (poses, wheel speeds as turning)\n"
+    "  --events-log FILE          events applied, axis state changes, watchdog trips, errors\n"
+    "  --mocap-trace FILE.csv     frame_number,send_wall_ns of every NatNet frame sent\n"
+    "  --duration-s S             stop after S seconds (default: run until a signal)\n"
+    "  --seed N                   seed of every random draw (1)\n";
+
+[[noreturn]] void Usage(const std::string& error) {
+  if (error.empty()) {
+    std::fputs(kUsage, stdout);
+    std::exit(0);
+  }
+  std::fprintf(stderr, "haul-sim: %s\n%s", error.c_str(), kUsage);
+  std::exit(2);
+}
+
+struct Args {
+  std::string config, scenario, bus, truth, events_log, mocap_trace;
+  haul::mocap::NatNetServerOptions natnet;
+  double duration_s = 0.0;  // 0: until a signal
+  uint64_t seed = 1;
+};
+
+// A decimal number in [lo, hi]; anything else ends the process with status 2.
+double Number(const std::string& flag, const std::string& text, double lo, double hi) {
+  size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !(v >= lo && v <= hi)) {
+    char range[64];
+    std::snprintf(range, sizeof(range), "[%g, %g]", lo, hi);
+    Usage(flag + ": expected a number in " + range + ", got '" + text + "'");
+  }
+  return v;
+}
+
+uint16_t Port(const std::string& flag, const std::string& text) {
+  const double v = Number(flag, text, 1, 65535);
+  if (v != static_cast<uint16_t>(v)) Usage(flag + ": expected an integer port, got '" + text + "'");
+  return static_cast<uint16_t>(v);
+}
+
+void SetFlag(Args* a, const std::string& flag, const std::string& v) {
+  if (flag == "--config")
+    a->config = v;
+  else if (flag == "--scenario")
+    a->scenario = v;
+  else if (flag == "--bus")
+    a->bus = v;
+  else if (flag == "--natnet-address")
+    a->natnet.bind_address = v;
+  else if (flag == "--natnet-command-port")
+    a->natnet.command_port = Port(flag, v);
+  else if (flag == "--natnet-data-port")
+    a->natnet.data_port = Port(flag, v);
+  else if (flag == "--natnet-multicast")
+    a->natnet.multicast_group = v;
+  else if (flag == "--truth")
+    a->truth = v;
+  else if (flag == "--events-log")
+    a->events_log = v;
+  else if (flag == "--mocap-trace")
+    a->mocap_trace = v;
+  else if (flag == "--duration-s")
+    a->duration_s = Number(flag, v, 0.001, 1e7);
+  else if (flag == "--seed")
+    a->seed = static_cast<uint64_t>(Number(flag, v, 0, 9e15));
+  else
+    Usage("unknown flag '" + flag + "'");
+}
+
+Args Parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") Usage("");
+    if (flag.rfind("--", 0) != 0) Usage("unexpected argument '" + flag + "'");
+    if (i + 1 >= argc) Usage(flag + ": missing value");
+    SetFlag(&a, flag, argv[++i]);
+  }
+  if (a.config.empty()) Usage("--config is required");
+  if (a.scenario.empty()) Usage("--scenario is required");
+  if (a.bus.empty()) Usage("--bus is required");
+  return a;
+}
+
+// An output file, flushed and closed on destruction; none when `path` is empty.
+class OutFile {
+ public:
+  explicit OutFile(const std::string& path) {
+    if (path.empty()) return;
+    file_ = std::fopen(path.c_str(), "w");
+    if (!file_) throw std::runtime_error("cannot write '" + path + "'");
+  }
+  ~OutFile() {
+    if (file_) std::fclose(file_);
+  }
+  OutFile(const OutFile&) = delete;
+  OutFile& operator=(const OutFile&) = delete;
+  void Line(const std::string& text) {
+    if (file_) std::fprintf(file_, "%s\n", text.c_str());
+  }
+  void Flush() {
+    if (file_) std::fflush(file_);
+  }
+
+ private:
+  std::FILE* file_ = nullptr;
+};
+
+struct Files {
+  OutFile truth, events, trace;
+  explicit Files(const Args& a) : truth(a.truth), events(a.events_log), trace(a.mocap_trace) {}
+  void Flush() {
+    truth.Flush();
+    events.Flush();
+    trace.Flush();
+  }
+};
+
+std::unique_ptr<haul::can::CanBus> OpenBus(const std::string& spec, const haul::TeamConfig& team) {
+  haul::can::CanBusOptions options;
+  for (const haul::RobotConfig& r : team.robots) {
+    options.filters.push_back(haul::can::odrive::NodeFilter(r.can.left_node_id));
+    options.filters.push_back(haul::can::odrive::NodeFilter(r.can.right_node_id));
+  }
+  options.error_frames = false;
+  options.receive_buffer_bytes = 1 << 20;
+  return haul::can::OpenCanBus(spec, options);
+}
+
+void PrintPlan(const Args& a, const haul::TeamConfig& team, const haul::sim::PlantScenario& s,
+               const haul::can::CanBus& bus) {
+  std::printf("haul-sim: bus %s: playing %zu ODrive axes (CAN Simple)\n", bus.Name().c_str(),
+              2 * team.robots.size());
+  for (size_t i = 0; i < team.robots.size(); ++i) {
+    const haul::RobotConfig& r = team.robots[i];
+    std::printf("haul-sim: robot %u (%s): left node %u, right node %u, start offset (%g, %g)\n",
+                r.id, r.mocap_body.c_str(), r.can.left_node_id, r.can.right_node_id,
+                s.formation_P[i].x_m, s.formation_P[i].y_m);
+  }
+  const bool multicast = !a.natnet.multicast_group.empty();
+  std::printf(
+      "haul-sim: NatNet %s on %s:%u (command), data %s:%u, %g Hz, bodies: %s and %zu "
+      "robots, up axis %s\n",
+      s.mocap.natnet_version.c_str(), a.natnet.bind_address.c_str(), a.natnet.command_port,
+      multicast ? a.natnet.multicast_group.c_str() : "unicast", a.natnet.data_port, s.mocap.rate_hz,
+      team.payload_mocap_body.c_str(), team.robots.size(),
+      s.mocap.up_axis == haul::sim::MocapUpAxis::kY ? "y" : "z");
+  std::printf("haul-sim: scenario %s: start (%g, %g, %g), %zu obstacles, %zu events\n",
+              s.source.c_str(), s.start_W.x_m, s.start_W.y_m, s.start_W.yaw_rad, s.obstacles.size(),
+              s.events.size());
+  std::fflush(stdout);
+}
+
+// The real-time loop: bus in, plant, bus and NatNet out, files.
+class Runner {
+ public:
+  Runner(const Args& args, const haul::TeamConfig& team, const haul::sim::PlantScenario& s)
+      : args_(args),
+        plant_(team, s, {args.seed, 0.002}),
+        bus_(OpenBus(args.bus, team)),
+        files_(args) {
+    haul::mocap::NatNetServerOptions o = args.natnet;
+    o.server_info.app_name = "haul-sim";
+    o.server_info.app_version = {3, 1, 0, 0};
+    o.server_info.natnet_version = plant_.natnet_version();
+    o.model_def = plant_.model_def();
+    server_ = std::make_unique<haul::mocap::NatNetServer>(o);
+    files_.truth.Line(haul::sim::TruthCsvHeader(team));
+    files_.trace.Line("frame_number,send_wall_ns");
+    PrintPlan(args, team, s, *bus_);
+  }
+
+  int Run() {
+    const int64_t start_ns = mono_.NowNs();
+    int64_t next_truth_ns = 0, next_flush_ns = 1000000000;
+    const auto end_ns = static_cast<int64_t>(args_.duration_s * 1e9);
+    while (!g_stop) {
+      const int64_t t_ns = mono_.NowNs() - start_ns;
+      if (end_ns > 0 && t_ns >= end_ns) break;
+      Step(t_ns);
+      if (t_ns >= next_truth_ns) {
+        files_.truth.Line(haul::sim::TruthCsvRow(plant_.Truth()));
+        next_truth_ns += 20000000;
+      }
+      if (t_ns >= next_flush_ns) {
+        files_.Flush();
+        next_flush_ns += 1000000000;
+      }
+      ReceiveFrames(1);
+    }
+    files_.Flush();
+    Report();
+    return 0;
+  }
+
+ private:
+  void ReceiveFrames(int wait_ms) {
+    haul::can::CanFrame f;
+    for (int timeout = wait_ms; bus_->Receive(&f, timeout) == haul::can::ReceiveResult::kFrame;
+         timeout = 0) {
+      plant_.HandleFrame(f);
+    }
+  }
+
+  void Step(int64_t t_ns) {
+    server_->Poll(0);
+    out_.Clear();
+    plant_.Advance(t_ns, &out_);
+    for (const haul::can::CanFrame& f : out_.can_frames) {
+      if (bus_->Send(f) != haul::can::SendResult::kOk) ++send_failures_;
+    }
+    for (const haul::mocap::FrameOfData& frame : out_.mocap_frames) {
+      haul::mocap::EncodeFrameOfData(frame, plant_.natnet_version(), &packet_);
+      server_->Send(packet_);
+      files_.trace.Line(std::to_string(frame.frame_number) + "," + std::to_string(wall_.NowNs()));
+    }
+    for (const std::string& line : plant_.TakeLog()) files_.events.Line(line);
+  }
+
+  void Report() {
+    const haul::sim::PlantCounters c = plant_.counters();
+    std::fprintf(stderr,
+                 "haul-sim: heard %" PRIu64 " frames (%" PRIu64 " dropped), dropped %" PRIu64
+                 " of ours, flood %" PRIu64 ", send failures %" PRIu64
+                 "; mocap frames sent %" PRIu64 ", lost %" PRIu64 "; NatNet clients %zu\n",
+                 c.frames_heard, c.frames_dropped_in, c.frames_dropped_out, c.flood_frames,
+                 send_failures_, c.mocap_frames, c.mocap_frames_dropped, server_->clients());
+    std::fputs(plant_.ObstacleReport().c_str(), stderr);
+  }
+
+  const Args& args_;
+  haul::MonotonicClock mono_;
+  haul::WallClock wall_;
+  haul::sim::Plant plant_;
+  std::unique_ptr<haul::can::CanBus> bus_;
+  std::unique_ptr<haul::mocap::NatNetServer> server_;
+  Files files_;
+  haul::sim::PlantOutput out_;
+  std::vector<uint8_t> packet_;
+  uint64_t send_failures_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = Parse(argc, argv);
+  haul::TeamConfig team;
+  haul::sim::PlantScenario scenario;
+  try {
+    team = haul::LoadTeamConfig(args.config);
+    scenario = haul::sim::LoadPlantScenario(args.scenario, team);
+  } catch (const haul::ConfigError& e) {
+    std::fprintf(stderr, "haul-sim: %s\n", e.what());
+    return 2;
+  }
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  try {
+    Runner runner(args, team, scenario);
+    return runner.Run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "haul-sim: error: %s\n", e.what());
+    return 1;
+  }
+}
