@@ -7,6 +7,7 @@ add_library(haul_bench
   src/flags.cc
   src/svg_plot.cc
   src/sweep.cc
+  src/map_svg.cc
 )
 add_library(haul::bench ALIAS haul_bench)
 target_include_directories(haul_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -26,3 +27,13 @@ target_compile_definitions(bench_cli_test PRIVATE
 haul_add_test(bench_compare_test SOURCES test/compare_test.cc LIBS haul::bench TIMEOUT 300)
 target_compile_definitions(bench_compare_test PRIVATE
   HAUL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/bench/scenarios")
+
+# haul-launch: the whole simulated team through the real processes, with a report.
+add_library(haul_launch src/launch.cc)
+target_include_directories(haul_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(haul_launch PUBLIC haul::bench haul::idl haul::common)
+haul_warnings(haul_launch)
+add_executable(haul_launch_cli src/launch_main.cc)
+set_target_properties(haul_launch_cli PROPERTIES OUTPUT_NAME haul-launch)
+target_link_libraries(haul_launch_cli PRIVATE haul_launch)
+haul_warnings(haul_launch_cli)
