@@ -1,0 +1,126 @@
+// haul-launch's report maths: ground truth parsing, run metrics and end-to-end latency.
+#include "launch.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "map_svg.h"
+
+namespace haul::bench {
+namespace {
+
+TeamConfig TwoRobotTeam() {
+  return ParseTeamConfig(R"(
+payload: {mocap_body: payload}
+robots:
+  - {id: 1, mocap_body: r1, formation: {x_m: 0, y_m: 0.5}, can: {left_node_id: 1, right_node_id: 2}}
+  - {id: 7, mocap_body: r7, formation: {x_m: 0, y_m: -0.5}, can: {left_node_id: 3, right_node_id: 4}}
+planner: {goal: [2, 0, 0], goal_tolerance_m: 0.01, system_radius_m: 0.5}
+obstacles: [{x_m: 1, y_m: 1.0, radius_m: 0.1}]
+)",
+                         "team.yaml");
+}
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+const char* kHeader =
+    "t_s,payload_x_m,payload_y_m,payload_yaw_rad,r1_x_m,r1_y_m,r1_yaw_rad,r1_left_radps,"
+    "r1_right_radps,r7_x_m,r7_y_m,r7_yaw_rad,r7_left_radps,r7_right_radps\n";
+
+TEST(LoadTruth, ReadsRobotsByIdAndNamesABadCell) {
+  const TeamConfig team = TwoRobotTeam();
+  const std::string good = WriteTemp("truth.csv", std::string(kHeader) +
+                                                      "0,0,0,0,0,0.5,0,0,0,0,-0.5,0,0,0\n"
+                                                      "1,1,0.1,0,1,0.6,0,0,0,1,-0.4,0,0,0\n"
+                                                      "2,2,0");  // cut short by the stop
+  const auto truth = LoadTruth(good, team);
+  ASSERT_EQ(truth.size(), 2u);
+  EXPECT_DOUBLE_EQ(truth[1].robots_W[1].y_m, -0.4);  // r7
+  const std::string bad =
+      WriteTemp("bad.csv", std::string(kHeader) + "0,0,0,0,0,0.5,0,0,0,zz,-0.5,0,0,0\n");
+  try {
+    LoadTruth(bad, team);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), bad + ": line 2, column 10: expected a number, got 'zz'");
+  }
+  const std::string missing = WriteTemp("missing.csv", "t_s,payload_x_m\n");
+  try {
+    LoadTruth(missing, team);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), missing + ": no column 'payload_y_m'");
+  }
+}
+
+TEST(ComputeRunMetrics, MeasuresGoalDeviationClearanceAndInterRobotError) {
+  const TeamConfig team = TwoRobotTeam();
+  std::vector<TruthSample> truth;
+  for (int k = 0; k <= 20; ++k) {
+    const double x = 0.1 * k;
+    const double bump = (k == 10) ? 0.2 : 0.0;  // one sample 0.2 m off the initial path
+    // Robot 7 drifts 1 cm away from robot 1 at the end.
+    const double drift = (k == 20) ? 0.01 : 0.0;
+    truth.push_back({0.5 * k, {x, bump, 0.0}, {{x, 0.5 + bump, 0.0}, {x, -0.5 + bump - drift, 0}}});
+  }
+  const RunMetrics m = ComputeRunMetrics(team, truth);
+  EXPECT_TRUE(m.reached_goal);
+  EXPECT_NEAR(m.distance_to_goal_m, 0.0, 1e-12);
+  EXPECT_NEAR(m.avg_deviation_m, 0.2 / 21.0, 1e-12);
+  EXPECT_NEAR(m.max_inter_robot_error_m, 0.01, 1e-12);
+  // Closest approach to the obstacle at (1, 1): the sample (1, 0.2) -> 0.8 m, minus 0.1 + 0.5.
+  EXPECT_NEAR(m.min_clearance_m, 0.2, 1e-9);
+  EXPECT_TRUE(m.collision_free);
+  EXPECT_NEAR(m.duration_s, 10.0, 1e-12);
+  truth.back().payload_W.x_m = 1.9;  // 10 cm short
+  EXPECT_FALSE(ComputeRunMetrics(team, truth).reached_goal);
+}
+
+TEST(EndToEndLatencies, JoinsFramesSentWithTheFirstCanWriteForThem) {
+  const std::string mocap =
+      WriteTemp("mocap.csv", "frame_number,send_wall_ns\n1,1000000\n2,9000000\n");
+  const std::string a1 =
+      WriteTemp("a1.csv", "frame_number,can_write_wall_ns\n1,3000000\n1,4000000\n");
+  const std::string a2 = WriteTemp("a2.csv", "frame_number,can_write_wall_ns\n2,10500000\n3,1\n");
+  const std::vector<double> ms = EndToEndLatenciesMs(mocap, {a1, a2});
+  ASSERT_EQ(ms.size(), 2u);
+  EXPECT_DOUBLE_EQ(ms[0], 2.0);
+  EXPECT_DOUBLE_EQ(ms[1], 1.5);
+}
+
+TEST(LaunchCli, MissingFlagsAndUnknownFlagsExitWithTwo) {
+  std::ostringstream out, err;
+  EXPECT_EQ(Launch({"--config", "t.yaml"}, out, err), 2);
+  EXPECT_NE(err.str().find("--scenario SIM.yaml is required"), std::string::npos) << err.str();
+  std::ostringstream out2, err2;
+  EXPECT_EQ(Launch({"--bogus"}, out2, err2), 2);
+  EXPECT_NE(err2.str().find("unknown flag '--bogus'"), std::string::npos);
+  std::ostringstream out3, err3;
+  EXPECT_EQ(Launch({"--config", "/nonexistent/team.yaml", "--scenario", "s", "--out", "/tmp/x"},
+                   out3, err3),
+            2);
+  EXPECT_NE(err3.str().find("/nonexistent/team.yaml: cannot open file"), std::string::npos);
+}
+
+TEST(MapSvg, DrawsEveryPathCircleAndMarker) {
+  MapSpec spec;
+  spec.title = "t";
+  spec.paths = {{"payload", {{0, 0}, {1, 1}}, "red", 2.0, true}};
+  spec.circles = {{{0.5, 0.5}, 0.2, "none", "grey", true}};
+  spec.markers = {{"goal", {1, 1}, "black"}};
+  const std::string svg = RenderMapSvg(spec);
+  EXPECT_NE(svg.find("<polyline"), std::string::npos);
+  EXPECT_NE(svg.find(">payload</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">goal</text>"), std::string::npos);
+  EXPECT_NE(svg.find("stroke-dasharray"), std::string::npos);
+  EXPECT_THROW(RenderMapSvg(MapSpec{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace haul::bench
