@@ -157,6 +157,12 @@ struct Io {
   const InputStore& inputs;
 };
 
+std::string Seconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g s", s);
+  return text;
+}
+
 // Checks the stopping tests that come from outside the controller.
 void CheckOutsideStops(const Args& args, double elapsed_s, OnlineController* controller) {
   if (g_stop_signal != 0) {
@@ -167,7 +173,7 @@ void CheckOutsideStops(const Args& args, double elapsed_s, OnlineController* con
   if (args.max_duration_s > 0 && elapsed_s > args.max_duration_s) {
     controller->Abort(
         haul::planner::kExitFailure,
-        "--max-duration-s " + std::to_string(args.max_duration_s) + " s passed before the goal");
+        "--max-duration-s " + Seconds(args.max_duration_s) + " passed before the goal");
   }
 }
 

@@ -47,18 +47,26 @@ void TeamWorld::Step(double dt_s, int64_t wall_ns) {
   last_payload_W_ = payload_W();
 }
 
-// Least-squares rigid fit (2-D Procrustes) of the offsets onto the measured positions.
+// Least-squares rigid fit (2-D Procrustes) of the offsets onto the positions of the robots that
+// still carry the payload (frozen robots have let go of it; all of them when none is left).
 Pose2 TeamWorld::payload_W() const {
-  Vec2 mean_P, mean_W;
-  const double n = static_cast<double>(robots_.size());
+  std::vector<const Robot*> carriers;
   for (const auto& [id, r] : robots_) {
-    mean_P = {mean_P.x_m + r.offset_P.x_m / n, mean_P.y_m + r.offset_P.y_m / n};
-    mean_W = {mean_W.x_m + r.X_W.x_m / n, mean_W.y_m + r.X_W.y_m / n};
+    if (!r.frozen) carriers.push_back(&r);
+  }
+  if (carriers.empty()) {
+    for (const auto& [id, r] : robots_) carriers.push_back(&r);
+  }
+  Vec2 mean_P, mean_W;
+  const double n = static_cast<double>(carriers.size());
+  for (const Robot* r : carriers) {
+    mean_P = {mean_P.x_m + r->offset_P.x_m / n, mean_P.y_m + r->offset_P.y_m / n};
+    mean_W = {mean_W.x_m + r->X_W.x_m / n, mean_W.y_m + r->X_W.y_m / n};
   }
   double dot = 0.0, cross = 0.0;
-  for (const auto& [id, r] : robots_) {
-    const Vec2 a{r.offset_P.x_m - mean_P.x_m, r.offset_P.y_m - mean_P.y_m};
-    const Vec2 b{r.X_W.x_m - mean_W.x_m, r.X_W.y_m - mean_W.y_m};
+  for (const Robot* r : carriers) {
+    const Vec2 a{r->offset_P.x_m - mean_P.x_m, r->offset_P.y_m - mean_P.y_m};
+    const Vec2 b{r->X_W.x_m - mean_W.x_m, r->X_W.y_m - mean_W.y_m};
     dot += a.x_m * b.x_m + a.y_m * b.y_m;
     cross += a.x_m * b.y_m - a.y_m * b.x_m;
   }

@@ -33,7 +33,7 @@ class TeamWorld {
   Pose2 payload_W() const;
   const Pose2& robot_W(uint32_t robot_id) const { return robots_.at(robot_id).X_W; }
   void SetRobotPose(uint32_t robot_id, const Pose2& X_W) { robots_.at(robot_id).X_W = X_W; }
-  // A lost robot no longer moves and stays where it is.
+  // A lost robot no longer moves, stays where it is and no longer carries the payload.
   void Freeze(uint32_t robot_id) { robots_.at(robot_id).frozen = true; }
   const std::vector<uint32_t>& ids() const { return ids_; }
 

@@ -7,6 +7,10 @@
 #   no_agent  robot 2's agent never starts: the planner exits 3 naming robot 2 within 10 s
 #   stall     mocap stops for 1 s mid-mission: every command is STOP from mocap_timeout_s plus
 #             one tick on, the planner holds, resumes when frames return and reaches the goal
+#   replan    3 robots, on_robot_loss: replan; robot 3's agent dies mid-mission: the others are
+#             stopped within 200 ms, robot 3 gets no more commands, the two reach the goal
+#   restart   the planner is stopped mid-mission (as systemd would restart it); a new one picks
+#             up from the measured poses and reaches the goal
 #   usage: planner_mission_test.sh HAUL_PLANNER HAUL_FAKE_TEAM PROFILES_XML
 set -euo pipefail
 planner=$1
@@ -52,13 +56,13 @@ YAML
 run() {
   local name=$1
   shift
-  timeout 60 "$team" --config "$work/team.yaml" --domain "$domain" --duration-s 55 "$@" \
+  timeout 60 "$team" --config "$work/${team_file:-team.yaml}" --domain "$domain" --duration-s 55 "$@" \
     >"$work/$name.team.log" 2>&1 &
   local team_pid=$!
   local start=$SECONDS
   rc=0
-  timeout 60 "$planner" --config "$work/team.yaml" --domain "$domain" --max-duration-s 45 \
-    >"$work/$name.planner.log" 2>&1 || rc=$?
+  timeout 60 "$planner" --config "$work/${team_file:-team.yaml}" --domain "$domain" \
+    --max-duration-s 45 >"$work/$name.planner.log" 2>&1 || rc=$?
   elapsed=$((SECONDS - start))
   sleep 0.3  # the team integrates the last STOP commands
   kill -TERM "$team_pid" 2>/dev/null || true
@@ -99,4 +103,69 @@ awk -v t="$last" 'BEGIN { exit !(t != "" && t <= 0.15) }' ||
   fail "stall: a moving command arrived $last s into the stall"
 d=$(final_distance "$work/stall.team.log")
 awk -v d="$d" 'BEGIN { exit !(d != "" && d <= 0.03) }' || fail "stall: payload ends $d m from the goal"
+
+sed -e 's/team_name: pair/team_name: trio/' \
+  -e 's/^  - {id: 2, mocap_body: robot2, formation: {x_m: -0.5, y_m: 0.0},/  - {id: 2, mocap_body: robot2, formation: {x_m: -0.5, y_m: 0.3},/' \
+  -e 's/^  - {id: 1, mocap_body: robot1, formation: {x_m: 0.5, y_m: 0.0},/  - {id: 1, mocap_body: robot1, formation: {x_m: 0.5, y_m: 0.3},/' \
+  -e 's/^planner:/  - {id: 3, mocap_body: robot3, formation: auto,\n     can: {interface: vcan0, left_node_id: 5, right_node_id: 6}}\nplanner:\n  on_robot_loss: replan\n  robot_status_timeout_s: 0.15/' \
+  "$work/team.yaml" >"$work/team3.yaml"
+# The fake team needs where robot 3 really stands; the planner measures it (formation: auto).
+sed 's/robot3, formation: auto/robot3, formation: {x_m: 0.0, y_m: -0.6}/' "$work/team3.yaml" \
+  >"$work/team3_world.yaml"
+planner_file=team3.yaml
+team_file=team3_world.yaml
+run_split() {
+  local name=$1
+  shift
+  timeout 60 "$team" --config "$work/$team_file" --domain "$domain" --duration-s 55 "$@" \
+    >"$work/$name.team.log" 2>&1 &
+  local team_pid=$!
+  rc=0
+  timeout 60 "$planner" --config "$work/$planner_file" --domain "$domain" --max-duration-s 45 \
+    >"$work/$name.planner.log" 2>&1 || rc=$?
+  sleep 0.3
+  kill -TERM "$team_pid" 2>/dev/null || true
+  wait "$team_pid" || true
+  echo "--- $name: planner exit $rc"
+  cat "$work/$name.planner.log"
+  grep -v ": t " "$work/$name.team.log" || true
+  domain=$((domain % 200 + 1))
+}
+run_split replan --lose-agent 3 --lose-at-s 2.0
+[[ $rc -eq 0 ]] || fail "replan: planner exited $rc, expected 0"
+grep -q "running -> recover: robot lost: robot 3: no RobotStatus for 0.1" \
+  "$work/replan.planner.log" || fail "replan: the loss of robot 3 was not reported"
+grep -q "recover -> running: formation robot 1 (0.500, 0.300), robot 2 (-0.500, 0.300);" \
+  "$work/replan.planner.log" || fail "replan: the remaining formation was not re-measured"
+stop=$(sed -n 's/.*every other robot commanded STOP \([0-9.]*\) s after the loss.*/\1/p' \
+  "$work/replan.team.log")
+awk -v t="$stop" 'BEGIN { exit !(t != "" && t <= 0.2) }' ||
+  fail "replan: the team was stopped $stop s after the loss"
+grep -q "loss: 0 commands to the lost robot 3" "$work/replan.team.log" ||
+  fail "replan: the lost robot still got commands"
+d=$(final_distance "$work/replan.team.log")
+awk -v d="$d" 'BEGIN { exit !(d != "" && d <= 0.03) }' || fail "replan: payload ends $d m from the goal"
+
+# restart: one fake team, two planners one after the other.
+timeout 60 "$team" --config "$work/team.yaml" --domain "$domain" --duration-s 55 \
+  >"$work/restart.team.log" 2>&1 &
+team_pid=$!
+rc1=0
+timeout 30 "$planner" --config "$work/team.yaml" --domain "$domain" --max-duration-s 3.5 \
+  >"$work/restart1.planner.log" 2>&1 || rc1=$?
+rc2=0
+timeout 30 "$planner" --config "$work/team.yaml" --domain "$domain" --max-duration-s 25 \
+  >"$work/restart2.planner.log" 2>&1 || rc2=$?
+sleep 0.3
+kill -TERM "$team_pid" 2>/dev/null || true
+wait "$team_pid" || true
+echo "--- restart: first planner exit $rc1, second $rc2"
+cat "$work/restart1.planner.log" "$work/restart2.planner.log"
+grep -v ": t " "$work/restart.team.log" || true
+[[ $rc1 -eq 1 ]] || fail "restart: the first planner exited $rc1, expected 1 (time limit)"
+[[ $rc2 -eq 0 ]] || fail "restart: the second planner exited $rc2, expected 0"
+grep -q "check_formation -> running: .* planning from (0\.[1-9]" "$work/restart2.planner.log" ||
+  fail "restart: the second planner did not start from the payload's measured pose"
+d=$(final_distance "$work/restart.team.log")
+awk -v d="$d" 'BEGIN { exit !(d != "" && d <= 0.03) }' || fail "restart: payload ends $d m from the goal"
 echo "planner_mission_test: PASSED"
