@@ -161,13 +161,27 @@ class Process {
 
   // A command for this robot is acted on at once, on the DDS thread (Step does not block or
   // throw), so its frames leave without waiting for the loop's thread to be scheduled; the
-  // periodic step is then due one period later. Commands faster than twice the control rate
-  // wait for the periodic step, so a runaway planner cannot flood the bus.
+  // periodic step is then due one period later. A token bucket (a burst of kBurst, refilled at
+  // twice the control rate) keeps a planner that sends too fast from flooding the bus: without
+  // a token the command is acted on when the next one is due, by the loop.
   void OnCommand(const msg::RobotCommand& c) {
     const int64_t now = mono_.NowNs();
     agent_->OnCommand(c, now);
     if (c.robot_id != loaded_.robot.id) return;
-    if (now - last_step_ns_.load() < period_ns_ / 2) return;
+    {
+      std::lock_guard<std::mutex> lock(wake_mutex_);
+      const int64_t refill_ns = period_ns_ / 2;
+      tokens_ = std::min(kBurst, tokens_ + static_cast<double>(now - tokens_at_ns_) /
+                                               static_cast<double>(refill_ns));
+      tokens_at_ns_ = now;
+      if (tokens_ < 1.0) {
+        const int64_t token_at = now + static_cast<int64_t>((1.0 - tokens_) * refill_ns);
+        if (token_at < next_step_ns_.load()) next_step_ns_ = token_at;
+        wake_cv_.notify_one();
+        return;
+      }
+      tokens_ -= 1.0;
+    }
     StepAndRecord(now);
     {
       std::lock_guard<std::mutex> lock(wake_mutex_);
@@ -192,7 +206,6 @@ class Process {
     std::lock_guard<std::mutex> lock(step_mutex_);
     if (stopping_) return;
     const StepReport report = agent_->Step(now);
-    last_step_ns_ = now;
     next_step_ns_ = now + period_ns_;
     if (report.command_rx_ns >= 0 && latencies_ns_.size() < 1000000) {
       latencies_ns_.push_back(mono_.NowNs() - report.command_rx_ns);
@@ -254,10 +267,12 @@ class Process {
   std::mutex step_mutex_;  // one Step at a time; guards latencies_ns_ and stopping_
   bool stopping_ = false;
   std::atomic<int64_t> next_step_ns_{0};
-  std::atomic<int64_t> last_step_ns_{0};
   std::mutex wake_mutex_;
   std::condition_variable wake_cv_;
   bool commanded_ = false;
+  static constexpr double kBurst = 3.0;
+  double tokens_ = kBurst;  // guarded by wake_mutex_, as is tokens_at_ns_
+  int64_t tokens_at_ns_ = 0;
   std::vector<int64_t> latencies_ns_;
 };
 
