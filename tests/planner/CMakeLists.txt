@@ -13,3 +13,13 @@ if(HAUL_BUILD_TESTS)
             ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml)
   set_tests_properties(planner_mission_test PROPERTIES TIMEOUT 200 LABELS "integration;dds")
 endif()
+
+if(HAUL_BUILD_TESTS)
+  # Prints haul-planner's tick and solve median/p99 and CPU at 50 Hz with 4 and 16 robots (5 s
+  # each; run tests/planner/planner_bench.sh by hand for longer runs).
+  add_test(NAME planner_bench
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/planner_bench.sh
+            $<TARGET_FILE:haul_planner_main> $<TARGET_FILE:haul_fake_team>
+            ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml 5 4 16)
+  set_tests_properties(planner_bench PROPERTIES TIMEOUT 90 LABELS "bench;dds")
+endif()
