@@ -388,12 +388,14 @@ void OnlineController::Impl::PlanAndExecute(const Measurement& m) {
     return;
   }
   failed_solves = 0;
-  const double yaw_error = WrapAngle(plan.poses_W[1].yaw_rad - m.X_WP.yaw_rad);
+  // The payload turns to the plan's final heading at once, then translates: one pair of
+  // pivots instead of one per waypoint (the yaw does not enter the obstacle terms).
+  const double yaw_error = WrapAngle(plan.poses_W.back().yaw_rad - m.X_WP.yaw_rad);
   const bool rotating = phase == Phase::kRotateAlign || phase == Phase::kRotate;
   const double threshold = execution.rotation_threshold_rad * (rotating ? 0.5 : 1.0);
   if (std::abs(yaw_error) > threshold) {
     if (!rotating) phase = Phase::kRotateAlign;
-    Rotate(m, plan.poses_W[1]);
+    Rotate(m, plan.poses_W.back());
   } else {
     if (rotating) phase = Phase::kAlign;
     Translate(m, plan.controls_W.front());

@@ -309,6 +309,38 @@ TEST(OnlineController, StopsOnRobotLossWhenThePolicyIsStop) {
       << loop.controller().exit_message();
 }
 
+TEST(OnlineController, RotatesThePayloadOnTheRobotsTangentsThenTranslates) {
+  Loop loop(Replace(kTwoRobots, "goal: [1, 0, 0]", "goal: [1, 0, 0.6]"));
+  bool rotated = false;
+  for (int i = 0; i < 1500 && !loop.controller().done(); ++i) {
+    const OnlineOutputs out = loop.Tick();
+    // Robots at (+-0.5, 0) on their tangents head +-pi/2 from the payload's heading.
+    if (out.commands.size() == 2 && out.commands[0].mode == msg::RobotMode::kDrive &&
+        std::abs(out.commands[0].twist.angular_radps) > 0.05 &&
+        std::abs(std::abs(WrapAngle(loop.world().robot_W(1).yaw_rad -
+                                    loop.world().payload_W().yaw_rad)) -
+                 kPi / 2) < 0.2) {
+      rotated = true;
+    }
+  }
+  EXPECT_TRUE(rotated);
+  EXPECT_EQ(loop.controller().exit_code(), kExitGoal) << loop.controller().exit_message();
+  EXPECT_NEAR(loop.world().payload_W().yaw_rad, 0.6, 0.1);
+}
+
+TEST(OnlineController, ABodyLostMidMissionHoldsTheTeamNamingIt) {
+  Loop loop(kTwoRobots);
+  loop.RunFor(1.0);
+  loop.hidden_bodies = {"r2"};
+  EXPECT_TRUE(AllStop(loop.Tick(), 2));
+  EXPECT_EQ(loop.controller().state(), OnlineState::kHold);
+  const OnlineOutputs held = loop.Tick();
+  EXPECT_EQ(held.status.detail, "hold: mocap body 'r2' is not in the stream");
+  loop.hidden_bodies.clear();
+  loop.Tick();
+  EXPECT_EQ(loop.controller().state(), OnlineState::kRunning);
+}
+
 TEST(OnlineController, StateNamesAndBadExecutionOptions) {
   EXPECT_STREQ(ToString(OnlineState::kWaitForTeam), "wait_for_team");
   EXPECT_STREQ(ToString(OnlineState::kHold), "hold");

@@ -101,7 +101,7 @@ struct OnlineOutputs {
 // Execution tuning not in the team file.
 struct ExecutionOptions {
   // The payload is rotated (robots on their tangents, arcs) before translating when its yaw
-  // differs from the next waypoint's by more than this; the rotation ends below half of it.
+  // differs from the plan's final yaw by more than this; the rotation ends below half of it.
   double rotation_threshold_rad = 0.1;
   // While driving, a robot whose heading error grows beyond this multiple of
   // heading_tolerance_rad stops the team to pivot again (hysteresis against chatter).
