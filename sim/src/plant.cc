@@ -59,7 +59,7 @@ TeamSim MakeTeamSim(const TeamConfig& team, const PlantScenario& s, const PlantO
   TeamSimOptions t;
   t.dt_s = o.integration_step_s;
   t.motor_time_constant_s = s.motors.lag_s;
-  t.wheel_speed_noise_radps = s.motors.wheel_speed_noise_radps;
+  t.wheel_speed_noise_radps = 0.0;  // the plant adds it where the motor turns (NoisyWheel)
   t.slip_fraction = s.motors.slip_fraction;
   t.robot_start_yaw_rad = s.robot_start_yaw_rad;
   t.seed = o.seed;
@@ -89,6 +89,7 @@ struct Plant::Impl {
         sim(MakeTeamSim(t, s, o)),
         mocap(s.mocap, t.robots.size() + 1, o.seed * 2654435761u + 1),
         drop_rng(o.seed * 40503u + 2),
+        noise_rng(o.seed * 69069u + 3),
         clearance(s.obstacles.size() * (t.robots.size() + 1),
                   {std::numeric_limits<double>::infinity(), 0.0}),
         inside(clearance.size(), 0) {}
@@ -99,6 +100,7 @@ struct Plant::Impl {
   bool Active(PlantEventType type) const;
   bool Drop();
   void Flood(std::vector<can::CanFrame>* out);
+  double NoisyWheel(const WheelAxis& axis);
   void MoveAndEmit(double dt_s, std::vector<can::CanFrame>* out);
   void CheckObstacles();
   std::vector<Pose2> Poses() const;
@@ -113,6 +115,8 @@ struct Plant::Impl {
   PlantCounters counters;
   std::mt19937_64 drop_rng;
   std::uniform_real_distribution<double> uniform{0.0, 1.0};
+  std::mt19937_64 noise_rng;
+  std::normal_distribution<double> normal{0.0, 1.0};
   size_t next_event = 0;
   bool started = false;
   int64_t now_ns = 0;
@@ -220,10 +224,18 @@ void Plant::Impl::Flood(std::vector<can::CanFrame>* out) {
   }
 }
 
+// The speed the motor drives the wheel at: the ramp's, plus white noise while it turns (a
+// motor holding zero speed does not wander).
+double Plant::Impl::NoisyWheel(const WheelAxis& axis) {
+  const double w = axis.ramp_wheel_radps();
+  const double sigma = scenario.motors.wheel_speed_noise_radps;
+  return w != 0.0 && sigma > 0.0 ? w + sigma * normal(noise_rng) : w;
+}
+
 void Plant::Impl::MoveAndEmit(double dt_s, std::vector<can::CanFrame>* out) {
   std::vector<planner::WheelSpeeds> ramp(team.robots.size());
   for (size_t i = 0; i < ramp.size(); ++i) {
-    ramp[i] = {axes[2 * i].ramp_wheel_radps(), axes[2 * i + 1].ramp_wheel_radps()};
+    ramp[i] = {NoisyWheel(axes[2 * i]), NoisyWheel(axes[2 * i + 1])};
   }
   if (dt_s > 0.0) sim.Drive(ramp, dt_s);
   std::vector<can::CanFrame> frames;

@@ -15,10 +15,11 @@
 //   (ODrive 0.5 feeds the watchdog on every CAN Simple command for the axis.)
 // - A silent controller is off the bus: it sends nothing and hears nothing (so its own
 //   watchdog stops its wheel).
-// - The wheel turns at the ramped speed through a first-order lag (motors.lag_s); the robot
-//   moves on that speed times (1 - slip_fraction) plus white noise (sim/team_sim.h), and the
-//   encoder estimates report the wheel as it turns (motor turns = wheel turns x gear_ratio x
-//   direction). The payload is the rigid fit of the true formation onto the robots.
+// - The motor drives the wheel at the ramped speed plus white noise (wheel_speed_noise_radps,
+//   drawn every sub-step while the ramp asks for a non-zero speed), through a first-order lag
+//   (motors.lag_s); the robot moves on that speed times (1 - slip_fraction) (sim/team_sim.h);
+//   the encoder estimates report the wheel as it turns (motor turns = wheel turns x gear_ratio
+//   x direction). The payload is the rigid fit of the true formation onto the robots.
 // - Mocap frames are captured at mocap.rate_hz from the true poses plus noise, held back by
 //   latency_s, and lost in dropouts; they are in Motive's frame (up_axis y: x_M = x_W,
 //   y_M = height, z_M = -y_W; the heading is a turn about +y_M), the payload first (id 1), then

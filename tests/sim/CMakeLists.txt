@@ -1,0 +1,16 @@
+# Cross-process tests of haul-sim (issue 7): the simulator on a real (userspace) CAN bus and
+# real UDP, with a small agent stand-in on the bus and the real haul-mocap-bridge decoding its
+# NatNet stream.
+
+add_executable(haul_sim_peer sim_peer.cc)
+set_target_properties(haul_sim_peer PROPERTIES OUTPUT_NAME haul-sim-peer)
+target_link_libraries(haul_sim_peer PRIVATE haul::can haul::common)
+haul_warnings(haul_sim_peer)
+
+if(HAUL_BUILD_TESTS)
+  add_test(NAME sim_process_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_process_test.sh
+            $<TARGET_FILE:haul_sim_main> $<TARGET_FILE:haul_mocap_bridge_main>
+            $<TARGET_FILE:haul_sim_peer>)
+  set_tests_properties(sim_process_test PROPERTIES TIMEOUT 60 LABELS "integration;sim;mocap")
+endif()
