@@ -108,8 +108,9 @@ bool IsEstop(const CanFrame& f) { return Is(f, CmdId::kEstop, 0); }
 bool IsClearErrors(const CanFrame& f) { return Is(f, CmdId::kClearErrors, 0); }
 
 CanFrame EncodeHeartbeat(uint32_t node_id, const Heartbeat& h) {
-  // Axis_Error : 0|32, Axis_State : 32|32
-  return TwoWords(node_id, CmdId::kHeartbeat, h.axis_error, static_cast<uint32_t>(h.axis_state));
+  // Axis_Error : 0|32, Axis_State : 32|32 (with 0.5.x's flag bytes above the state byte)
+  return TwoWords(node_id, CmdId::kHeartbeat, h.axis_error,
+                  (static_cast<uint32_t>(h.axis_state) & 0xFF) | h.flags << 8);
 }
 
 CanFrame EncodeEncoderEstimates(uint32_t node_id, const EncoderEstimates& e) {
@@ -120,11 +121,9 @@ CanFrame EncodeEncoderEstimates(uint32_t node_id, const EncoderEstimates& e) {
 }
 
 std::optional<Heartbeat> DecodeHeartbeat(const CanFrame& f) {
-  // Firmware 0.5.x sends the state as one byte followed by flag bytes; reading byte 4 alone
-  // would accept both, but the DBC we follow says uint32, so a garbage upper part is an
-  // unknown state, not a silently truncated one.
   if (!Is(f, CmdId::kHeartbeat, 8)) return std::nullopt;
-  return Heartbeat{GetU32(f, 0), static_cast<AxisState>(GetU32(f, 4))};
+  const uint32_t high = GetU32(f, 4);
+  return Heartbeat{GetU32(f, 0), static_cast<AxisState>(high & 0xFF), high >> 8};
 }
 
 std::optional<EncoderEstimates> DecodeEncoderEstimates(const CanFrame& f) {

@@ -68,6 +68,17 @@ TEST(CanSimpleCodec, HeartbeatHasAxisErrorLowAxisStateHigh) {
   EXPECT_EQ(EncodeHeartbeat(1, {0x01000040u, AxisState::kClosedLoopControl}), f);
 }
 
+TEST(CanSimpleCodec, HeartbeatWithFirmware05FlagBytesKeepsTheState) {
+  // Firmware 0.5.x: byte 4 state, byte 5 motor flags, 6 encoder flags, 7 controller flags
+  // (0x80: trajectory done).
+  const CanFrame f = Bytes(0x021, {0, 0, 0, 0, 0x08, 0x00, 0x00, 0x80});
+  const auto hb = DecodeHeartbeat(f);
+  ASSERT_TRUE(hb.has_value());
+  EXPECT_EQ(hb->axis_state, AxisState::kClosedLoopControl);
+  EXPECT_EQ(hb->flags, 0x800000u);
+  EXPECT_EQ(EncodeHeartbeat(1, *hb), f);
+}
+
 TEST(CanSimpleCodec, EncoderEstimatesHavePositionLowVelocityHigh) {
   // Pos_Estimate 0|32 float = 1.5f (0x3FC00000), Vel_Estimate 32|32 float = -0.5f (0xBF000000).
   const CanFrame f = Bytes(0x049, {0x00, 0x00, 0xC0, 0x3F, 0x00, 0x00, 0x00, 0xBF});
@@ -110,11 +121,12 @@ TEST(CanSimpleCodec, RoundTripsAtSeededRandomValues) {
     const auto vel = DecodeSetInputVel(EncodeSetInputVel(n, in));
     ASSERT_TRUE(vel.has_value());
     EXPECT_EQ(std::memcmp(&*vel, &in, sizeof(in)), 0);
-    const Heartbeat hb{word(rng), static_cast<AxisState>(word(rng) % 9)};
+    const Heartbeat hb{word(rng), static_cast<AxisState>(word(rng) % 9), word(rng) >> 8};
     const auto hb_back = DecodeHeartbeat(EncodeHeartbeat(n, hb));
     ASSERT_TRUE(hb_back.has_value());
     EXPECT_EQ(hb_back->axis_error, hb.axis_error);
     EXPECT_EQ(hb_back->axis_state, hb.axis_state);
+    EXPECT_EQ(hb_back->flags, hb.flags);
     const EncoderEstimates enc{speed(rng), speed(rng)};
     const auto enc_back = DecodeEncoderEstimates(EncodeEncoderEstimates(n, enc));
     ASSERT_TRUE(enc_back.has_value());

@@ -52,9 +52,15 @@ inline constexpr uint32_t CmdOf(uint32_t arbitration_id) { return arbitration_id
 // Receive filter for every message of one node.
 inline CanFilter NodeFilter(uint32_t node_id) { return {ArbitrationId(node_id, CmdId{0}), 0x7E0}; }
 
+// The DBC has Axis_State as uint32 at bit 32. Firmware 0.5.x puts the state in byte 4 alone and
+// motor, encoder and controller flags in bytes 5..7 (the controller's trajectory-done bit is
+// usually set), so the state is read from byte 4 and bytes 5..7 are kept as `flags`: a frame in
+// the DBC's layout decodes the same, and a real 0.5.x controller is not mistaken for one in an
+// unknown state.
 struct Heartbeat {
   uint32_t axis_error = 0;  // ODrive axis error bits; 0: none
   AxisState axis_state = AxisState::kUndefined;
+  uint32_t flags = 0;  // bytes 5..7, byte 5 lowest; 0 in the DBC's layout
 };
 
 struct EncoderEstimates {
