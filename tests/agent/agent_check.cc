@@ -10,12 +10,12 @@
 // check passed, 1 otherwise, 2 on bad arguments. Bounded: the whole run takes about 10 s and
 // never more than 60 s.
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <fcntl.h>
 #include <atomic>
 #include <chrono>
 #include <cmath>
