@@ -51,17 +51,17 @@ planner:
   goal_hold_s: 0.3
 YAML
 
-# run NAME TEAM_ARGS...: the fake team in the background, the planner in the foreground; sets
-# rc (the planner's exit status) and elapsed (s).
+# run NAME TEAM_ARGS...: the fake team (on $team_file) in the background, the planner (on
+# $planner_file) in the foreground; sets rc (the planner's exit status) and elapsed (s).
 run() {
   local name=$1
   shift
-  timeout 60 "$team" --config "$work/${team_file:-team.yaml}" --domain "$domain" --duration-s 55 "$@" \
+  timeout 60 "$team" --config "$work/$team_file" --domain "$domain" --duration-s 55 "$@" \
     >"$work/$name.team.log" 2>&1 &
   local team_pid=$!
   local start=$SECONDS
   rc=0
-  timeout 60 "$planner" --config "$work/${team_file:-team.yaml}" --domain "$domain" \
+  timeout 60 "$planner" --config "$work/$planner_file" --domain "$domain" \
     --max-duration-s 45 >"$work/$name.planner.log" 2>&1 || rc=$?
   elapsed=$((SECONDS - start))
   sleep 0.3  # the team integrates the last STOP commands
@@ -73,7 +73,14 @@ run() {
   domain=$((domain % 200 + 1))  # a fresh domain per run: no late samples from the last one
 }
 
-final_distance() { sed -n 's/.*final payload .* \([0-9.]*\) m from the goal/\1/p' "$1"; }
+planner_file=team.yaml
+team_file=team.yaml
+# expect_at_goal NAME: the fake team's final payload is within 3 cm of the goal.
+expect_at_goal() {
+  local d
+  d=$(sed -n 's/.*final payload .* \([0-9.]*\) m from the goal/\1/p' "$work/$1.team.log")
+  awk -v d="$d" 'BEGIN { exit !(d != "" && d <= 0.03) }' || fail "$1: payload ends $d m from the goal"
+}
 
 run goal
 [[ $rc -eq 0 ]] || fail "goal: planner exited $rc, expected 0"
@@ -81,8 +88,7 @@ grep -q "haul-planner: command writer QoS: best_effort, keep_last 1, deadline 0.
   "$work/goal.planner.log" || fail "goal: the XML profile was not applied to the command writer"
 grep -q "haul-planner: exit 0: goal reached" "$work/goal.planner.log" || fail "goal: no exit line"
 grep -q "haul-planner: summary: " "$work/goal.planner.log" || fail "goal: no timing summary"
-d=$(final_distance "$work/goal.team.log")
-awk -v d="$d" 'BEGIN { exit !(d != "" && d <= 0.03) }' || fail "goal: payload ends $d m from the goal"
+expect_at_goal goal
 
 run no_agent --no-agent 2
 [[ $rc -eq 3 ]] || fail "no_agent: planner exited $rc, expected 3"
@@ -101,8 +107,7 @@ last=$(sed -n 's/.*last moving command \(-\{0,1\}[0-9.]*\) s after the stall beg
 # mocap_timeout_s 0.1 + one tick 0.02 + loopback latency and the team's 10 ms step.
 awk -v t="$last" 'BEGIN { exit !(t != "" && t <= 0.15) }' ||
   fail "stall: a moving command arrived $last s into the stall"
-d=$(final_distance "$work/stall.team.log")
-awk -v d="$d" 'BEGIN { exit !(d != "" && d <= 0.03) }' || fail "stall: payload ends $d m from the goal"
+expect_at_goal stall
 
 sed -e 's/team_name: pair/team_name: trio/' \
   -e 's/^  - {id: 2, mocap_body: robot2, formation: {x_m: -0.5, y_m: 0.0},/  - {id: 2, mocap_body: robot2, formation: {x_m: -0.5, y_m: 0.3},/' \
@@ -114,24 +119,7 @@ sed 's/robot3, formation: auto/robot3, formation: {x_m: 0.0, y_m: -0.6}/' "$work
   >"$work/team3_world.yaml"
 planner_file=team3.yaml
 team_file=team3_world.yaml
-run_split() {
-  local name=$1
-  shift
-  timeout 60 "$team" --config "$work/$team_file" --domain "$domain" --duration-s 55 "$@" \
-    >"$work/$name.team.log" 2>&1 &
-  local team_pid=$!
-  rc=0
-  timeout 60 "$planner" --config "$work/$planner_file" --domain "$domain" --max-duration-s 45 \
-    >"$work/$name.planner.log" 2>&1 || rc=$?
-  sleep 0.3
-  kill -TERM "$team_pid" 2>/dev/null || true
-  wait "$team_pid" || true
-  echo "--- $name: planner exit $rc"
-  cat "$work/$name.planner.log"
-  grep -v ": t " "$work/$name.team.log" || true
-  domain=$((domain % 200 + 1))
-}
-run_split replan --lose-agent 3 --lose-at-s 2.0
+run replan --lose-agent 3 --lose-at-s 2.0
 [[ $rc -eq 0 ]] || fail "replan: planner exited $rc, expected 0"
 grep -q "running -> recover: robot lost: robot 3: no RobotStatus for 0.1" \
   "$work/replan.planner.log" || fail "replan: the loss of robot 3 was not reported"
@@ -143,8 +131,7 @@ awk -v t="$stop" 'BEGIN { exit !(t != "" && t <= 0.2) }' ||
   fail "replan: the team was stopped $stop s after the loss"
 grep -q "loss: 0 commands to the lost robot 3" "$work/replan.team.log" ||
   fail "replan: the lost robot still got commands"
-d=$(final_distance "$work/replan.team.log")
-awk -v d="$d" 'BEGIN { exit !(d != "" && d <= 0.03) }' || fail "replan: payload ends $d m from the goal"
+expect_at_goal replan
 
 # restart: one fake team, two planners one after the other.
 timeout 60 "$team" --config "$work/team.yaml" --domain "$domain" --duration-s 55 \
@@ -166,6 +153,5 @@ grep -v ": t " "$work/restart.team.log" || true
 [[ $rc2 -eq 0 ]] || fail "restart: the second planner exited $rc2, expected 0"
 grep -q "check_formation -> running: .* planning from (0\.[1-9]" "$work/restart2.planner.log" ||
   fail "restart: the second planner did not start from the payload's measured pose"
-d=$(final_distance "$work/restart.team.log")
-awk -v d="$d" 'BEGIN { exit !(d != "" && d <= 0.03) }' || fail "restart: payload ends $d m from the goal"
+expect_at_goal restart
 echo "planner_mission_test: PASSED"
