@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 #include "online_internal.h"
@@ -11,6 +10,7 @@
 namespace haul::planner {
 namespace {
 
+using internal::Fixed;
 using internal::Measurement;
 
 constexpr double kNsPerS = 1e9;
@@ -20,12 +20,6 @@ constexpr double kMaxAlongTrackErrorM = 0.1;
 
 double Seconds(int64_t ns) { return static_cast<double>(ns) / kNsPerS; }
 int64_t Nanoseconds(double s) { return static_cast<int64_t>(std::llround(s * kNsPerS)); }
-
-std::string Fixed(double value, int digits) {
-  char text[64];
-  std::snprintf(text, sizeof(text), "%.*f", digits, value);
-  return text;
-}
 
 msg::PlanTermination TerminationOf(const SolveSummary& s, double budget_s) {
   if (s.termination == "CONVERGENCE") return msg::PlanTermination::kConverged;

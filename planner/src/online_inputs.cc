@@ -6,12 +6,6 @@
 namespace haul::planner::internal {
 namespace {
 
-std::string Fixed(double value, int digits) {
-  char text[64];
-  std::snprintf(text, sizeof(text), "%.*f", digits, value);
-  return text;
-}
-
 const msg::MocapRigidBody* FindBody(const msg::MocapFrame& frame, const std::string& name) {
   for (const msg::MocapRigidBody& b : frame.bodies) {
     if (b.name == name) return &b;
@@ -117,6 +111,12 @@ std::string FormationMismatch(const RobotConfig& robot, const Vec2& measured_P, 
          Fixed(robot.formation_m->x_m, 3) + ", " + Fixed(robot.formation_m->y_m, 3) +
          ") in the payload frame, measured (" + Fixed(measured_P.x_m, 3) + ", " +
          Fixed(measured_P.y_m, 3) + "); formation_tolerance_m is " + Fixed(tolerance_m, 3);
+}
+
+std::string Fixed(double value, int digits) {
+  char text[64];
+  std::snprintf(text, sizeof(text), "%.*f", digits, value);
+  return text;
 }
 
 std::string Join(const std::vector<std::string>& parts, const std::string& separator) {

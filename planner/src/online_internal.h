@@ -49,6 +49,8 @@ std::string FormationMismatch(const RobotConfig& robot, const Vec2& measured_P, 
                               double tolerance_m);
 
 std::string Join(const std::vector<std::string>& parts, const std::string& separator);
+// `value` with `digits` decimals, for messages ("0.150").
+std::string Fixed(double value, int digits);
 
 // The fields of PlanStatus every tick sets, whatever the state.
 void FillStatus(OnlineState state, const std::string& reason, int total_steps, int64_t wall_ns,
