@@ -13,7 +13,8 @@
 // per second with the payload pose, a line on the stall ("stall: ..."), and at exit the final
 // payload pose ("final payload ..."). --lose-agent: robot ID's agent dies (status stops, robot
 // stands still) --lose-at-s after the first command; "loss: ..." lines say when every other
-// robot was commanded STOP and how many commands the lost robot got afterwards. Exit 0, or 2 on bad arguments.
+// robot was commanded STOP and how many commands the lost robot got afterwards.
+// Exit 0; 2 on bad arguments; 1 when DDS cannot start.
 
 #include <atomic>
 #include <chrono>
