@@ -141,6 +141,48 @@ haul::TeamConfig LoadConfig(const Args& args, haul::mocap::SourceSpec* spec,
   return team;
 }
 
+// The publishing side: the config's bodies as MocapFrame on DDS, and what it counted.
+class Publishing {
+ public:
+  Publishing(const haul::TeamConfig& team, haul::mocap::UpAxis up)
+      : participant_(
+            {team.dds.domain_id, team.dds.profiles_file, "haul_participant", "haul-mocap-bridge"}),
+        publisher_(participant_),
+        mapper_(team, {up, Log}) {
+    Log("mocap frame writer QoS: " + publisher_.QosSummary());
+  }
+
+  void Publish(const haul::mocap::FrameSource& source) {
+    ++frames_;
+    if (!source.frame().names_known) {
+      if (unnamed_frames_++ == 0) Log("waiting for MODELDEF (the rigid-body names) to publish");
+      return;
+    }
+    mapper_.Map(source.frame(), wall_.NowNs(), &message_);
+    if (!publisher_.Publish(message_)) Log("DDS refused frame " + std::to_string(frames_));
+    latency_.Add(mono_.NowNs() - source.received_mono_ns());
+  }
+
+  void Report() const {
+    Log("published " + std::to_string(frames_ - unnamed_frames_) + " frames (" +
+        std::to_string(unnamed_frames_) + " before MODELDEF not published); " +
+        std::to_string(mapper_.invalid_bodies()) + " bodies flagged invalid, " +
+        std::to_string(mapper_.ignored_bodies()) + " ignored (not in the config)");
+    Log("latency packet received to DDS write: " + latency_.Summary());
+  }
+
+ private:
+  haul::dds::Participant participant_;
+  haul::msg::Publisher<haul::msg::MocapFrame> publisher_;
+  haul::mocap::FrameMapper mapper_;
+  haul::WallClock wall_;
+  haul::MonotonicClock mono_;  // the sources stamp receptions with the same steady clock
+  haul::mocap::LatencySamples latency_;
+  haul::msg::MocapFrame message_;
+  long frames_ = 0;
+  long unnamed_frames_ = 0;  // received before the names were known: not published
+};
+
 int Run(const Args& args, const haul::TeamConfig& team, const haul::mocap::SourceSpec& spec,
         haul::mocap::UpAxis up) {
   haul::mocap::SourceOptions options;
@@ -149,46 +191,26 @@ int Run(const Args& args, const haul::TeamConfig& team, const haul::mocap::Sourc
   options.stop_requested = [] { return g_stop != 0; };
   options.log = Log;
   std::unique_ptr<haul::mocap::FrameSource> source = haul::mocap::MakeSource(spec, options);
-
-  std::unique_ptr<haul::dds::Participant> participant;
-  std::unique_ptr<haul::msg::Publisher<haul::msg::MocapFrame>> publisher;
-  std::optional<haul::mocap::FrameMapper> mapper;
-  if (!args.decode) {
-    participant = std::make_unique<haul::dds::Participant>(haul::dds::ParticipantOptions{
-        team.dds.domain_id, team.dds.profiles_file, "haul_participant", "haul-mocap-bridge"});
-    publisher = std::make_unique<haul::msg::Publisher<haul::msg::MocapFrame>>(*participant);
-    Log("mocap frame writer QoS: " + publisher->QosSummary());
-    mapper.emplace(team, haul::mocap::FrameMapperOptions{up, Log});
-  }
+  std::optional<Publishing> publishing;
+  if (!args.decode) publishing.emplace(team, up);
   Log("source " + haul::mocap::ToString(spec) + ", up axis " + haul::mocap::ToString(up));
 
-  haul::WallClock wall;
-  haul::MonotonicClock mono;  // the sources stamp receptions with the same steady clock
-  haul::mocap::LatencySamples latency;
-  haul::msg::MocapFrame message;
+  using Status = haul::mocap::FrameSource::Status;
   long frames = 0;
-  haul::mocap::FrameSource::Status status = haul::mocap::FrameSource::Status::kTimeout;
   while (!g_stop && (args.max_frames == 0 || frames < args.max_frames)) {
-    status = source->Next(0.2);
-    if (status == haul::mocap::FrameSource::Status::kTimeout) continue;
-    if (status != haul::mocap::FrameSource::Status::kFrame) break;
+    const Status status = source->Next(0.2);
+    if (status == Status::kTimeout) continue;
+    if (status != Status::kFrame) break;
     ++frames;
-    if (args.decode) {
+    if (publishing) {
+      publishing->Publish(*source);
+    } else {
       std::printf("%s\n", haul::mocap::ToJsonLine(source->frame()).c_str());
-      continue;
     }
-    mapper->Map(source->frame(), wall.NowNs(), &message);
-    if (!publisher->Publish(message)) Log("DDS refused frame " + std::to_string(frames));
-    latency.Add(mono.NowNs() - source->received_mono_ns());
   }
   std::fflush(stdout);
   Log("source: " + source->Stats());
-  if (!args.decode) {
-    Log("published " + std::to_string(frames) + " frames; " +
-        std::to_string(mapper->invalid_bodies()) + " bodies flagged invalid, " +
-        std::to_string(mapper->ignored_bodies()) + " ignored (not in the config)");
-    Log("latency packet received to DDS write: " + latency.Summary());
-  }
+  if (publishing) publishing->Report();
   return 0;
 }
 

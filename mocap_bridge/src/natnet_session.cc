@@ -26,6 +26,7 @@ NatNetSession::Event NatNetSession::Accept(const uint8_t* data, size_t size) {
       names_.clear();
       for (const RigidBodyDescription& d : packet_.model_def.rigid_bodies) names_[d.id] = d.name;
       needs_model_def_ = false;
+      has_model_def_ = true;
       return Event::kModelDef;
     case NatNetMessage::kFrameOfData:
       TakeFrame();
@@ -46,6 +47,7 @@ void NatNetSession::TakeFrame() {
     const double ticks = static_cast<double>(f.transmit_ticks - f.camera_mid_exposure_ticks);
     frame_.capture_latency_ns = static_cast<int64_t>(ticks / static_cast<double>(hz) * 1e9);
   }
+  frame_.names_known = has_model_def_;
   if (f.tracked_models_changed()) needs_model_def_ = true;
   frame_.bodies.resize(f.rigid_bodies.size());
   for (size_t i = 0; i < f.rigid_bodies.size(); ++i) {

@@ -70,6 +70,18 @@ TEST(NatNetSession, AsksForNamesAgainWhenModelsChangeOrAnIdIsUnnamed) {
   EXPECT_EQ(s.frame().capture_latency_ns, -1);  // no SERVERINFO: no clock
 }
 
+TEST(NatNetSession, FramesBeforeTheFirstModelDefSayTheirNamesAreNotKnown) {
+  NatNetSession s(kV41);
+  ASSERT_EQ(Feed(s, EncodeFrameOfData(Frame(1), kV41)), NatNetSession::Event::kFrame);
+  EXPECT_FALSE(s.frame().names_known);
+  EXPECT_FALSE(s.has_model_def());
+  ModelDef names;
+  names.rigid_bodies = {{"robot1", 3, -1, {}}};
+  Feed(s, EncodeModelDef(names, kV41));
+  ASSERT_EQ(Feed(s, EncodeFrameOfData(Frame(2), kV41)), NatNetSession::Event::kFrame);
+  EXPECT_TRUE(s.frame().names_known);
+}
+
 TEST(NatNetSession, CountsDropsByReasonAndKeepsGoing) {
   NatNetSession s(kV41);
   const std::vector<uint8_t> good = EncodeFrameOfData(Frame(1), kV41);

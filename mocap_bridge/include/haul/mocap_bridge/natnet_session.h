@@ -38,6 +38,7 @@ class NatNetSession {
   // True until a MODELDEF arrived, and again after a frame says the tracked models changed or
   // holds an id no MODELDEF named: the client should send REQUEST_MODELDEF.
   bool needs_model_def() const { return needs_model_def_; }
+  bool has_model_def() const { return has_model_def_; }  // a MODELDEF arrived at least once
   const std::unordered_map<int32_t, std::string>& names() const { return names_; }
 
  private:
@@ -51,6 +52,7 @@ class NatNetSession {
   uint64_t frames_ = 0;
   bool has_server_info_ = false;
   bool needs_model_def_ = true;
+  bool has_model_def_ = false;
   std::unordered_map<int32_t, std::string> names_;
 };
 

@@ -23,6 +23,9 @@ struct SourceFrame {
   double timestamp_s = 0.0;  // mocap system's time of the frame
   // Camera mid-exposure to transmission by the server, when the source knows it; else -1.
   int64_t capture_latency_ns = -1;
+  // False while the source has no model definitions (a NatNet stream before its first
+  // MODELDEF): no body can be named yet, so the bridge does not publish such frames.
+  bool names_known = true;
   std::vector<SourceBody> bodies;
 };
 
