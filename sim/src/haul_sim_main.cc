@@ -3,6 +3,9 @@
 // would, in real time. See --help and sim/scenarios/README.md.
 // Exit status: 0 stopped by a signal or --duration-s, 1 runtime failure, 2 bad arguments/files.
 
+#include <time.h>
+
+#include <cerrno>
 #include <cinttypes>
 #include <csignal>
 #include <cstdio>
@@ -234,7 +237,8 @@ class Runner {
         files_.Flush();
         next_flush_ns += 1000000000;
       }
-      ReceiveFrames(1);
+      SleepUntil(start_ns + (t_ns / kTickNs + 1) * kTickNs);
+      ReceiveFrames();
     }
     files_.Flush();
     Report();
@@ -242,12 +246,20 @@ class Runner {
   }
 
  private:
-  void ReceiveFrames(int wait_ms) {
-    haul::can::CanFrame f;
-    for (int timeout = wait_ms; bus_->Receive(&f, timeout) == haul::can::ReceiveResult::kFrame;
-         timeout = 0) {
-      plant_.HandleFrame(f);
+  // Ticks of 1 ms on an absolute schedule: frames wait at most one tick, as they would for a
+  // controller's CAN interrupt-to-loop hand-over, and the rate does not depend on how a
+  // transport's Receive rounds its timeout.
+  static constexpr int64_t kTickNs = 1000000;
+  static void SleepUntil(int64_t mono_ns) {
+    const timespec at{static_cast<time_t>(mono_ns / 1000000000),
+                      static_cast<long>(mono_ns % 1000000000)};
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR && !g_stop) {
     }
+  }
+
+  void ReceiveFrames() {
+    haul::can::CanFrame f;
+    while (bus_->Receive(&f, 0) == haul::can::ReceiveResult::kFrame) plant_.HandleFrame(f);
   }
 
   void Step(int64_t t_ns) {
