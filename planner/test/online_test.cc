@@ -78,7 +78,10 @@ class Loop {
       inputs_.statuses[id] = {s, mono_.NowNs()};
     }
     const OnlineOutputs out = controller_.Tick({mono_.NowNs(), wall_.NowNs()}, inputs_);
-    for (const msg::RobotCommand& c : out.commands) world_.Apply(c, wall_.NowNs());
+    for (const msg::RobotCommand& c : out.commands) {
+      ExpectAnAgentAccepts(c);
+      world_.Apply(c, wall_.NowNs());
+    }
     mono_.AdvanceS(kTickS);
     wall_.AdvanceS(kTickS);
     world_.Step(kTickS, wall_.NowNs());
@@ -97,6 +100,19 @@ class Loop {
 
   void RunFor(double s) {
     for (int i = 0; i < static_cast<int>(std::lround(s / kTickS)); ++i) Tick();
+  }
+
+  // What haul-agent checks before it uses a command, plus the wheel limit it would clamp to.
+  void ExpectAnAgentAccepts(const msg::RobotCommand& c) const {
+    EXPECT_EQ(msg::CheckRobotCommand(c), "");
+    const RobotConfig* r = config_.FindRobot(c.robot_id);
+    ASSERT_NE(r, nullptr);
+    EXPECT_LE(std::abs(c.twist.linear_mps), r->max_linear_mps + 1e-9);
+    EXPECT_LE(std::abs(c.twist.angular_radps), r->max_angular_radps + 1e-9);
+    const double wheel = (std::abs(c.twist.linear_mps) +
+                          std::abs(c.twist.angular_radps) * 0.5 * r->wheel_separation_m) /
+                         r->wheel_radius_m;
+    EXPECT_LE(wheel, r->max_wheel_speed_radps + 1e-6);
   }
 
   OnlineController& controller() { return controller_; }
