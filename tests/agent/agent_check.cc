@@ -24,6 +24,7 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -103,7 +104,8 @@ class Check {
     p.profiles_file = team_.dds.profiles_file;
     p.name = "haul-agent-check";
     haul::dds::Participant participant(p);
-    haul::msg::Publisher<haul::msg::RobotCommand> commands(participant);
+    participant_ = &participant;
+    commands_ = std::make_unique<haul::msg::Publisher<haul::msg::RobotCommand>>(participant);
     haul::msg::Subscriber<haul::msg::RobotStatus> statuses(
         participant, [this](const haul::msg::RobotStatus& s) {
           if (s.robot_id != robot_.id) return;
@@ -112,11 +114,11 @@ class Check {
           ++statuses_;
         });
     peer_ = &peer;
-    commands_ = &commands;
     if (!SpawnAgent()) return 1;
     CheckStart();
     CheckTwist();
     CheckNanRejected();
+    CheckPlannerLost();
     CheckWatchdog();
     CheckSilentController();
     CheckShutdown();
@@ -124,6 +126,7 @@ class Check {
       kill(agent_pid_, SIGKILL);
       waitpid(agent_pid_, nullptr, 0);
     }
+    commands_.reset();
     std::printf("%s: %d checks failed\n", failures_ == 0 ? "PASSED" : "FAILED", failures_);
     return failures_ == 0 ? 0 : 1;
   }
@@ -300,6 +303,30 @@ class Check {
                (steady ? ", wheels unchanged" : ", wheels changed"));
   }
 
+  // The planner's command writer goes away while commands flow: the agent learns it from the
+  // reader's liveliness event and stops at its next step, well before cmd_timeout_s would.
+  // Then a new writer (a restarted planner) is obeyed again.
+  void CheckPlannerLost() {
+    const haul::Twist2 twist{0.1, 0.5};
+    WaitFor(
+        0.3, [] { return false; }, &twist);
+    commands_.reset();
+    const int64_t lost = mono_.NowNs();
+    WaitFor(1.0, [&] { return FirstZero(0, lost) >= 0; });
+    const int64_t zero = FirstZero(0, lost);
+    const double bound_s = 0.5 * robot_.cmd_timeout_s;
+    const bool stopped = zero >= 0 && zero - lost <= static_cast<int64_t>(bound_s * 1e9);
+    commands_ = std::make_unique<haul::msg::Publisher<haul::msg::RobotCommand>>(*participant_);
+    const bool back = WaitFor(
+        3.0, [&] { return Status().state == haul::msg::AgentState::kActive; }, &twist);
+    Report(stopped && back, "planner-lost",
+           "command writer deleted: first zero-speed frame " +
+               (zero >= 0 ? Ms(zero - lost) : "never") + " later (stale would take " +
+               Ms(static_cast<int64_t>(robot_.cmd_timeout_s * 1e9)) + ", bound " +
+               Ms(static_cast<int64_t>(bound_s * 1e9)) + "); " +
+               (back ? "a new writer is obeyed" : "a new writer is not obeyed"));
+  }
+
   // The watchdog runs on the agent's side from the moment the last command arrived; DDS
   // delivery before that is not the agent's. So the last command carries a twist of its own,
   // and the first frame with it marks when the agent had it.
@@ -396,7 +423,8 @@ class Check {
   haul::MonotonicClock mono_;
   haul::WallClock wall_;
   Peer* peer_ = nullptr;
-  haul::msg::Publisher<haul::msg::RobotCommand>* commands_ = nullptr;
+  haul::dds::Participant* participant_ = nullptr;
+  std::unique_ptr<haul::msg::Publisher<haul::msg::RobotCommand>> commands_;
   std::mutex status_mutex_;
   haul::msg::RobotStatus status_;
   uint64_t statuses_ = 0;
