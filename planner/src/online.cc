@@ -229,7 +229,13 @@ void OnlineController::Impl::TickWait(const OnlineInputs& in) {
   if (waited_s < config.planner.start_timeout_s) return;
   std::string why = "team not ready after " + Fixed(waited_s, 1) + " s (start_timeout_s " +
                     Fixed(config.planner.start_timeout_s, 1) + ")";
-  if (!bodies.empty()) why += "; mocap bodies not tracked: " + internal::Join(bodies, ", ");
+  const std::string stale =
+      internal::MocapStale(in.mocap, now.mono_ns, config.planner.mocap_timeout_s);
+  if (!stale.empty()) {
+    why += "; " + stale + " (is haul-mocap-bridge running?)";
+  } else if (!bodies.empty()) {
+    why += "; mocap bodies not tracked: " + internal::Join(bodies, ", ");
+  }
   if (!robots.empty()) why += "; " + internal::Join(robots, "; ");
   End(OnlineState::kStopped, kExitFault, why);
 }

@@ -180,6 +180,16 @@ TEST(OnlineController, StartTimeoutNamesTheMissingBody) {
   EXPECT_LE(ticks * kTickS, 2.0 + 0.2 + 2 * kTickS);  // start timeout + goal_hold_s
 }
 
+TEST(OnlineController, StartTimeoutSaysWhenNoMocapArrives) {
+  Loop loop(kTwoRobots);
+  loop.mocap_on = false;
+  loop.RunUntilDone(5.0);
+  EXPECT_EQ(loop.controller().exit_code(), kExitFault);
+  EXPECT_EQ(loop.controller().exit_message(),
+            "team not ready after 2.0 s (start_timeout_s 2.0); no mocap frame received yet (is "
+            "haul-mocap-bridge running?)");
+}
+
 TEST(OnlineController, StartTimeoutNamesTheMissingAgent) {
   Loop loop(kTwoRobots);
   loop.silent_agents = {2};
