@@ -60,6 +60,22 @@ events:
   - {time_s: 8.0, type: mocap_dropout, duration_s: 0.5}
 YAML
 
+# --- 0. bad arguments and bad files: exit 2, naming the flag or the key -----------------------
+set +e
+"$sim_bin" --config "$work/team.yaml" --scenario "$work/scenario.yaml" --bus unixbus:x --speed 2 \
+  >/dev/null 2>"$work/bad.log"
+[[ $? -eq 2 ]] && grep -q "unknown flag '--speed'" "$work/bad.log" || fail "unknown flag: $(cat "$work/bad.log")"
+"$sim_bin" --config "$work/team.yaml" --scenario "$work/scenario.yaml" --bus unixbus:x \
+  --duration-s soon >/dev/null 2>"$work/bad.log"
+[[ $? -eq 2 ]] && grep -q "duration-s: expected a number" "$work/bad.log" || fail "bad value: $(cat "$work/bad.log")"
+echo "start: [0, 0, 0]
+motors: {watchdog_timeout_s: -1}" >"$work/bad.yaml"
+"$sim_bin" --config "$work/team.yaml" --scenario "$work/bad.yaml" --bus unixbus:x \
+  >/dev/null 2>"$work/bad.log"
+[[ $? -eq 2 ]] && grep -q "bad.yaml: motors.watchdog_timeout_s" "$work/bad.log" || fail "bad scenario: $(cat "$work/bad.log")"
+set -e
+"$sim_bin" --help | grep -q "usage: haul-sim" || fail "--help"
+
 timeout 25 "$sim_bin" --config "$work/team.yaml" --scenario "$work/scenario.yaml" \
   --bus unixbus:simtest --natnet-address 127.0.0.1 --natnet-command-port $command_port \
   --natnet-data-port $data_port --truth "$work/truth.csv" --events-log "$work/events.log" \
