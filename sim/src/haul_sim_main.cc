@@ -13,6 +13,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "haul/common/clock.h"
 #include "haul/common/team_config.h"
@@ -89,33 +90,38 @@ uint16_t Port(const std::string& flag, const std::string& text) {
   return static_cast<uint16_t>(v);
 }
 
+// The flags whose value is kept as text.
+constexpr std::pair<const char*, std::string Args::*> kTextFlags[] = {
+    {"--config", &Args::config},
+    {"--scenario", &Args::scenario},
+    {"--bus", &Args::bus},
+    {"--truth", &Args::truth},
+    {"--events-log", &Args::events_log},
+    {"--mocap-trace", &Args::mocap_trace},
+};
+
 void SetFlag(Args* a, const std::string& flag, const std::string& v) {
-  if (flag == "--config")
-    a->config = v;
-  else if (flag == "--scenario")
-    a->scenario = v;
-  else if (flag == "--bus")
-    a->bus = v;
-  else if (flag == "--natnet-address")
+  for (const auto& [name, member] : kTextFlags) {
+    if (flag == name) {
+      a->*member = v;
+      return;
+    }
+  }
+  if (flag == "--natnet-address") {
     a->natnet.bind_address = v;
-  else if (flag == "--natnet-command-port")
-    a->natnet.command_port = Port(flag, v);
-  else if (flag == "--natnet-data-port")
-    a->natnet.data_port = Port(flag, v);
-  else if (flag == "--natnet-multicast")
+  } else if (flag == "--natnet-multicast") {
     a->natnet.multicast_group = v;
-  else if (flag == "--truth")
-    a->truth = v;
-  else if (flag == "--events-log")
-    a->events_log = v;
-  else if (flag == "--mocap-trace")
-    a->mocap_trace = v;
-  else if (flag == "--duration-s")
+  } else if (flag == "--natnet-command-port") {
+    a->natnet.command_port = Port(flag, v);
+  } else if (flag == "--natnet-data-port") {
+    a->natnet.data_port = Port(flag, v);
+  } else if (flag == "--duration-s") {
     a->duration_s = Number(flag, v, 0.001, 1e7);
-  else if (flag == "--seed")
+  } else if (flag == "--seed") {
     a->seed = static_cast<uint64_t>(Number(flag, v, 0, 9e15));
-  else
+  } else {
     Usage("unknown flag '" + flag + "'");
+  }
 }
 
 Args Parse(int argc, char** argv) {

@@ -46,6 +46,18 @@ double ReadFraction(const YamlNode& parent, const char* key, double fallback, bo
   return v;
 }
 
+// A positive number at most `max`; required when `fallback` is empty.
+double PositiveAtMost(const YamlNode& parent, const char* key, std::optional<double> fallback,
+                      double max) {
+  if (fallback && !parent.Has(key)) return *fallback;
+  const YamlNode node = parent.Child(key);
+  const double v = node.AsPositiveNumber();
+  if (v > max)
+    node.Fail("expected a positive number at most " + planner::FormatValue(max) + ", got " +
+              node.Describe());
+  return v;
+}
+
 std::vector<Vec2> ReadFormation(const YamlNode& root, const TeamConfig& team) {
   std::vector<Vec2> formation;
   if (const auto list = root.OptionalChild("formation")) {
@@ -95,9 +107,7 @@ PlantMocapOptions ReadMocap(const YamlNode& root) {
   node->ExpectKeys({"rate_hz", "position_noise_m", "yaw_noise_rad", "latency_s",
                     "dropout_probability", "up_axis", "natnet_version", "payload_height_m",
                     "robot_height_m"});
-  m.rate_hz = node->PositiveNumberOr("rate_hz", m.rate_hz);
-  if (m.rate_hz > 1000.0)
-    node->Child("rate_hz").Fail("expected at most 1000, got " + node->Child("rate_hz").Describe());
+  m.rate_hz = PositiveAtMost(*node, "rate_hz", m.rate_hz, 1000.0);
   m.position_noise_m = node->NonNegativeNumberOr("position_noise_m", m.position_noise_m);
   m.yaw_noise_rad = node->NonNegativeNumberOr("yaw_noise_rad", m.yaw_noise_rad);
   m.latency_s = node->NonNegativeNumberOr("latency_s", m.latency_s);
@@ -187,9 +197,7 @@ void ReadEventFields(const YamlNode& e, const TeamConfig& team, PlantEvent* ev) 
       break;
     case PlantEventType::kCanFlood:
       e.ExpectKeys({"time_s", "type", "rate_hz", "duration_s", "can_id"});
-      ev->rate_hz = e.PositiveNumber("rate_hz");
-      if (ev->rate_hz > 100000.0)
-        e.Child("rate_hz").Fail("expected at most 100000, got " + e.Child("rate_hz").Describe());
+      ev->rate_hz = PositiveAtMost(e, "rate_hz", std::nullopt, 100000.0);
       ev->duration_s = e.PositiveNumber("duration_s");
       ev->can_id = ReadFloodId(e, team);
       break;
