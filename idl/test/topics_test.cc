@@ -6,6 +6,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <set>
 #include <thread>
 #include <vector>
 
@@ -132,6 +133,31 @@ TEST(Topics, MocapFrameAndPlanStatusCarryTheirSequences) {
   EXPECT_EQ(got_plans[0].termination, PlanTermination::kConverged);
   EXPECT_EQ(got_plans[0].detail, "ok");
   EXPECT_EQ(got_plans[0].mocap_frame_number, 77u);
+}
+
+TEST(Topics, OneInstancePerRobotForTeamsAboveTenRobots) {
+  dds::Participant a(Options()), b(Options());
+  std::mutex mutex;
+  std::set<uint32_t> seen;
+  Subscriber<RobotStatus> sub(b, [&](const RobotStatus& s) {
+    std::lock_guard<std::mutex> lock(mutex);
+    seen.insert(s.robot_id);
+  });
+  Publisher<RobotStatus> pub(a);
+  ASSERT_TRUE(WaitForMatch(pub, sub));
+  const uint32_t kRobots = 40;
+  for (int round = 0; round < 50; ++round) {
+    for (uint32_t id = 1; id <= kRobots; ++id) {
+      RobotStatus s;
+      s.robot_id = id;
+      pub.Publish(s);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::lock_guard<std::mutex> lock(mutex);
+    if (seen.size() == kRobots) break;
+  }
+  std::lock_guard<std::mutex> lock(mutex);
+  EXPECT_EQ(seen.size(), kRobots);
 }
 
 TEST(Participant, MissingProfilesFileIsNamed) {
