@@ -89,6 +89,9 @@ TEST(PlantScenario, RejectsBadFilesNamingTheField) {
             std::string::npos);
   EXPECT_NE(ErrorOf("start: [0, 0, 0]\nmocap: {latency_s: -1}\n").find("mocap.latency_s"),
             std::string::npos);
+  EXPECT_NE(ErrorOf("start: [0, 0, 0]\nmocap: {rate_hz: 2000}\n")
+                .find("mocap.rate_hz: expected a positive number at most 1000, got 2000"),
+            std::string::npos);
   EXPECT_NE(
       ErrorOf("start: [0, 0, 0]\nmocap: {up_axis: x}\n").find("mocap.up_axis: expected y or z"),
       std::string::npos);
