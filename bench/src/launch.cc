@@ -136,7 +136,9 @@ class ProcessGroup {
       c.running = false;
       c.term_signal = SIGKILL;
     }
-    for (Child& c : children_) kill(-c.pid, SIGKILL);  // stragglers left in a group
+    for (Child& c : children_) {  // stragglers left in a stopped child's group
+      if (std::find(names.begin(), names.end(), c.name) != names.end()) kill(-c.pid, SIGKILL);
+    }
   }
 
   void StopAll(double grace_s) {
@@ -628,9 +630,10 @@ int RunLaunch(const Options& o, std::ostream& out, std::ostream& err) {
     std::lock_guard<std::mutex> lock(plan.mutex);
     if (s.iterations > 0) plan.solve_ms.push_back(s.solve_time_ms);
     plan.tick_ms.push_back(s.tick_time_ms);
-    plan.last_detail = "step " + std::to_string(s.step) + "/" + std::to_string(s.total_steps) +
-                       ", " + std::to_string(s.distance_to_goal_m).substr(0, 5) + " m to go" +
-                       (s.detail.empty() ? "" : " (" + s.detail + ")");
+    plan.last_detail =
+        "step " + std::to_string(s.step) + "/" + std::to_string(s.total_steps) + ", " +
+        std::to_string(s.distance_to_goal_m).substr(0, 5) + " m to go" +
+        (s.detail.empty() ? "" : " (" + s.detail.substr(0, s.detail.find(':')) + ")");
   });
   ProcessGroup procs;
   StartTeam(o, team, bin, r.bus, logs, &procs);
