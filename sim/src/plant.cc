@@ -97,7 +97,7 @@ struct Plant::Impl {
   void ApplyDueEvents();
   void Apply(const PlantEvent& e);
   void EndWindows();
-  bool Active(PlantEventType type) const;
+  std::vector<std::pair<int64_t, int64_t>> Dropouts() const;
   bool Drop();
   void Flood(std::vector<can::CanFrame>* out);
   double NoisyWheel(const WheelAxis& axis);
@@ -195,9 +195,15 @@ void Plant::Impl::EndWindows() {
   }
 }
 
-bool Plant::Impl::Active(PlantEventType type) const {
-  return std::any_of(windows.begin(), windows.end(),
-                     [type](const Window& w) { return w.event.type == type; });
+// The dropouts as scheduled, so that a late tick does not shift them.
+std::vector<std::pair<int64_t, int64_t>> Plant::Impl::Dropouts() const {
+  std::vector<std::pair<int64_t, int64_t>> dropouts;
+  for (const Window& w : windows) {
+    if (w.event.type == PlantEventType::kMocapDropout) {
+      dropouts.emplace_back(ToNs(w.event.time_s), ToNs(w.event.time_s + w.event.duration_s));
+    }
+  }
+  return dropouts;
 }
 
 bool Plant::Impl::Drop() {
@@ -311,7 +317,7 @@ void Plant::Advance(int64_t t_ns, PlantOutput* out) {
   for (WheelAxis& a : p.axes) a.Advance(t_ns, &p.log);
   p.MoveAndEmit(dt_s, &out->can_frames);
   p.Flood(&out->can_frames);
-  p.mocap.Capture(t_ns, p.Poses(), p.Active(PlantEventType::kMocapDropout));
+  p.mocap.Capture(t_ns, p.Poses(), p.Dropouts());
   const size_t before = out->mocap_frames.size();
   p.mocap.PopDue(t_ns, &out->mocap_frames);
   p.counters.mocap_frames += out->mocap_frames.size() - before;

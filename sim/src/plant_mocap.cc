@@ -34,11 +34,14 @@ int64_t MocapStream::CaptureNs(int64_t k) const {
   return static_cast<int64_t>(std::llround(static_cast<double>(k) * 1e9 / options_.rate_hz));
 }
 
-void MocapStream::Capture(int64_t t_ns, const std::vector<Pose2>& poses_W, bool dropout) {
+void MocapStream::Capture(int64_t t_ns, const std::vector<Pose2>& poses_W,
+                          const std::vector<std::pair<int64_t, int64_t>>& dropouts) {
   // Capture k is at k / rate_hz exactly (no drift from a rounded period).
   for (int64_t capture_ns = CaptureNs(frame_number_); capture_ns <= t_ns;
        capture_ns = CaptureNs(frame_number_)) {
     ++frame_number_;
+    bool dropout = false;
+    for (const auto& [start, end] : dropouts) dropout |= capture_ns >= start && capture_ns < end;
     const bool lost = dropout || (options_.dropout_probability > 0.0 &&
                                   uniform_(rng_) < options_.dropout_probability);
     if (lost) {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <deque>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "haul/mocap_bridge/natnet.h"
@@ -17,8 +18,10 @@ class MocapStream {
   // `bodies`: how many rigid bodies a frame holds (the payload first, then the robots).
   MocapStream(const PlantMocapOptions& options, size_t bodies, uint64_t seed);
 
-  // Captures every frame due up to `t_ns` from `poses_W` (payload first); `dropout` loses them.
-  void Capture(int64_t t_ns, const std::vector<Pose2>& poses_W, bool dropout);
+  // Captures every frame due up to `t_ns` from `poses_W` (payload first); a frame whose capture
+  // time falls in one of the `dropouts` ([start_ns, end_ns)) is lost.
+  void Capture(int64_t t_ns, const std::vector<Pose2>& poses_W,
+               const std::vector<std::pair<int64_t, int64_t>>& dropouts);
   // Moves the frames whose send time has come to `out`.
   void PopDue(int64_t t_ns, std::vector<mocap::FrameOfData>* out);
 

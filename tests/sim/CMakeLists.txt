@@ -13,4 +13,11 @@ if(HAUL_BUILD_TESTS)
             $<TARGET_FILE:haul_sim_main> $<TARGET_FILE:haul_mocap_bridge_main>
             $<TARGET_FILE:haul_sim_peer>)
   set_tests_properties(sim_process_test PROPERTIES TIMEOUT 60 LABELS "integration;sim;mocap")
+  # The same on SocketCAN (vcan0): the host's, one in a network namespace, or user-mode Linux.
+  add_test(NAME sim_vcan_test
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/vcan/run_in_vcan.sh
+            bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_process_test.sh
+            $<TARGET_FILE:haul_sim_main> $<TARGET_FILE:haul_mocap_bridge_main>
+            $<TARGET_FILE:haul_sim_peer> socketcan:vcan0)
+  set_tests_properties(sim_vcan_test PROPERTIES TIMEOUT 150 LABELS "integration;sim;vcan")
 endif()
