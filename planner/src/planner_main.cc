@@ -15,7 +15,9 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -209,7 +211,7 @@ LoopStats RunLoop(const Args& args, double rate_hz, OnlineController* controller
   return stats;
 }
 
-int Run(const Args& args, const haul::TeamConfig& config) {
+int Run(const Args& args, const haul::TeamConfig& config, OnlineController& controller) {
   haul::dds::ParticipantOptions po;
   po.domain_id = args.domain_id >= 0 ? static_cast<uint32_t>(args.domain_id) : config.dds.domain_id;
   po.profiles_file = config.dds.profiles_file;
@@ -217,7 +219,6 @@ int Run(const Args& args, const haul::TeamConfig& config) {
   haul::dds::Participant participant(po);
   const haul::MonotonicClock mono;
   InputStore store(mono);
-  OnlineController controller(config);
   haul::msg::Publisher<haul::msg::RobotCommand> commands(participant);
   haul::msg::Publisher<haul::msg::PlanStatus> status(participant);
   haul::dds::ReaderEvents status_events;
@@ -259,14 +260,19 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   haul::TeamConfig config;
+  std::unique_ptr<OnlineController> controller;
   try {
     config = haul::LoadTeamConfig(args.config);
+    controller = std::make_unique<OnlineController>(config);
   } catch (const haul::ConfigError& e) {
     std::fprintf(stderr, "haul-planner: exit 2: %s\n", e.what());
     return haul::planner::kExitConfig;
+  } catch (const std::invalid_argument& e) {  // a planner option the team file cannot make
+    std::fprintf(stderr, "haul-planner: exit 2: %s: %s\n", args.config.c_str(), e.what());
+    return haul::planner::kExitConfig;
   }
   try {
-    return Run(args, config);
+    return Run(args, config, *controller);
   } catch (const haul::dds::DdsError& e) {
     std::fprintf(stderr, "haul-planner: exit 1: DDS: %s\n", e.what());
   } catch (const std::exception& e) {
