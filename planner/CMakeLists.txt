@@ -54,11 +54,6 @@ set_target_properties(haul_planner_main PROPERTIES OUTPUT_NAME haul-planner)
 target_link_libraries(haul_planner_main PRIVATE haul::planner_online haul::idl haul::common)
 haul_warnings(haul_planner_main)
 
-add_executable(haul_planner_main src/planner_main.cc)
-set_target_properties(haul_planner_main PROPERTIES OUTPUT_NAME haul-planner)
-target_link_libraries(haul_planner_main PRIVATE haul::planner_online haul::idl haul::common)
-haul_warnings(haul_planner_main)
-
 # haul-planner-online-bench: OnlineController's tick time in process for 4 and 16 robots.
 add_executable(haul_planner_online_bench test/online_bench.cc)
 set_target_properties(haul_planner_online_bench PROPERTIES OUTPUT_NAME haul-planner-online-bench)
