@@ -234,6 +234,9 @@ class Runner {
     while (!g_stop) {
       const int64_t t_ns = mono_.NowNs() - start_ns;
       if (end_ns > 0 && t_ns >= end_ns) break;
+      // Frames first: after a late tick, what was heard meanwhile must feed the watchdogs before
+      // they are checked.
+      ReceiveFrames(t_ns);
       Step(t_ns);
       if (t_ns >= next_truth_ns) {
         files_.truth.Line(haul::sim::TruthCsvRow(plant_.Truth()));
@@ -244,7 +247,6 @@ class Runner {
         next_flush_ns += 1000000000;
       }
       SleepUntil(start_ns + (t_ns / kTickNs + 1) * kTickNs);
-      ReceiveFrames();
     }
     files_.Flush();
     Report();
@@ -263,9 +265,9 @@ class Runner {
     }
   }
 
-  void ReceiveFrames() {
+  void ReceiveFrames(int64_t t_ns) {
     haul::can::CanFrame f;
-    while (bus_->Receive(&f, 0) == haul::can::ReceiveResult::kFrame) plant_.HandleFrame(f);
+    while (bus_->Receive(&f, 0) == haul::can::ReceiveResult::kFrame) plant_.HandleFrame(f, t_ns);
   }
 
   void Step(int64_t t_ns) {

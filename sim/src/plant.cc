@@ -297,13 +297,16 @@ Plant::Plant(const TeamConfig& team, const PlantScenario& scenario, const PlantO
 
 Plant::~Plant() = default;
 
-void Plant::HandleFrame(const can::CanFrame& frame) {
+void Plant::HandleFrame(const can::CanFrame& frame) { HandleFrame(frame, impl_->now_ns); }
+
+void Plant::HandleFrame(const can::CanFrame& frame, int64_t heard_ns) {
   ++impl_->counters.frames_heard;
   if (impl_->Drop()) {
     ++impl_->counters.frames_dropped_in;
     return;
   }
-  for (WheelAxis& a : impl_->axes) a.Handle(frame, impl_->now_ns, &impl_->log);
+  const int64_t t_ns = std::max(heard_ns, impl_->now_ns);
+  for (WheelAxis& a : impl_->axes) a.Handle(frame, t_ns, &impl_->log);
 }
 
 void Plant::Advance(int64_t t_ns, PlantOutput* out) {

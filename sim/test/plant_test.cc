@@ -161,6 +161,18 @@ TEST(PlantAxes, WatchdogStopsTheWheelWhenSetInputVelStops) {
   EXPECT_EQ(d.plant_.Truth().wheels_radps[0].right_radps, 0.0);
 }
 
+TEST(PlantAxes, AFrameHeardDuringALateTickFeedsTheWatchdogAtItsTime) {
+  PlantDriver d("motors: {watchdog_timeout_s: 0.5}\n");
+  d.CloseLoops();
+  d.RunTo(100 * kMs);
+  // The loop stalls 0.6 s; a command heard at 690 ms is handed over before the next Advance.
+  d.plant_.HandleFrame(od::EncodeSetInputVel(1, {1.0f, 0.0f}), 690 * kMs);
+  d.t_ns_ = 700 * kMs;
+  d.RunTo(700 * kMs);
+  EXPECT_EQ(d.plant_.axis(0, WheelSide::kLeft).axis_state(), od::AxisState::kClosedLoopControl);
+  EXPECT_EQ(d.plant_.axis(0, WheelSide::kRight).axis_state(), od::AxisState::kIdle);  // unfed
+}
+
 TEST(PlantAxes, ASilentControllerSendsNothing) {
   PlantDriver d("events: [{time_s: 0.5, type: controller_silent, robot: 1, side: left}]\n");
   d.RunTo(499 * kMs);

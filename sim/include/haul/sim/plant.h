@@ -87,8 +87,10 @@ class Plant {
   Plant(const Plant&) = delete;
   Plant& operator=(const Plant&) = delete;
 
-  // A frame heard on the bus, at the time of the last Advance.
+  // A frame heard on the bus, at the time of the last Advance, or at `heard_ns` (ns since the
+  // start, not before the last Advance): the time it feeds the axis watchdog with.
   void HandleFrame(const can::CanFrame& frame);
+  void HandleFrame(const can::CanFrame& frame, int64_t heard_ns);
   // Applies the events due, moves the controllers, robots and payload to `t_ns` (ns since the
   // start; the first call may be 0) and appends what is due to `out`. Earlier times are ignored.
   void Advance(int64_t t_ns, PlantOutput* out);
