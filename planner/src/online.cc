@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "haul/planner/checks.h"
 #include "online_internal.h"
 
 namespace haul::planner {
@@ -36,25 +37,15 @@ enum class Phase { kRotateAlign, kRotate, kAlign, kDrive };
 
 }  // namespace
 
-const char* ToString(OnlineState state) {
-  switch (state) {
-    case OnlineState::kWaitForTeam:
-      return "wait_for_team";
-    case OnlineState::kCheckFormation:
-      return "check_formation";
-    case OnlineState::kRunning:
-      return "running";
-    case OnlineState::kHold:
-      return "hold";
-    case OnlineState::kRecover:
-      return "recover";
-    case OnlineState::kGoal:
-      return "goal";
-    case OnlineState::kStopped:
-      return "stopped";
-  }
-  return "unknown";
-}
+constexpr NamedValue<OnlineState> kStateNames[] = {
+    {OnlineState::kWaitForTeam, "wait_for_team"}, {OnlineState::kCheckFormation, "check_formation"},
+    {OnlineState::kRunning, "running"},           {OnlineState::kHold, "hold"},
+    {OnlineState::kRecover, "recover"},           {OnlineState::kGoal, "goal"},
+    {OnlineState::kStopped, "stopped"},
+};
+
+// The names are string literals, so the view's data is NUL-terminated.
+const char* ToString(OnlineState state) { return NameOf(kStateNames, state).data(); }
 
 bool ExecutionOptions::IsValid(std::string* error) const {
   auto fail = [error](const std::string& what) {

@@ -370,6 +370,14 @@ TEST(OnlineController, ABodyLostMidMissionHoldsTheTeamNamingIt) {
 TEST(OnlineController, StateNamesAndBadExecutionOptions) {
   EXPECT_STREQ(ToString(OnlineState::kWaitForTeam), "wait_for_team");
   EXPECT_STREQ(ToString(OnlineState::kHold), "hold");
+  std::set<std::string> names;
+  for (OnlineState s :
+       {OnlineState::kWaitForTeam, OnlineState::kCheckFormation, OnlineState::kRunning,
+        OnlineState::kHold, OnlineState::kRecover, OnlineState::kGoal, OnlineState::kStopped}) {
+    EXPECT_STRNE(ToString(s), "?");
+    names.insert(ToString(s));
+  }
+  EXPECT_EQ(names.size(), 7u);
   ExecutionOptions bad;
   bad.realign_factor = 0.5;
   std::string error;
