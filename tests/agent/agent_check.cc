@@ -21,6 +21,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <limits>
@@ -314,7 +315,8 @@ class Check {
     const int64_t lost = mono_.NowNs();
     WaitFor(1.0, [&] { return FirstZero(0, lost) >= 0; });
     const int64_t zero = FirstZero(0, lost);
-    const double bound_s = 0.5 * robot_.cmd_timeout_s;
+    // Well below cmd_timeout_s, so the stale path cannot pass for the liveliness one.
+    const double bound_s = (slack_s_ > 0.1 ? 0.8 : 0.5) * robot_.cmd_timeout_s;
     const bool stopped = zero >= 0 && zero - lost <= static_cast<int64_t>(bound_s * 1e9);
     commands_ = std::make_unique<haul::msg::Publisher<haul::msg::RobotCommand>>(*participant_);
     const bool back = WaitFor(
@@ -351,13 +353,13 @@ class Check {
     });
     const int64_t zero = std::max(FirstZero(0, published), FirstZero(1, published));
     const bool seen = acted >= 0 && FirstZero(0, published) >= 0 && FirstZero(1, published) >= 0;
-    const bool ok = seen && zero - acted <= static_cast<int64_t>((budget_s + kSlackS) * 1e9);
+    const bool ok = seen && zero - acted <= static_cast<int64_t>((budget_s + slack_s_) * 1e9);
     Report(ok, "watchdog",
            "first zero-speed frame on both wheels " + (seen ? Ms(zero - acted) : "never") +
                " after the agent acted on the last command (" +
                (acted >= 0 ? Ms(acted - published) : "never") +
                " after it was published; cmd_timeout_s + one period + stop_ramp_s = " +
-               Ms(static_cast<int64_t>(budget_s * 1e9)) + ", slack " + Ms(kSlackS * 1e9) + ")");
+               Ms(static_cast<int64_t>(budget_s * 1e9)) + ", slack " + Ms(slack_s_ * 1e9) + ")");
     // The status that says so follows over DDS.
     const bool stale =
         WaitFor(0.5, [&] { return (Status().fault_bits & haul::msg::kFaultCommandStale) != 0; });
@@ -385,13 +387,13 @@ class Check {
         silent, [&](const haul::can::CanFrame& f) { return f == od::EncodeEstop(Node(0)); });
     const int64_t zero = FirstZero(1, silent);
     const double budget_s = robot_.agent.heartbeat_timeout_s + 1.0 / robot_.agent.control_rate_hz;
-    const bool ok = faulted() && zero - silent <= static_cast<int64_t>((budget_s + kSlackS) * 1e9);
+    const bool ok = faulted() && zero - silent <= static_cast<int64_t>((budget_s + slack_s_) * 1e9);
     Report(ok, "silent-controller",
            "left Estop " + (estop >= 0 ? Ms(estop - silent) : "never") + ", right zero speed " +
                (zero >= 0 ? Ms(zero - silent) : "never") +
                " after the left heartbeat stopped (heartbeat_timeout_s + one period = " +
-               Ms(static_cast<int64_t>(budget_s * 1e9)) + "), status " +
-               haul::msg::ToString(Status().state) + " bits " +
+               Ms(static_cast<int64_t>(budget_s * 1e9)) + ", slack " + Ms(slack_s_ * 1e9) +
+               "), status " + haul::msg::ToString(Status().state) + " bits " +
                std::to_string(Status().fault_bits));
   }
 
@@ -415,7 +417,11 @@ class Check {
                                           : ", no zero-then-idle on the right axis"));
   }
 
-  static constexpr double kSlackS = 0.03;  // scheduling and DDS delivery on a loaded host
+  // Scheduling slack on timing bounds: 30 ms on a (loaded) host; inside user-mode Linux
+  // (run_in_vcan.sh sets HAUL_VCAN_GUEST) one virtual CPU traps every system call and a loaded
+  // host starves it for 100s of ms, so there the bounds get 250 ms and the host run holds the
+  // tight ones.
+  const double slack_s_ = std::getenv("HAUL_VCAN_GUEST") != nullptr ? 0.25 : 0.03;
 
   const Args& args_;
   const haul::TeamConfig& team_;

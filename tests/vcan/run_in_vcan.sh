@@ -17,7 +17,8 @@
 # Environment:
 #   HAUL_VCAN_TIMEOUT_S  bound on the whole run, boot included (default 120); exit 124 on expiry
 #   HAUL_VCAN_MODE       auto (default), host, netns or uml: force one way (for testing this)
-#   Variables named HAUL_* and the working directory are passed into the guest.
+#   Variables named HAUL_* and the working directory are passed into the guest, where
+#   HAUL_VCAN_GUEST=uml tells timing checks that they run in user-mode Linux.
 set -euo pipefail
 
 if [[ $# -lt 1 ]]; then
@@ -53,6 +54,7 @@ run_uml() {
     echo '#!/bin/bash'
     echo 'export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin'
     echo "export HOME=$(printf '%q' "${HOME:-/root}")"
+    echo 'export HAUL_VCAN_GUEST=uml  # for timing checks: they run on one slow virtual CPU'
     # The caller's HAUL_* settings.
     while IFS='=' read -r name _; do
       [[ "$name" == HAUL_* ]] && echo "export $name=$(printf '%q' "${!name}")"
