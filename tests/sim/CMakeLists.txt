@@ -20,4 +20,13 @@ if(HAUL_BUILD_TESTS)
             $<TARGET_FILE:haul_sim_main> $<TARGET_FILE:haul_mocap_bridge_main>
             $<TARGET_FILE:haul_sim_peer> socketcan:vcan0)
   set_tests_properties(sim_vcan_test PROPERTIES TIMEOUT 150 LABELS "integration;sim;vcan")
+  # The whole stack (bridge, four agents, planner) on the simulator, for both Experiment 3
+  # scenarios: ~35 s each, and three cores' worth of processes.
+  foreach(scenario exp3_demo exp3_disturbance)
+    add_test(NAME sim_mission_test_${scenario}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_mission_test.sh ${PROJECT_BINARY_DIR}
+              ${PROJECT_SOURCE_DIR} ${scenario})
+    set_tests_properties(sim_mission_test_${scenario} PROPERTIES TIMEOUT 150
+      LABELS "integration;sim;mission;dds")
+  endforeach()
 endif()
