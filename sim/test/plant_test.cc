@@ -291,6 +291,18 @@ TEST(PlantMocap, FramesDecodeToTheTruePosesInMotivesFrame) {
   EXPECT_EQ(model.rigid_bodies[2].id, 3);
 }
 
+TEST(PlantMocap, ZUpFramesPassWorldValuesThrough) {
+  const Pose2 X{1.5, -0.75, 2.5};
+  const mocap::RigidBodyPose b = ToMotive(MocapUpAxis::kZ, X, 0.3);
+  double x = 0, y = 0, z = 0;
+  mocap::ToWorld(mocap::UpAxis::kZ, b.x, b.y, b.z, &x, &y, &z);
+  EXPECT_NEAR(x, 1.5, 1e-6);
+  EXPECT_NEAR(y, -0.75, 1e-6);
+  EXPECT_NEAR(z, 0.3, 1e-6);
+  EXPECT_NEAR(mocap::YawFromQuaternion(mocap::ToWorld(mocap::UpAxis::kZ, {b.qx, b.qy, b.qz, b.qw})),
+              2.5, 1e-6);
+}
+
 TEST(PlantMocap, FramesComeAt120HzAfterTheLatencyAndNotDuringADropout) {
   PlantDriver d(
       "mocap: {latency_s: 0.01}\n"

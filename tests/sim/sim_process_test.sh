@@ -7,7 +7,8 @@
 #   3. Set_Input_Vel on the bus moves that robot (truth CSV), along its heading, not the other;
 #   4. when the peer falls silent the controllers' own watchdog stops the wheels (events log,
 #      truth CSV), and the scheduled controller_error and mocap_dropout show in the log and the
-#      frame trace.
+#      frame trace;
+#   5. (in the namespace) frames streamed to a multicast group reach the bridge.
 # It stops by itself within 25 s. When it may, it runs in a private network namespace with only
 # loopback up, so no traffic leaves the machine.
 #   usage: sim_process_test.sh HAUL_SIM HAUL_MOCAP_BRIDGE HAUL_SIM_PEER [BUS]
@@ -136,4 +137,20 @@ head -1 "$work/trace.csv" | grep -qx "frame_number,send_wall_ns" || fail "trace 
 awk -F, 'NR > 1 && $1 > 960 && $1 <= 1020 { bad++ } NR > 1 { n++ }
   END { exit !(bad == 0 && n > 1100) }' "$work/trace.csv" \
   || fail "the frame trace shows frames during the dropout, or too few frames"
+# --- 5. multicast (needs the namespace's loopback route): the bridge joins the group ---------
+if [[ "${HAUL_IN_NETNS:-}" == 1 && $bus == unixbus:* ]]; then
+  ip link set lo multicast on
+  ip route add 224.0.0.0/4 dev lo
+  sed -i "s|data_port: $data_port,|data_port: $data_port, multicast_group: 239.255.42.99,|" "$work/team.yaml"
+  timeout 10 "$sim_bin" --config "$work/team.yaml" --scenario "$work/scenario.yaml" \
+    --bus unixbus:simtest-mc --natnet-command-port $command_port --natnet-data-port $data_port \
+    --natnet-multicast 239.255.42.99 --duration-s 3 >"$work/sim.log" 2>&1 &
+  sleep 0.3
+  timeout 8 "$bridge_bin" --config "$work/team.yaml" --source natnet:multicast --decode \
+    --max-frames 30 >"$work/decode_mc.jsonl" 2>"$work/bridge.log" || fail "multicast bridge"
+  wait
+  jq -e -s 'length == 30 and all(.[]; (.bodies[0].x - 0.5 | fabs) < 1e-5)' "$work/decode_mc.jsonl" \
+    >/dev/null || fail "multicast frames: $(head -1 "$work/decode_mc.jsonl")"
+  echo "sim_process_test: multicast: 30 frames decoded from 239.255.42.99"
+fi
 echo "sim_process_test: PASSED"
