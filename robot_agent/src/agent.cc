@@ -111,7 +111,10 @@ class Agent::State {
   StepReport Step(int64_t now) {
     std::vector<can::CanFrame> out;
     StepReport report;
-    if (unacted_command_ && phase_ == Phase::kRunning) report.command_rx_ns = command_rx_ns_;
+    if (unacted_command_ && phase_ == Phase::kRunning) {
+      report.command_rx_ns = command_rx_ns_;
+      report.command_source_frame = command_.source_frame_number;
+    }
     unacted_command_ = false;
     if (phase_ != Phase::kCreated && phase_ != Phase::kStopped) CheckControllers(now, &out);
     switch (phase_) {

@@ -6,7 +6,7 @@
 namespace haul::agent {
 
 const char* const kUsage =
-    "usage: haul-agent --config FILE --robot ID [--can BUS]\n"
+    "usage: haul-agent --config FILE --robot ID [--can BUS] [--trace FILE]\n"
     "       haul-agent --config FILE --robot ID [--can BUS] --dry-run --twist V_MPS,W_RADPS\n"
     "\n"
     "Drives robot ID's two motor controllers from its RobotCommand topic and publishes its\n"
@@ -15,6 +15,8 @@ const char* const kUsage =
     "  --robot ID      this robot's id in the team file\n"
     "  --can BUS       CAN bus instead of the robot's can.interface: IFACE or socketcan:IFACE\n"
     "                  (SocketCAN), unixbus:NAME (userspace bus between processes on one host)\n"
+    "  --trace FILE    at exit, write frame_number,can_write_wall_ns for every command acted on\n"
+    "                  (the mocap frame it came from, when its CAN frames were written)\n"
     "  --dry-run       print, in candump log format, the frames sent in steady state for\n"
     "  --twist V,W     the twist V m/s, W rad/s, without opening any bus or DDS; then exit\n"
     "  --help          this text\n"
@@ -51,7 +53,8 @@ std::string ParseCli(const std::vector<std::string>& args, CliOptions* o) {
       o->dry_run = true;
       continue;
     }
-    if (flag != "--config" && flag != "--robot" && flag != "--can" && flag != "--twist") {
+    if (flag != "--config" && flag != "--robot" && flag != "--can" && flag != "--twist" &&
+        flag != "--trace") {
       return "unknown flag '" + flag + "'";
     }
     if (i + 1 >= args.size()) return flag + ": missing value";
@@ -65,6 +68,9 @@ std::string ParseCli(const std::vector<std::string>& args, CliOptions* o) {
         return "--robot: expected an integer in 1..65535, got '" + value + "'";
       }
       o->robot_id = static_cast<uint32_t>(id);
+    } else if (flag == "--trace") {
+      if (value.empty()) return "--trace: expected a file name, got ''";
+      o->trace_file = value;
     } else if (flag == "--can") {
       if (value.empty()) return "--can: expected a bus name, got ''";
       o->can_bus = value;

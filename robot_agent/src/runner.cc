@@ -29,6 +29,7 @@ struct Loaded {
   TeamConfig team;
   RobotConfig robot;
   std::string bus;
+  std::string trace_file;
 };
 
 // Exit status 2 with a message naming the file or the flag, or the loaded robot.
@@ -49,6 +50,7 @@ bool Load(const CliOptions& o, Loaded* loaded, std::ostream& err) {
     return false;
   }
   loaded->robot = *robot;
+  loaded->trace_file = o.trace_file;
   loaded->bus = o.can_bus.empty() ? robot->can.interface : o.can_bus;
   try {
     can::ParseCanBusSpec(loaded->bus);
@@ -156,6 +158,7 @@ class Process {
     }
     status.Publish(agent_->Status(now));
     PrintLog();
+    WriteTrace();
     return exit_code;
   }
 
@@ -209,6 +212,9 @@ class Process {
     next_step_ns_ = now + period_ns_;
     if (report.command_rx_ns >= 0 && latencies_ns_.size() < 1000000) {
       latencies_ns_.push_back(mono_.NowNs() - report.command_rx_ns);
+      if (!loaded_.trace_file.empty() && report.frames > 0) {
+        trace_.push_back({report.command_source_frame, wall_.NowNs()});
+      }
     }
   }
 
@@ -251,6 +257,23 @@ class Process {
     }
   }
 
+  // The latency trace, written once at exit so the control path does no file I/O.
+  void WriteTrace() {
+    if (loaded_.trace_file.empty()) return;
+    std::FILE* f = std::fopen(loaded_.trace_file.c_str(), "w");
+    if (f == nullptr) {
+      Say("--trace: cannot write " + loaded_.trace_file);
+      return;
+    }
+    std::fprintf(f, "frame_number,can_write_wall_ns\n");
+    std::lock_guard<std::mutex> lock(step_mutex_);
+    for (const auto& [frame, ns] : trace_) {
+      std::fprintf(f, "%llu,%lld\n", static_cast<unsigned long long>(frame),
+                   static_cast<long long>(ns));
+    }
+    std::fclose(f);
+  }
+
   void Say(const std::string& line) const {
     std::printf("haul-agent[%u]: %s\n", loaded_.robot.id, line.c_str());
     std::fflush(stdout);
@@ -260,6 +283,7 @@ class Process {
   const volatile std::sig_atomic_t* stop_;
   MonotonicClock mono_;
   WallClock wall_;
+  std::vector<std::pair<uint64_t, int64_t>> trace_;  // guarded by step_mutex_
   std::unique_ptr<can::CanBus> bus_;
   std::unique_ptr<Agent> agent_;
   std::atomic<bool> reading_{true};

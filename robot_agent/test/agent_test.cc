@@ -162,6 +162,20 @@ TEST_F(AgentTest, StartWaitNamesAControllerThatStaysIdleWithAnError) {
             "last heartbeat says idle, axis error 0x00000100");
 }
 
+TEST_F(AgentTest, StepReportsTheMocapFrameOfTheCommandItActsOn) {
+  StartAndWaitReady();
+  msg::RobotCommand c = Command(++seq_, 0.1, 0.0);
+  c.source_frame_number = 4711;
+  agent_.OnCommand(c, now_);
+  const StepReport first = agent_.Step(now_);
+  EXPECT_EQ(first.command_source_frame, 4711u);
+  EXPECT_GE(first.command_rx_ns, 0);
+  EXPECT_GT(first.frames, 0u);
+  // The same command is acted on once: the next step reports none.
+  const StepReport second = agent_.Step(now_ + 20 * kMs);
+  EXPECT_EQ(second.command_rx_ns, -1);
+}
+
 TEST_F(AgentTest, FollowsTheTwistWithinTheAccelerationLimit) {
   StartAndWaitReady();
   agent_.OnCommand(Command(++seq_, 0.2, 0.0), now_);

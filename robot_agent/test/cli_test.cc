@@ -21,6 +21,11 @@ TEST(AgentCli, ParsesTheRunAndDryRunForms) {
   EXPECT_EQ(o.robot_id, 3u);
   EXPECT_EQ(o.can_bus, "unixbus:sim");
   EXPECT_FALSE(o.dry_run);
+  EXPECT_EQ(o.trace_file, "");
+  CliOptions t;
+  ASSERT_EQ(ParseCli({"--config", "t.yaml", "--robot", "3", "--trace", "/tmp/a.csv"}, &t), "");
+  EXPECT_EQ(t.trace_file, "/tmp/a.csv");
+  EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot", "1", "--trace"}), "--trace: missing value");
   CliOptions d;
   ASSERT_EQ(
       ParseCli({"--config", "t.yaml", "--robot", "1", "--dry-run", "--twist", "0.1,-0.5"}, &d), "");
