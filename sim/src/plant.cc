@@ -217,8 +217,10 @@ bool Plant::Impl::Drop() {
 void Plant::Impl::Flood(std::vector<can::CanFrame>* out) {
   for (Window& w : windows) {
     if (w.event.type != PlantEventType::kCanFlood) continue;
-    const double elapsed_s = static_cast<double>(now_ns - w.start_ns) * 1e-9;
-    const auto due = static_cast<uint64_t>(elapsed_s * w.event.rate_hz) + 1;
+    // Exactly rate x duration frames, the last ones at the tick that ends the window.
+    const double elapsed_s = static_cast<double>(std::min(now_ns, w.end_ns) - w.start_ns) * 1e-9;
+    const auto total = static_cast<uint64_t>(w.event.duration_s * w.event.rate_hz);
+    const uint64_t due = std::min(static_cast<uint64_t>(elapsed_s * w.event.rate_hz) + 1, total);
     for (; w.sent < due; ++w.sent) {
       can::CanFrame f;
       f.id = w.event.can_id;
@@ -316,10 +318,10 @@ void Plant::Advance(int64_t t_ns, PlantOutput* out) {
   p.started = true;
   p.now_ns = t_ns;
   p.ApplyDueEvents();
+  p.Flood(&out->can_frames);
   p.EndWindows();
   for (WheelAxis& a : p.axes) a.Advance(t_ns, &p.log);
   p.MoveAndEmit(dt_s, &out->can_frames);
-  p.Flood(&out->can_frames);
   p.mocap.Capture(t_ns, p.Poses(), p.Dropouts());
   const size_t before = out->mocap_frames.size();
   p.mocap.PopDue(t_ns, &out->mocap_frames);

@@ -331,7 +331,11 @@ TEST(PlantCan, AFloodSendsForeignFramesAtItsRate) {
   d.RunTo(1000 * kMs);
   size_t flood = 0;
   for (const can::CanFrame& f : d.frames_) flood += f.id == 0x7FF;
-  EXPECT_NEAR(static_cast<double>(flood), 1000.0, 2.0);
+  EXPECT_EQ(flood, 1000u);
+  PlantDriver late("events: [{time_s: 0.2, type: can_flood, rate_hz: 2000, duration_s: 0.5}]\n");
+  PlantOutput out;
+  for (int64_t t = 0; t <= 1000 * kMs; t += 70 * kMs) late.plant_.Advance(t, &out);  // late ticks
+  EXPECT_EQ(late.plant_.counters().flood_frames, 1000u);
   EXPECT_EQ(d.plant_.counters().flood_frames, flood);
 }
 

@@ -8,7 +8,8 @@
 #   4. when the peer falls silent the controllers' own watchdog stops the wheels (events log,
 #      truth CSV), and the scheduled controller_error and mocap_dropout show in the log and the
 #      frame trace;
-#   5. (in the namespace) frames streamed to a multicast group reach the bridge.
+#   5. SIGTERM ends it with status 0 and its files flushed; a scheduled CAN flood sends its
+#      frames; (in the namespace) frames streamed to a multicast group reach the bridge.
 # It stops by itself within 25 s. When it may, it runs in a private network namespace with only
 # loopback up, so no traffic leaves the machine.
 #   usage: sim_process_test.sh HAUL_SIM HAUL_MOCAP_BRIDGE HAUL_SIM_PEER [BUS]
@@ -62,6 +63,7 @@ motors: {lag_s: 0.02, vel_ramp_rev_s2: 20, watchdog_timeout_s: 0.5}
 events:
   - {time_s: 1.0, type: controller_error, robot: 2, side: left, axis_error: 256}
   - {time_s: 8.0, type: mocap_dropout, duration_s: 0.5}
+  - {time_s: 6.0, type: can_flood, rate_hz: 2000, duration_s: 0.5}
 YAML
 
 # --- 0. bad arguments and bad files: exit 2, naming the flag or the key -----------------------
@@ -78,6 +80,14 @@ motors: {watchdog_timeout_s: -1}" >"$work/bad.yaml"
   >/dev/null 2>"$work/bad.log"
 [[ $? -eq 2 ]] && grep -q "bad.yaml: motors.watchdog_timeout_s" "$work/bad.log" || fail "bad scenario: $(cat "$work/bad.log")"
 set -e
+# SIGTERM: exit 0 with the files flushed.
+"$sim_bin" --config "$work/team.yaml" --scenario "$work/scenario.yaml" --bus unixbus:term \
+  --natnet-command-port $command_port --truth "$work/term.csv" >/dev/null 2>&1 &
+term=$!
+sleep 0.5
+kill -TERM $term
+wait $term || fail "haul-sim exited $? on SIGTERM"
+[[ $(wc -l <"$work/term.csv") -gt 10 ]] || fail "truth not flushed on SIGTERM"
 "$sim_bin" --help | grep -q "usage: haul-sim" || fail "--help"
 
 timeout 25 "$sim_bin" --config "$work/team.yaml" --scenario "$work/scenario.yaml" \
@@ -133,6 +143,7 @@ for pattern in "axis_state robot=1 side=left node=1 state=closed_loop_control pr
                "event mocap_dropout duration_s=0.5" "event_end mocap_dropout"; do
   grep -q "$pattern" "$work/events.log" || fail "events log lacks '$pattern'"
 done
+grep -q "flood 1000," "$work/sim.log" || fail "the flood did not send 1000 frames"
 head -1 "$work/trace.csv" | grep -qx "frame_number,send_wall_ns" || fail "trace header"
 awk -F, 'NR > 1 && $1 > 960 && $1 <= 1020 { bad++ } NR > 1 { n++ }
   END { exit !(bad == 0 && n > 1100) }' "$work/trace.csv" \
@@ -144,7 +155,7 @@ if [[ "${HAUL_IN_NETNS:-}" == 1 && $bus == unixbus:* ]]; then
   sed -i "s|data_port: $data_port,|data_port: $data_port, multicast_group: 239.255.42.99,|" "$work/team.yaml"
   timeout 10 "$sim_bin" --config "$work/team.yaml" --scenario "$work/scenario.yaml" \
     --bus unixbus:simtest-mc --natnet-command-port $command_port --natnet-data-port $data_port \
-    --natnet-multicast 239.255.42.99 --duration-s 3 >"$work/sim.log" 2>&1 &
+    --natnet-multicast 239.255.42.99 --duration-s 3 >"$work/sim_mc.log" 2>&1 &
   sleep 0.3
   timeout 8 "$bridge_bin" --config "$work/team.yaml" --source natnet:multicast --decode \
     --max-frames 30 >"$work/decode_mc.jsonl" 2>"$work/bridge.log" || fail "multicast bridge"
