@@ -184,6 +184,22 @@ TEST(PlantAxes, ASilentControllerSendsNothing) {
   EXPECT_TRUE(d.LogHas("0.500 controller_silent robot=1 side=left node=1"));
 }
 
+TEST(PlantAxes, ASilenceWithADurationEndsAndTheWatchdogHasStoppedTheWheel) {
+  PlantDriver d(
+      "events: [{time_s: 0.1, type: controller_silent, robot: 1, side: left,"
+      " duration_s: 1.0}]\n");
+  d.CloseLoops();
+  d.RunTo(1099 * kMs, [&](int64_t t) {
+    if (t % (20 * kMs) == 0) d.Wheels(0, 3.0, 3.0);  // the agent keeps sending
+  });
+  EXPECT_EQ(d.plant_.axis(0, WheelSide::kLeft).axis_error(), kAxisErrorWatchdogTimerExpired);
+  EXPECT_EQ(d.plant_.axis(0, WheelSide::kRight).axis_state(), od::AxisState::kClosedLoopControl);
+  const size_t mark = d.frames_.size();
+  d.RunTo(1300 * kMs);
+  EXPECT_GT(d.FramesFrom(1, mark), 10u);
+  EXPECT_TRUE(d.LogHas("1.100 controller_back robot=1 side=left node=1"));
+}
+
 TEST(PlantAxes, AnAxisErrorDropsToIdleWithTheErrorInTheHeartbeat) {
   PlantDriver d(
       "events: [{time_s: 0.3, type: controller_error, robot: 7, side: right,"
