@@ -367,6 +367,18 @@ TEST(OnlineController, ABodyLostMidMissionHoldsTheTeamNamingIt) {
   EXPECT_EQ(loop.controller().state(), OnlineState::kRunning);
 }
 
+TEST(OnlineController, AbortStopsTheTeamThenEndsWithTheGivenCode) {
+  Loop loop(kTwoRobots);
+  loop.RunFor(1.0);
+  loop.controller().Abort(kExitFailure, "stopped by SIGTERM before the goal");
+  EXPECT_TRUE(AllStop(loop.Tick(), 2));
+  loop.RunUntilDone(1.0);
+  EXPECT_EQ(loop.controller().exit_code(), kExitFailure);
+  EXPECT_EQ(loop.controller().exit_message(), "stopped by SIGTERM before the goal");
+  loop.controller().Abort(kExitFault, "ignored once done");
+  EXPECT_EQ(loop.controller().exit_code(), kExitFailure);
+}
+
 TEST(OnlineController, StateNamesAndBadExecutionOptions) {
   EXPECT_STREQ(ToString(OnlineState::kWaitForTeam), "wait_for_team");
   EXPECT_STREQ(ToString(OnlineState::kHold), "hold");
