@@ -8,7 +8,8 @@
 //   }
 //   return controller.exit_code();
 //
-// Each tick reads the latest mocap frame (poses in haul's planar world frame W) and the latest
+// The payload pose is the payload's own mocap body (planar world frame W, yaw about z), so it
+// stays measured whichever robot is lost. Each tick reads the latest mocap frame and the latest
 // RobotStatus of every robot, with the monotonic times they arrived, and returns one
 // RobotCommand per robot still in the team, a PlanStatus, and log lines for what changed.
 //
@@ -18,6 +19,7 @@
 //   kCheckFormation the robots' offsets in the payload frame, measured from mocap, must match
 //                   the configured formation within formation_tolerance_m (formation: auto takes
 //                   the measured offset); else kStopped, exit 2, naming the robot and distance.
+//                   The measured offsets are the formation from then on.
 //   kRunning        re-plan every tick from the measured payload pose (the shrinking first
 //                   interval of sim::RunMission's continuous loop) and execute the first control
 //                   pivot-then-translate, closed loop on the measured robot poses.
@@ -28,8 +30,9 @@
 //                   measured pose.
 //   kGoal           the centroid is within goal_tolerance_m: STOP for goal_hold_s, then done
 //                   with exit 0.
-//   kStopped        a fault (robot lost with on_robot_loss: stop, a robot fault bit, a failed
-//                   planner, a start timeout): STOP for goal_hold_s, then done (silence).
+//   kStopped        a fault (a robot lost with on_robot_loss: stop, the planner failing
+//                   max_failed_solves times in a row, a start timeout) or Abort(): STOP for
+//                   goal_hold_s, then done (silence).
 // A robot is lost when its status is older than robot_status_timeout_s (liveliness of the
 // status writer has a 0.3 s lease, so this is also how a dead agent shows), or it reports
 // AgentState::kFault or any fault bit other than kFaultCommandStale.
