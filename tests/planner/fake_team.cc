@@ -4,11 +4,12 @@
 // like the agents (expired and old-sequence commands dropped) and integrates the commanded
 // twists kinematically (planner/test/team_world.h), so the payload moves.
 //
-//   haul-fake-team --config FILE --domain ID [--duration-s S] [--no-agent ID]
+//   haul-fake-team --config FILE --domain ID [--duration-s S] [--no-agent ID] [--hide-body NAME]
 //                  [--stall-at-s S --stall-for-s S] [--robot-yaw-rad A]
 //                  [--lose-agent ID --lose-at-s S]
 //
-// --no-agent ID: robot ID has no agent (no status, never moves). --stall-at-s: mocap frames
+// --no-agent ID: robot ID has no agent (no status, never moves). --hide-body NAME: that rigid
+// body is never in the mocap frames. --stall-at-s: mocap frames
 // stop for --stall-for-s seconds, counted from the first command received. It prints one line
 // per second with the payload pose, a line on the stall ("stall: ..."), and at exit the final
 // payload pose ("final payload ..."). --lose-agent: robot ID's agent dies (status stops, robot
@@ -16,6 +17,7 @@
 // robot was commanded STOP and how many commands the lost robot got afterwards.
 // Exit 0; 2 on bad arguments; 1 when DDS cannot start.
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -42,6 +44,7 @@ struct Args {
   int domain_id = 0;
   double duration_s = 60.0;
   std::set<uint32_t> no_agent;
+  std::set<std::string> hidden_bodies;  // never in the mocap stream
   double stall_at_s = -1.0;
   double stall_for_s = 0.0;
   double robot_yaw_rad = 0.0;
@@ -53,6 +56,7 @@ struct Args {
   std::fprintf(stderr,
                "haul-fake-team: %s\n"
                "usage: haul-fake-team --config FILE --domain ID [--duration-s S] [--no-agent ID]\n"
+               "       [--hide-body NAME]\n"
                "       [--stall-at-s S --stall-for-s S] [--robot-yaw-rad A]\n"
                "       [--lose-agent ID --lose-at-s S]\n",
                error.c_str());
@@ -78,6 +82,8 @@ Args Parse(int argc, char** argv) {
       a.domain_id = static_cast<int>(Number(flag, value));
     } else if (flag == "--duration-s") {
       a.duration_s = Number(flag, value);
+    } else if (flag == "--hide-body") {
+      a.hidden_bodies.insert(value);
     } else if (flag == "--no-agent") {
       a.no_agent.insert(static_cast<uint32_t>(Number(flag, value)));
     } else if (flag == "--stall-at-s") {
@@ -138,7 +144,7 @@ class FakeTeam {
         world_.Step(kPeriodS, wall_.NowNs());
         publish_frame = UpdateStall();
         UpdateLoss();
-        if (publish_frame) frame = world_.Frame(wall_.NowNs());
+        if (publish_frame) frame = VisibleFrame();
         if (tick % 2 == 0) PublishStatuses(status);
         if (tick % 100 == 0) Print("t");
       }
@@ -183,6 +189,16 @@ class FakeTeam {
       std::fflush(stdout);
     }
     return !stall_.active;
+  }
+
+  haul::msg::MocapFrame VisibleFrame() {
+    haul::msg::MocapFrame frame = world_.Frame(wall_.NowNs());
+    auto hidden = [this](const haul::msg::MocapRigidBody& b) {
+      return args_.hidden_bodies.count(b.name) > 0;
+    };
+    frame.bodies.erase(std::remove_if(frame.bodies.begin(), frame.bodies.end(), hidden),
+                       frame.bodies.end());
+    return frame;
   }
 
   void UpdateLoss() {

@@ -5,6 +5,7 @@
 # by `timeout`:
 #   goal      2 robots, 1 m: the payload reaches the goal and the planner exits 0
 #   no_agent  robot 2's agent never starts: the planner exits 3 naming robot 2 within 10 s
+#   no_body   robot 1's rigid body is not in the mocap stream: exit 3 naming it within 10 s
 #   stall     mocap stops for 1 s mid-mission: every command is STOP from mocap_timeout_s plus
 #             one tick on, the planner holds, resumes when frames return and reaches the goal
 #   replan    3 robots, on_robot_loss: replan; robot 3's agent dies mid-mission: the others are
@@ -95,6 +96,12 @@ run no_agent --no-agent 2
 grep -q "haul-planner: exit 3: team not ready after 3.[0-9] s (start_timeout_s 3.0); robot 2: no RobotStatus received (is its haul-agent running?)" \
   "$work/no_agent.planner.log" || fail "no_agent: the exit line does not name robot 2"
 [[ $elapsed -le 10 ]] || fail "no_agent: took ${elapsed} s"
+
+run no_body --hide-body robot1
+[[ $rc -eq 3 ]] || fail "no_body: planner exited $rc, expected 3"
+grep -q "haul-planner: exit 3: team not ready after 3.[0-9] s (start_timeout_s 3.0); mocap bodies not tracked: robot1$" \
+  "$work/no_body.planner.log" || fail "no_body: the exit line does not name body robot1"
+[[ $elapsed -le 10 ]] || fail "no_body: took ${elapsed} s"
 
 run stall --stall-at-s 1.5 --stall-for-s 1.0
 [[ $rc -eq 0 ]] || fail "stall: planner exited $rc, expected 0"
