@@ -1,29 +1,35 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds haul (Release) and runs the main job.
+# Installs what is missing, builds haul (Release) and runs the main job: four simulated robots
+# carry a payload around obstacles to the goal (the paper's Experiment 3 setting, goal (3, 0)),
+# through the same processes, DDS topics and CAN frames that drive real robots: haul-sim plays
+# the motor controllers and the mocap system, one haul-agent per robot drives its controllers
+# over CAN, haul-mocap-bridge decodes the NatNet stream, haul-planner plans and commands.
+# haul-launch starts them, stops them all at the end and writes a report (metrics.json,
+# paths.svg, logs/); the last line printed says where. About 40 s after the build.
 #
-# Until the online planner, agents, bridge and plant simulator land (issue 7), the main job is
-# a two-process DDS smoke run of haul's own types on loopback: a planner-side process streams
-# RobotCommand to two robots and each agent-side process answers with RobotStatus. Both print
-# what they sent and received. Exit status 0 means every robot echoed the last command.
+# The CAN bus is vcan0 when the host has one, else haul's userspace bus. When this script may
+# (root, or user namespaces), the run happens in a private network namespace with only
+# loopback up, so no traffic leaves the machine.
+#   HAUL_DEMO_OUT=DIR   where the report goes (default: build/demo-report)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-bash deploy/install-deps.sh
-cmake --preset release
-cmake --build --preset release -j "$(nproc)"
-fastdds shm clean >/dev/null 2>&1 || true
+if [[ "${HAUL_DEMO_IN_NETNS:-}" != 1 ]]; then
+  bash deploy/install-deps.sh
+  cmake --preset release
+  cmake --build --preset release -j "$(nproc)"
+  fastdds shm clean >/dev/null 2>&1 || true
+  if unshare -n true 2>/dev/null; then
+    HAUL_DEMO_IN_NETNS=1 exec unshare -n bash "$0" "$@"
+  fi
+else
+  ip link set lo up
+  # The userspace bus uses AF_UNIX datagrams; Linux queues only 10 per socket by default,
+  # too few for eight controllers' cyclic frames. Per namespace: the host is left alone.
+  sysctl -qw net.unix.max_dgram_qlen=512 || true
+fi
 
-smoke=build/release/tests/haul-dds-smoke
-profiles=deploy/dds/haul_profiles.xml
-"$smoke" --role agent --robot-id 1 --profiles "$profiles" --count 5 &
-a1=$!
-"$smoke" --role agent --robot-id 2 --profiles "$profiles" --count 5 &
-a2=$!
-trap 'kill $a1 $a2 2>/dev/null || true' EXIT
-status=0
-"$smoke" --role planner --robots 1,2 --profiles "$profiles" --count 5 || status=$?
-wait "$a1" || status=$?
-wait "$a2" || status=$?
-trap - EXIT
-if [[ $status -eq 0 ]]; then echo "demo: OK"; else echo "demo: FAILED (status $status)"; fi
-exit "$status"
+out=${HAUL_DEMO_OUT:-build/demo-report}
+rm -rf "$out"
+build/release/bench/haul-launch --config sim/scenarios/exp3_team.yaml \
+  --scenario sim/scenarios/exp3_demo.yaml --out "$out"

@@ -40,6 +40,7 @@ host_has_vcan() {
 netns_body() {
   ip link set lo up
   ip link add dev vcan0 type vcan 2>/dev/null || return 97
+  ip link set vcan0 txqueuelen 1000
   ip link set vcan0 up
   "$@"
 }
@@ -72,7 +73,7 @@ out=__DIR__/output.txt
     insmod "$m/$ko" || echo "run_in_vcan (guest): insmod $ko failed"
   done
   ip link set lo up
-  ip link add dev vcan0 type vcan && ip link set vcan0 up
+  ip link add dev vcan0 type vcan && ip link set vcan0 txqueuelen 1000 && ip link set vcan0 up
   echo "run_in_vcan (guest): kernel $(uname -r), $(ip -br link show vcan0)"
 } >"$out" 2>&1
 GUEST
