@@ -56,13 +56,15 @@ void Grid(const MapSpec& spec, const View& v, std::ostringstream* svg) {
     *svg << "<line x1=\"" << Num(v.X(x)) << "\" y1=\"" << Num(v.Y(v.y0)) << "\" x2=\""
          << Num(v.X(x)) << "\" y2=\"" << Num(v.Y(y_hi)) << "\" stroke=\"#eeeeee\"/>"
          << "<text x=\"" << Num(v.X(x)) << "\" y=\"" << Num(v.Y(v.y0) + 14)
-         << "\" text-anchor=\"middle\" fill=\"#666\">" << x << "</text>\n";
+         << "\" text-anchor=\"middle\" fill=\"#666\">" << (std::abs(x) < 1e-9 ? 0.0 : x)
+         << "</text>\n";
   }
   for (double y = std::ceil(v.y0 / step) * step; y <= y_hi; y += step) {
     *svg << "<line x1=\"" << Num(v.X(v.x0)) << "\" y1=\"" << Num(v.Y(y)) << "\" x2=\""
          << Num(v.X(x_hi)) << "\" y2=\"" << Num(v.Y(y)) << "\" stroke=\"#eeeeee\"/>"
          << "<text x=\"" << Num(v.X(v.x0) - 4) << "\" y=\"" << Num(v.Y(y) + 4)
-         << "\" text-anchor=\"end\" fill=\"#666\">" << y << "</text>\n";
+         << "\" text-anchor=\"end\" fill=\"#666\">" << (std::abs(y) < 1e-9 ? 0.0 : y)
+         << "</text>\n";
   }
 }
 
