@@ -4,6 +4,7 @@ add_library(haul_common
   src/yaml_config.cc
   src/dds.cc
   src/team_config.cc
+  src/diff_drive.cc
 )
 add_library(haul::common ALIAS haul_common)
 target_include_directories(haul_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -15,3 +16,4 @@ haul_add_test(common_clock_test SOURCES test/clock_test.cc LIBS haul::common)
 haul_add_test(common_yaml_config_test SOURCES test/yaml_config_test.cc LIBS haul::common)
 haul_add_test(common_team_config_test SOURCES test/team_config_test.cc LIBS haul::common)
 target_compile_definitions(common_team_config_test PRIVATE HAUL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+haul_add_test(common_diff_drive_test SOURCES test/diff_drive_test.cc LIBS haul::common)

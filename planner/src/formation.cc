@@ -17,15 +17,11 @@ bool RobotSpec::IsValid(const std::string& name, std::string* error) const {
 }
 
 WheelSpeeds WheelSpeedsFromTwist(const Twist2& twist, const RobotSpec& robot) {
-  const double half_track = 0.5 * robot.wheel_separation_m * twist.angular_radps;
-  return {(twist.linear_mps - half_track) / robot.wheel_radius_m,
-          (twist.linear_mps + half_track) / robot.wheel_radius_m};
+  return TwistToWheels(twist, {robot.wheel_radius_m, robot.wheel_separation_m});
 }
 
 Twist2 TwistFromWheelSpeeds(const WheelSpeeds& wheels, const RobotSpec& robot) {
-  return {
-      0.5 * robot.wheel_radius_m * (wheels.left_radps + wheels.right_radps),
-      robot.wheel_radius_m * (wheels.right_radps - wheels.left_radps) / robot.wheel_separation_m};
+  return WheelsToTwist(wheels, {robot.wheel_radius_m, robot.wheel_separation_m});
 }
 
 double WheelSaturationFactor(const Twist2& twist, const RobotSpec& robot) {

@@ -5,17 +5,6 @@
 
 namespace haul::agent {
 
-WheelSpeeds TwistToWheels(const Twist2& t, const DiffDriveGeometry& g) {
-  const double half = 0.5 * g.wheel_separation_m;
-  return {(t.linear_mps - t.angular_radps * half) / g.wheel_radius_m,
-          (t.linear_mps + t.angular_radps * half) / g.wheel_radius_m};
-}
-
-Twist2 WheelsToTwist(const WheelSpeeds& w, const DiffDriveGeometry& g) {
-  return {0.5 * g.wheel_radius_m * (w.left_radps + w.right_radps),
-          g.wheel_radius_m * (w.right_radps - w.left_radps) / g.wheel_separation_m};
-}
-
 WheelSpeeds SaturateKeepingCurvature(const WheelSpeeds& w, double max_radps) {
   const double largest = std::max(std::abs(w.left_radps), std::abs(w.right_radps));
   if (largest <= max_radps) return w;

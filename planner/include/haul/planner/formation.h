@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "haul/common/diff_drive.h"
 #include "haul/common/se2.h"
 
 namespace haul::planner {
@@ -23,10 +24,7 @@ struct RobotSpec {
   bool IsValid(const std::string& name, std::string* error) const;
 };
 
-struct WheelSpeeds {
-  double left_radps = 0.0;
-  double right_radps = 0.0;
-};
+using haul::WheelSpeeds;  // haul/common/diff_drive.h
 
 // One robot's part of a phase: the heading to pivot to first, then the twist to drive.
 struct RobotMotion {

@@ -2,22 +2,16 @@
 // Differential-drive kinematics and wheel-speed limits. Wheel speeds are at the wheel, in rad/s,
 // forward positive; twists are in the robot's body frame (x forward, z up).
 
+#include "haul/common/diff_drive.h"
 #include "haul/common/se2.h"
 
 namespace haul::agent {
 
-struct DiffDriveGeometry {
-  double wheel_radius_m = 0.033;
-  double wheel_separation_m = 0.287;
-};
-
-struct WheelSpeeds {
-  double left_radps = 0.0;
-  double right_radps = 0.0;
-};
-
-WheelSpeeds TwistToWheels(const Twist2& twist, const DiffDriveGeometry& geometry);
-Twist2 WheelsToTwist(const WheelSpeeds& wheels, const DiffDriveGeometry& geometry);
+// The kinematics themselves live in haul/common/diff_drive.h, shared with the planner.
+using haul::DiffDriveGeometry;
+using haul::TwistToWheels;
+using haul::WheelSpeeds;
+using haul::WheelsToTwist;
 
 // Scales both wheels by one factor so neither exceeds `max_radps`: the path's curvature
 // (angular / linear) is kept and the robot slows down along the same arc.
