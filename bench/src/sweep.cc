@@ -110,19 +110,13 @@ std::string Describe(const Parameters& p) {
   return s.empty() ? "(preset)" : s;
 }
 
-std::string ResolveRelative(const std::string& base_file, const std::string& path) {
-  if (path.empty() || path[0] == '/') return path;
-  const size_t slash = base_file.find_last_of('/');
-  return slash == std::string::npos ? path : base_file.substr(0, slash + 1) + path;
-}
-
 }  // namespace
 
 SweepResult RunSweepFile(const std::string& grid_file, std::ostream* progress) {
   const YamlNode root = YamlNode::LoadFile(grid_file);
   root.ExpectKeys({"scenario", "criteria", "rank_by", "methods"});
   const sim::Scenario scenario =
-      sim::LoadScenario(ResolveRelative(grid_file, root.String("scenario")));
+      sim::LoadScenario(ResolveRelativeTo(grid_file, root.String("scenario")));
   SweepCriteria criteria;
   if (const auto c = root.OptionalChild("criteria")) {
     c->ExpectKeys({"max_distance_to_goal_m", "max_time_ms", "require_collision_free"});

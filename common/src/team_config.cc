@@ -224,12 +224,6 @@ MocapSettings ParseMocap(const YamlNode& n) {
   return m;
 }
 
-std::string ResolveRelative(const std::string& base_file, const std::string& path) {
-  if (path.empty() || path[0] == '/') return path;
-  const size_t slash = base_file.find_last_of('/');
-  return slash == std::string::npos ? path : base_file.substr(0, slash + 1) + path;
-}
-
 // The agent's timing must hang together: checks between its own keys.
 void ValidateAgent(const TeamConfig& c, const std::string& at, const RobotConfig& r) {
   const AgentSettings& a = r.agent;
@@ -339,7 +333,7 @@ TeamConfig ParseTeamConfig(const std::string& yaml_text, const std::string& sour
   payload.ExpectKeys({"mocap_body"});
   c.payload_mocap_body = payload.String("mocap_body");
   if (root.Has("dds")) c.dds = ParseDds(root.Child("dds"));
-  c.dds.profiles_file = ResolveRelative(source_name, c.dds.profiles_file);
+  c.dds.profiles_file = ResolveRelativeTo(source_name, c.dds.profiles_file);
   if (root.Has("mocap")) c.mocap = ParseMocap(root.Child("mocap"));
   for (const YamlNode& r : root.Child("robots").Elements()) c.robots.push_back(ParseRobot(r));
   c.planner = ParsePlanner(root.Child("planner"));

@@ -20,6 +20,12 @@ bool IsBlank(const std::string& text) {
 
 }  // namespace
 
+std::string ResolveRelativeTo(const std::string& base_file, const std::string& path) {
+  if (path.empty() || path[0] == '/') return path;
+  const size_t slash = base_file.find_last_of('/');
+  return slash == std::string::npos ? path : base_file.substr(0, slash + 1) + path;
+}
+
 YamlNode::YamlNode(std::shared_ptr<const YAML::Node> node, std::string source, std::string key_path)
     : node_(std::move(node)), source_(std::move(source)), key_path_(std::move(key_path)) {}
 

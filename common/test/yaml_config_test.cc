@@ -70,6 +70,13 @@ TEST(YamlNode, WrongTypesAreNamed) {
   EXPECT_DOUBLE_EQ(root.NumberOr("zz", 7.0), 7.0);
 }
 
+TEST(ResolveRelativeTo, JoinsRelativePathsToTheFilesFolder) {
+  EXPECT_EQ(ResolveRelativeTo("cfg/team.yaml", "../dds/p.xml"), "cfg/../dds/p.xml");
+  EXPECT_EQ(ResolveRelativeTo("team.yaml", "p.xml"), "p.xml");
+  EXPECT_EQ(ResolveRelativeTo("cfg/team.yaml", "/etc/haul/p.xml"), "/etc/haul/p.xml");
+  EXPECT_EQ(ResolveRelativeTo("cfg/team.yaml", ""), "");
+}
+
 TEST(YamlNode, TopLevelMustBeAMap) {
   EXPECT_EQ(ErrorOf([] { YamlNode::LoadString("- 1\n- 2\n", "t.yaml"); }),
             "t.yaml: (top level): expected a map at the top level, got a sequence");

@@ -25,6 +25,10 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A path named inside a file, resolved against that file's folder: ("cfg/team.yaml",
+// "../dds/p.xml") -> "cfg/../dds/p.xml". Absolute and empty paths are returned as they are.
+std::string ResolveRelativeTo(const std::string& base_file, const std::string& path);
+
 class YamlNode {
  public:
   // Parses a file. Throws ConfigError for a missing or unreadable file, an empty file, or a
