@@ -19,14 +19,14 @@ if(HAUL_BUILD_TESTS)
   add_test(NAME agent_vcan_test
     COMMAND bash ${PROJECT_SOURCE_DIR}/tests/vcan/run_in_vcan.sh
             bash ${HAUL_AGENT_BEHAVIOUR_ARGS} socketcan:vcan0)
-  set_tests_properties(agent_vcan_test PROPERTIES TIMEOUT 150 LABELS "integration;agent;vcan")
+  set_tests_properties(agent_vcan_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 150 LABELS "integration;agent;vcan")
 
   # The transports' unit tests again where SocketCAN is real (vcan0); the SocketCAN case fails
   # there rather than skip.
   add_test(NAME robot_agent_can_bus_vcan_test
     COMMAND env HAUL_REQUIRE_VCAN=1 bash ${PROJECT_SOURCE_DIR}/tests/vcan/run_in_vcan.sh
             $<TARGET_FILE:robot_agent_can_bus_test>)
-  set_tests_properties(robot_agent_can_bus_vcan_test PROPERTIES TIMEOUT 120
+  set_tests_properties(robot_agent_can_bus_vcan_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120
     LABELS "integration;agent;vcan")
 
   # The dry run's output, byte for byte (golden: 0.1 m/s straight on robot 1).

@@ -11,7 +11,7 @@ if(HAUL_BUILD_TESTS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/planner_mission_test.sh
             $<TARGET_FILE:haul_planner_main> $<TARGET_FILE:haul_fake_team>
             ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml)
-  set_tests_properties(planner_mission_test PROPERTIES TIMEOUT 200 LABELS "integration;dds")
+  set_tests_properties(planner_mission_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 200 LABELS "integration;dds")
 endif()
 
 if(HAUL_BUILD_TESTS)

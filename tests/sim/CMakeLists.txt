@@ -1,3 +1,5 @@
+# Real-time runs (user-mode Linux guests, whole missions) are RUN_SERIAL: run beside each
+# other on two cores they starve, and a starved run fails for the wrong reason.
 # Cross-process tests of haul-sim (issue 7): the simulator on a real (userspace) CAN bus and
 # real UDP, with a small agent stand-in on the bus and the real haul-mocap-bridge decoding its
 # NatNet stream.
@@ -19,14 +21,14 @@ if(HAUL_BUILD_TESTS)
             bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_process_test.sh
             $<TARGET_FILE:haul_sim_main> $<TARGET_FILE:haul_mocap_bridge_main>
             $<TARGET_FILE:haul_sim_peer> socketcan:vcan0)
-  set_tests_properties(sim_vcan_test PROPERTIES TIMEOUT 150 LABELS "integration;sim;vcan")
+  set_tests_properties(sim_vcan_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 150 LABELS "integration;sim;vcan")
   # The whole stack (bridge, four agents, planner) on the simulator, for both Experiment 3
   # scenarios: ~35 s each, and three cores' worth of processes.
   foreach(scenario exp3_demo exp3_disturbance)
     add_test(NAME sim_mission_test_${scenario}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_mission_test.sh ${PROJECT_BINARY_DIR}
               ${PROJECT_SOURCE_DIR} ${scenario})
-    set_tests_properties(sim_mission_test_${scenario} PROPERTIES TIMEOUT 150
+    set_tests_properties(sim_mission_test_${scenario} PROPERTIES RUN_SERIAL TRUE TIMEOUT 150
       LABELS "integration;sim;mission;dds")
   endforeach()
 endif()
