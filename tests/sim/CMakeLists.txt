@@ -1,8 +1,8 @@
-# Real-time runs (user-mode Linux guests, whole missions) are RUN_SERIAL: run beside each
-# other on two cores they starve, and a starved run fails for the wrong reason.
 # Cross-process tests of haul-sim (issue 7): the simulator on a real (userspace) CAN bus and
 # real UDP, with a small agent stand-in on the bus and the real haul-mocap-bridge decoding its
 # NatNet stream.
+# Real-time runs (user-mode Linux guests, whole missions) are RUN_SERIAL: run beside each
+# other on two cores they starve, and a starved run fails for the wrong reason.
 
 add_executable(haul_sim_peer sim_peer.cc)
 set_target_properties(haul_sim_peer PROPERTIES OUTPUT_NAME haul-sim-peer)
