@@ -9,16 +9,8 @@ set -euo pipefail
 smoke=$1
 profiles=$2
 
-if [[ "${HAUL_IN_NETNS:-}" != 1 ]] && unshare -n true 2>/dev/null; then
-  export HAUL_IN_NETNS=1
-  exec unshare -n bash "$0" "$@"
-fi
-if [[ "${HAUL_IN_NETNS:-}" == 1 ]]; then
-  ip link set lo up
-  echo "dds_exchange_test: running in a private network namespace (loopback only)"
-else
-  echo "dds_exchange_test: no rights for a private network namespace; using the host's loopback"
-fi
+source "$(dirname "$0")/lib/private_netns.sh"
+haul_private_netns dds_exchange_test "$@"
 
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT

@@ -23,19 +23,14 @@ profiles=$5
 version=${6:-4.1}
 mode=${7:-unicast}
 
-if [[ "${HAUL_IN_NETNS:-}" != 1 ]] && unshare -n true 2>/dev/null; then
-  export HAUL_IN_NETNS=1
-  exec unshare -n bash "$0" "$@"
-fi
-if [[ "${HAUL_IN_NETNS:-}" == 1 ]]; then
-  ip link set lo up
-  echo "mocap_replay_test: running in a private network namespace (loopback only)"
+source "$(dirname "$0")/../lib/private_netns.sh"
+haul_private_netns mocap_replay_test "$@"
+if haul_in_private_netns; then
   if [[ $mode == multicast ]]; then
     ip link set lo multicast on
     ip route add 224.0.0.0/4 dev lo
   fi
 else
-  echo "mocap_replay_test: no rights for a private network namespace; using the host's loopback"
   [[ $mode == unicast ]] || { echo "mocap_replay_test: SKIPPED: multicast needs the namespace"; exit 77; }
 fi
 

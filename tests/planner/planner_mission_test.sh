@@ -18,16 +18,8 @@ planner=$1
 team=$2
 profiles=$(realpath "$3")
 
-if [[ "${HAUL_IN_NETNS:-}" != 1 ]] && unshare -n true 2>/dev/null; then
-  export HAUL_IN_NETNS=1
-  exec unshare -n bash "$0" "$@"
-fi
-if [[ "${HAUL_IN_NETNS:-}" == 1 ]]; then
-  ip link set lo up
-  echo "planner_mission_test: running in a private network namespace (loopback only)"
-else
-  echo "planner_mission_test: no rights for a private network namespace; using the host's loopback"
-fi
+source "$(dirname "$0")/../lib/private_netns.sh"
+haul_private_netns planner_mission_test "$@"
 
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT

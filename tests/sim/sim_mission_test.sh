@@ -13,11 +13,8 @@ bin=$1
 src=$2
 scenario=$3
 
-if [[ "${HAUL_IN_NETNS:-}" != 1 ]] && unshare -n true 2>/dev/null; then
-  export HAUL_IN_NETNS=1
-  exec unshare -n bash "$0" "$@"
-fi
-[[ "${HAUL_IN_NETNS:-}" == 1 ]] && ip link set lo up
+source "$(dirname "$0")/../lib/private_netns.sh"
+haul_private_netns sim_mission_test "$@"
 
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
