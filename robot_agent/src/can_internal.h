@@ -50,6 +50,7 @@ class FdCanBus : public CanBus {
   const std::string name_;
   const std::string interface_;
   int fd_ = -1;
+  int receive_timeout_ms_ = 0;  // SO_RCVTIMEO in force (0: none yet)
   std::string last_error_;
   AtomicCounters counters_;
 };
