@@ -214,6 +214,7 @@ class Runner {
   Runner(const Args& args, const haul::TeamConfig& team, const haul::sim::PlantScenario& s)
       : args_(args),
         plant_(team, s, {args.seed, 0.002}),
+        tick_ns_(static_cast<int64_t>(s.tick_s * 1e9 + 0.5)),
         bus_(OpenBus(args.bus, team)),
         files_(args) {
     haul::mocap::NatNetServerOptions o = args.natnet;
@@ -246,7 +247,7 @@ class Runner {
         files_.Flush();
         next_flush_ns += 1000000000;
       }
-      SleepUntil(start_ns + (t_ns / kTickNs + 1) * kTickNs);
+      WaitForNextTick(start_ns, start_ns + (t_ns / tick_ns_ + 1) * tick_ns_);
     }
     files_.Flush();
     Report();
@@ -254,10 +255,26 @@ class Runner {
   }
 
  private:
-  // Ticks of 1 ms on an absolute schedule: frames wait at most one tick, as they would for a
-  // controller's CAN interrupt-to-loop hand-over, and the rate does not depend on how a
-  // transport's Receive rounds its timeout.
-  static constexpr int64_t kTickNs = 1000000;
+  // Ticks on an absolute schedule (tick_s, 1 ms by default), so the rate does not depend on how
+  // a transport's Receive rounds its timeout. Between ticks the loop waits on the bus, so a frame
+  // is handled when it arrives, stamped with its arrival time, as a controller's CAN interrupt
+  // would; the last part of a millisecond is slept.
+  void WaitForNextTick(int64_t start_ns, int64_t tick_at_ns) {
+    for (;;) {
+      const int64_t left_ns = tick_at_ns - mono_.NowNs();
+      if (left_ns <= 0 || g_stop) return;
+      const int left_ms = static_cast<int>(left_ns / 1000000);
+      haul::can::CanFrame f;
+      if (left_ms == 0) break;
+      const haul::can::ReceiveResult r = bus_->Receive(&f, left_ms);
+      if (r == haul::can::ReceiveResult::kFrame) {
+        plant_.HandleFrame(f, mono_.NowNs() - start_ns);
+      } else if (r == haul::can::ReceiveResult::kError) {
+        break;  // counted by the bus; the next tick's receive reports it again
+      }
+    }
+    SleepUntil(tick_at_ns);
+  }
   static void SleepUntil(int64_t mono_ns) {
     const timespec at{static_cast<time_t>(mono_ns / 1000000000),
                       static_cast<long>(mono_ns % 1000000000)};
@@ -300,6 +317,7 @@ class Runner {
   haul::MonotonicClock mono_;
   haul::WallClock wall_;
   haul::sim::Plant plant_;
+  const int64_t tick_ns_;
   std::unique_ptr<haul::can::CanBus> bus_;
   std::unique_ptr<haul::mocap::NatNetServer> server_;
   Files files_;

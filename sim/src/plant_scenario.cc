@@ -229,7 +229,7 @@ std::vector<PlantEvent> ReadEvents(const YamlNode& root, const TeamConfig& team)
 
 PlantScenario Read(const YamlNode& root, const TeamConfig& team) {
   root.ExpectKeys({"description", "start", "formation", "robot_start_yaw_rad", "obstacles", "mocap",
-                   "motors", "events"});
+                   "motors", "events", "tick_s"});
   PlantScenario s;
   s.source = root.source();
   const std::vector<double> start = root.Child("start").AsNumbers(3);
@@ -240,6 +240,13 @@ PlantScenario Read(const YamlNode& root, const TeamConfig& team) {
   s.mocap = ReadMocap(root);
   s.motors = ReadMotors(root);
   s.events = ReadEvents(root, team);
+  if (const auto tick = root.OptionalChild("tick_s")) {
+    const double v = tick->AsNumber();
+    if (!(v >= 0.0005 && v <= 0.01)) {
+      tick->Fail("expected a tick in 0.0005..0.01 s, got " + tick->Describe());
+    }
+    s.tick_s = v;
+  }
   return s;
 }
 

@@ -81,6 +81,10 @@ struct PlantScenario {
   PlantMocapOptions mocap;
   PlantMotorOptions motors;
   std::vector<PlantEvent> events;  // sorted by time_s (stable)
+  // haul-sim's real-time tick: frames due (mocap, cyclic CAN) go out on the first tick at or
+  // after their time; CAN frames heard are handled on arrival. 1 ms by default; coarser ticks
+  // cost fewer system calls (user-mode Linux: tests/e2e/exp3_demo_uml.yaml).
+  double tick_s = 0.001;
 };
 
 // Throws haul::ConfigError naming the file, the key path and the bad value; robots and sides
