@@ -67,7 +67,10 @@ class NatNetUdpSource final : public FrameSource {
 
   const SourceFrame& frame() const override { return session_.frame(); }
   int64_t received_mono_ns() const override { return received_ns_; }
-  std::string Stats() const override { return SessionStats(session_); }
+  std::string Stats() const override {
+    return SessionStats(session_) + ", superseded " + std::to_string(superseded_) +
+           " (older frames queued behind a newer one, not published)";
+  }
 
  private:
   void Log(const std::string& line) {
@@ -76,19 +79,24 @@ class NatNetUdpSource final : public FrameSource {
 
   UdpSocket& command_socket() { return command_ ? *command_ : *data_; }
 
-  // Reads what is waiting; true as soon as a frame was decoded (the rest stays queued).
+  // Reads everything waiting; true when it held a frame. When several frames are queued (the
+  // bridge fell behind: a loaded host, a burst after a stall) only the newest is kept and the
+  // older ones are counted as superseded: publishing a backlog would feed the planner poses that
+  // are old but look fresh, since it ages a frame by when it arrives.
   bool Drain(UdpSocket& socket) {
     UdpEndpoint from;
+    bool got_frame = false;
     while (socket.Receive(&buffer_, &from)) {
-      received_ns_ = MonoNowNs();
+      const int64_t now = MonoNowNs();
       const NatNetSession::Event e = session_.Accept(buffer_.data(), buffer_.size());
       if (e == NatNetSession::Event::kFrame) {
-        last_frame_ns_ = received_ns_;
+        if (got_frame) ++superseded_;
+        got_frame = true;
+        received_ns_ = now;
+        last_frame_ns_ = now;
         if (stalled_) Log("stream resumed");
         stalled_ = false;
-        return true;
-      }
-      if (e == NatNetSession::Event::kServerInfo) {
+      } else if (e == NatNetSession::Event::kServerInfo) {
         Log("server " + session_.server_info().app_name + " speaks NatNet " +
             session_.version().ToString());
       } else if (e == NatNetSession::Event::kModelDef) {
@@ -97,7 +105,7 @@ class NatNetUdpSource final : public FrameSource {
         Log("dropped a packet from " + from.ToString() + ": " + session_.last_error().message);
       }
     }
-    return false;
+    return got_frame;
   }
 
   void SendRequests(int64_t now) {
@@ -138,6 +146,7 @@ class NatNetUdpSource final : public FrameSource {
   std::vector<uint8_t> buffer_;
   int64_t start_ns_ = MonoNowNs();
   int64_t received_ns_ = 0;
+  uint64_t superseded_ = 0;
   int64_t last_frame_ns_ = 0;
   int64_t last_connect_ns_ = 0;
   int64_t last_modeldef_ns_ = 0;

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -293,6 +294,22 @@ TEST(NatNetUnicastSource, ConnectsLearnsNamesAndReceivesFrames) {
   EXPECT_TRUE(named) << source->Stats();
   EXPECT_EQ(source->frame().bodies[0].x, 0.25);
   EXPECT_GE(server.requests_answered(), 2u);  // SERVERINFO and MODELDEF
+
+  // A bridge that fell behind publishes the newest frame, not the backlog.
+  while (source->Next(0.02) == FrameSource::Status::kFrame) {
+  }
+  auto superseded = [&] {
+    const std::string stats = source->Stats();
+    const size_t at = stats.find("superseded ");
+    return at == std::string::npos ? -1 : std::stol(stats.substr(at + 11));
+  };
+  const long before = superseded();
+  for (int32_t k = 100000; k < 100005; ++k) server.Send(EncodeFrameOfData(Frame(k, 0.5f), kV41));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_EQ(source->Next(0.5), FrameSource::Status::kFrame);
+  EXPECT_EQ(source->frame().frame_number, 100004u);
+  EXPECT_EQ(superseded() - before, 4) << source->Stats();
+  EXPECT_EQ(source->Next(0.05), FrameSource::Status::kTimeout);
 }
 
 }  // namespace
