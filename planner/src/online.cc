@@ -586,6 +586,22 @@ OnlineOutputs OnlineController::Tick(const OnlineTime& now, const OnlineInputs& 
   return out;
 }
 
+double OnlineController::WarmUp() {
+  const auto t0 = std::chrono::steady_clock::now();
+  FactorGraphPlanner scratch(impl_->planner_options);
+  Task task;
+  const Pose2& goal = impl_->config.planner.goal;
+  task.start_W = {goal.x_m - 1.0, goal.y_m, goal.yaw_rad};
+  task.goal_W = goal;
+  task.steps = impl_->config.planner.steps;
+  for (const haul::Obstacle& o : impl_->config.obstacles) {
+    task.obstacles.push_back({{o.x_m, o.y_m}, o.radius_m});
+  }
+  scratch.Reset(task);
+  for (int i = 0; i < 3; ++i) scratch.Plan({task.start_W, 0, 0.0});
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
 void OnlineController::Abort(int exit_code, const std::string& why) {
   Impl& s = *impl_;
   if (s.done || s.state == OnlineState::kGoal || s.state == OnlineState::kStopped) return;

@@ -87,7 +87,11 @@ std::string RobotProblem(const RobotConfig& robot, const OnlineInputs& in, int64
            Fixed(settings.robot_status_timeout_s, 3) + ")";
   }
   const msg::RobotStatus& s = it->second.status;
-  if (s.state == msg::AgentState::kFault || (s.fault_bits & ~msg::kFaultCommandStale) != 0) {
+  // A stale or rejected command says nothing about the robot: the agent holds its wheels at zero
+  // (stale) or counts and ignores the command (bad: malformed, out of range, expired, another
+  // writer's). Every other bit is the robot's own fault.
+  constexpr uint32_t kNotRobotFaults = msg::kFaultCommandStale | msg::kFaultBadCommand;
+  if (s.state == msg::AgentState::kFault || (s.fault_bits & ~kNotRobotFaults) != 0) {
     return who + ": agent reports a fault (" + FaultText(s) + ")";
   }
   return "";

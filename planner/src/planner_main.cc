@@ -1,6 +1,7 @@
 // haul-planner: the team's online receding-horizon planner (planner/include/haul/planner/online.h)
 // on DDS. Reads MocapFrame and every RobotStatus, runs OnlineController at planner.control_rate_hz
-// and publishes one RobotCommand per robot per tick and a PlanStatus.
+// (each tick on a frame that has just arrived, see RunLoop) and publishes one RobotCommand per
+// robot per tick and a PlanStatus.
 //
 //   haul-planner --config FILE [--max-duration-s S] [--domain ID]
 //
@@ -12,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -93,8 +95,21 @@ class InputStore {
  public:
   explicit InputStore(const haul::Clock& mono) : mono_(mono) {}
   void OnMocap(const haul::msg::MocapFrame& frame) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    inputs_.mocap = {true, frame, mono_.NowNs()};
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      inputs_.mocap = {true, frame, mono_.NowNs()};
+    }
+    frame_arrived_.notify_one();
+  }
+  // Returns at the first mocap frame that arrived after `since_ns` (monotonic), once `earliest`
+  // has passed, or at `latest` when none comes.
+  void WaitForFrame(int64_t since_ns, std::chrono::steady_clock::time_point earliest,
+                    std::chrono::steady_clock::time_point latest) const {
+    std::this_thread::sleep_until(earliest);
+    std::unique_lock<std::mutex> lock(mutex_);
+    frame_arrived_.wait_until(lock, latest, [&] {
+      return inputs_.mocap.has_frame && inputs_.mocap.received_ns > since_ns;
+    });
   }
   void OnStatus(const haul::msg::RobotStatus& status) {
     if (!haul::msg::CheckRobotStatus(status).empty()) {
@@ -117,6 +132,7 @@ class InputStore {
  private:
   const haul::Clock& mono_;
   mutable std::mutex mutex_;
+  mutable std::condition_variable frame_arrived_;
   haul::planner::OnlineInputs inputs_;
   uint64_t rejected_statuses_ = 0;
 };
@@ -179,19 +195,31 @@ void CheckOutsideStops(const Args& args, double elapsed_s, OnlineController* con
   }
 }
 
+// Ticks follow the mocap stream: the tick due at T (every 1/rate) runs as soon as a frame newer
+// than the last tick has arrived within half a period of T, so each tick plans from a frame that
+// has just come in (a fixed timer would let it wait up to a whole period). With no fresh frame by
+// T + period/2 (the stream stalled), the tick runs on the timer anyway, so the controller still
+// sees the stale mocap and stops the team. Ticks are at least half a period apart, and on
+// average exactly 1/rate: a late tick does not make the next ones burst to catch up.
 LoopStats RunLoop(const Args& args, double rate_hz, OnlineController* controller, Io io) {
   const haul::MonotonicClock mono;
   const haul::WallClock wall;
   const auto period = std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz));
+  const auto half = period / 2;
   const auto start = std::chrono::steady_clock::now();
   const double cpu_start = CpuSeconds();
   LoopStats stats;
-  auto next = start;
+  auto next = start;  // when the next tick is due
+  auto last_tick = start - period;
+  int64_t last_tick_mono_ns = 0;
   while (!controller->done()) {
+    io.inputs.WaitForFrame(last_tick_mono_ns, std::max(next - half, last_tick + half), next + half);
     const auto tick_start = std::chrono::steady_clock::now();
+    last_tick = tick_start;
+    last_tick_mono_ns = mono.NowNs();
     CheckOutsideStops(args, std::chrono::duration<double>(tick_start - start).count(), controller);
     const haul::planner::OnlineOutputs out =
-        controller->Tick({mono.NowNs(), wall.NowNs()}, io.inputs.Snapshot());
+        controller->Tick({last_tick_mono_ns, wall.NowNs()}, io.inputs.Snapshot());
     for (const haul::msg::RobotCommand& c : out.commands) io.commands.Publish(c);
     if (!controller->done()) io.status.Publish(out.status);
     for (const std::string& e : out.events) std::fprintf(stderr, "haul-planner: %s\n", e.c_str());
@@ -203,8 +231,7 @@ LoopStats RunLoop(const Args& args, double rate_hz, OnlineController* controller
     if (tick_ms * 1e6 > static_cast<double>(period.count())) ++stats.overruns;
     next += period;
     const auto now = std::chrono::steady_clock::now();
-    if (next < now) next = now;  // late: do not burst to catch up
-    std::this_thread::sleep_until(next);
+    if (next + half < now) next = now;  // late: do not burst to catch up
   }
   stats.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   stats.cpu_s = CpuSeconds() - cpu_start;
@@ -241,6 +268,7 @@ int Run(const Args& args, const haul::TeamConfig& config, OnlineController& cont
                                                    : participant.profiles_file().c_str(),
                commands.QosSummary().c_str(), mocap.QosSummary().c_str(),
                statuses.QosSummary().c_str());
+  std::fprintf(stderr, "haul-planner: warm-up solves took %.1f ms\n", controller.WarmUp());
   const LoopStats stats =
       RunLoop(args, config.planner.control_rate_hz, &controller, {commands, status, store});
   stats.Print(controller.solves());

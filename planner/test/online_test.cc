@@ -74,7 +74,7 @@ class Loop {
     for (uint32_t id : world_.ids()) {
       if (silent_agents.count(id)) continue;
       msg::RobotStatus s = world_.Status(id, wall_.NowNs());
-      if (id == faulty_agent) s.fault_bits |= msg::kFaultLeftMotor;
+      if (id == faulty_agent) s.fault_bits |= fault_bits;
       inputs_.statuses[id] = {s, mono_.NowNs()};
     }
     const OnlineOutputs out = controller_.Tick({mono_.NowNs(), wall_.NowNs()}, inputs_);
@@ -122,6 +122,7 @@ class Loop {
   std::set<std::string> hidden_bodies;
   std::set<uint32_t> silent_agents;
   uint32_t faulty_agent = 0;
+  uint32_t fault_bits = msg::kFaultLeftMotor;  // what faulty_agent reports
 
  private:
   TeamConfig config_;
@@ -236,6 +237,25 @@ TEST(OnlineController, RobotFaultStopsTheTeamThenFallsSilent) {
   loop.RunUntilDone(1.0);
   EXPECT_EQ(loop.controller().exit_code(), kExitFault);
   EXPECT_TRUE(loop.Tick().commands.empty());
+}
+
+TEST(OnlineController, ARejectedCommandIsNotARobotFault) {
+  Loop loop(kTwoRobots);
+  loop.RunFor(1.0);
+  loop.faulty_agent = 2;
+  loop.fault_bits = msg::kFaultBadCommand;  // e.g. a command that expired on the way
+  loop.RunFor(0.5);
+  EXPECT_EQ(loop.controller().state(), OnlineState::kRunning) << loop.controller().exit_message();
+  EXPECT_EQ(loop.controller().team().size(), 2u);
+}
+
+TEST(OnlineController, WarmUpSolvesButLeavesTheControllerAsItWas) {
+  Loop loop(kTwoRobots);
+  EXPECT_GT(loop.controller().WarmUp(), 0.0);
+  EXPECT_EQ(loop.controller().state(), OnlineState::kWaitForTeam);
+  EXPECT_EQ(loop.controller().solves(), 0);
+  loop.RunUntilDone(30.0);
+  EXPECT_EQ(loop.controller().exit_code(), kExitGoal) << loop.controller().exit_message();
 }
 
 TEST(OnlineController, ReachesTheGoalThenHoldsStopThenIsDone) {

@@ -35,7 +35,8 @@
 //                   goal_hold_s, then done (silence).
 // A robot is lost when its status is older than robot_status_timeout_s (liveliness of the
 // status writer has a 0.3 s lease, so this is also how a dead agent shows), or it reports
-// AgentState::kFault or any fault bit other than kFaultCommandStale.
+// AgentState::kFault or any fault bit other than kFaultCommandStale and kFaultBadCommand (a
+// rejected command, e.g. one that expired on a slow link, is not the robot's fault).
 //
 // Commands: created_at_ns / expires_ns on the wall clock passed in (expires = created +
 // command_expiry_s, so a stuck planner's commands die at the agent), sequence numbers that grow
@@ -130,6 +131,11 @@ class OnlineController {
   OnlineController(const OnlineController&) = delete;
   OnlineController& operator=(const OnlineController&) = delete;
 
+  // Solves the configured mission a few times on a scratch planner (from 1 m before the goal),
+  // so the first real solve does not pay for first use (allocations, page faults, Ceres' set-up:
+  // several times a warm solve, and far more under user-mode Linux). Leaves the controller as it
+  // was. Returns the time taken, ms.
+  double WarmUp();
   OnlineOutputs Tick(const OnlineTime& now, const OnlineInputs& inputs);
   // Ends the mission from outside (a signal, a time limit): the next ticks send STOP for
   // goal_hold_s, then done() with `exit_code` and `why`. No effect once stopping or done.
