@@ -1,4 +1,5 @@
-# sim/scenarios/exp3_demo.yaml with the controllers' watchdog widened for user-mode Linux.
+# sim/scenarios/exp3_demo.yaml for user-mode Linux (exp3_team_uml.yaml says why): mocap at
+# 60 Hz, encoder estimates at 50 Hz, 4 ms ticks, and the controllers' watchdog widened.
 # Experiment 3 in the plant simulator (the paper's hardware setting): the payload starts near
 # the origin (the goal, (3, 0), is in the team config), four robots on the team config's
 # formation, realistic OptiTrack noise (~1 mm, ~0.1 deg), 5 ms of Motive latency, a rare lost
@@ -8,7 +9,7 @@
 description: Experiment 3 (hardware setting), no disturbance
 start: [0.02, -0.01, 0.0]
 mocap:
-  rate_hz: 120
+  rate_hz: 60
   position_noise_m: 0.001
   yaw_noise_rad: 0.002
   latency_s: 0.005
@@ -21,4 +22,6 @@ motors:
   slip_fraction: 0.0
   vel_ramp_rev_s2: 20
   watchdog_timeout_s: 2.0
+  encoder_period_s: 0.02
 events: []
+tick_s: 0.004
