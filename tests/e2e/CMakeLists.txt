@@ -3,10 +3,14 @@
 # error under 2 cm and no crash. It runs alone (RUN_SERIAL): a real-time run, and the other
 # tests' load would starve it.
 #
-# Not registered yet: the same run on a real vcan0 inside user-mode Linux
-# (team_run_test.sh vcan ... tests/e2e/exp3_team_uml.yaml tests/e2e/exp3_demo_uml.yaml). In
-# the guest's one emulated CPU the seven processes fall seconds behind (end-to-end latency
-# about 7 s measured on 2026-12-14), so the mission cannot pass there yet.
+# Not registered: the same run on a real vcan0 inside user-mode Linux (team_run_test.sh vcan ...
+# tests/e2e/exp3_team_uml.yaml tests/e2e/exp3_demo_uml.yaml), because it cannot pass on this
+# machine. Measured 2026-12-14: a system call costs 114 us in the guest against 1.85 us on the
+# host, and a thread wake-up far more; an idle Fast DDS participant takes 3.4 % of the guest's
+# one CPU and an agent 9-14 % even at 10 Hz. The seven processes use 85-105 % of the guest at
+# 10-20 Hz control (50 Hz: saturated), frames queue for seconds and the mission stops on late
+# commands or silent controllers. It needs a kernel with vcan (then run_in_vcan.sh runs it
+# directly or in a network namespace) or a faster user-mode Linux.
 add_test(NAME e2e_team_run_userspace_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/team_run_test.sh userspace
           $<TARGET_FILE:haul_launch_cli> ${PROJECT_SOURCE_DIR}/sim/scenarios/exp3_team.yaml
