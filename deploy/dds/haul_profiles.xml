@@ -4,12 +4,13 @@
   entity (haul::dds::Participant does load_XML_profiles_file first), so nothing here is
   silently ignored. Profile names are referenced from code; change values here, not names.
 
-  Timing contract (50 Hz control loop, 120 Hz mocap):
-    robot_command : best effort, latest per robot, deadline 100 ms, liveliness MANUAL_BY_TOPIC
+  Timing contract (50 Hz control loop, 120 Hz mocap). Commands and statuses have one topic per
+  robot, haul/robot/<id>/command and haul/robot/<id>/status, all with the profiles below:
+    robot_command : best effort, latest only, deadline 100 ms, liveliness MANUAL_BY_TOPIC
                     lease 500 ms (every write asserts it). A lost command is replaced by the next
                     one 20 ms later; a resent stale one would be worse. AUTOMATIC liveliness is
                     avoided: Fast DDS 2.9 reports a dead AUTOMATIC writer late.
-    robot_status  : best effort, latest per robot, deadline 200 ms, MANUAL_BY_TOPIC lease 300 ms:
+    robot_status  : best effort, latest only, deadline 200 ms, MANUAL_BY_TOPIC lease 300 ms:
                     the planner learns that an agent died within the lease.
     mocap_frame   : best effort, latest only, deadline 50 ms, MANUAL_BY_TOPIC lease 250 ms.
     plan_status   : reliable, latest only, no deadline (informational).
@@ -26,13 +27,6 @@
     <data_writer profile_name="robot_command_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
-        <!-- One instance per robot; Fast DDS's default of 10 would cap the team at 10. -->
-        <resourceLimitsQos>
-          <max_samples>256</max_samples>
-          <max_instances>256</max_instances>
-          <max_samples_per_instance>1</max_samples_per_instance>
-          <allocated_samples>16</allocated_samples>
-        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -47,13 +41,6 @@
     <data_reader profile_name="robot_command_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
-        <!-- One instance per robot; Fast DDS's default of 10 would cap the team at 10. -->
-        <resourceLimitsQos>
-          <max_samples>256</max_samples>
-          <max_instances>256</max_instances>
-          <max_samples_per_instance>1</max_samples_per_instance>
-          <allocated_samples>16</allocated_samples>
-        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -69,13 +56,6 @@
     <data_writer profile_name="robot_status_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
-        <!-- One instance per robot; Fast DDS's default of 10 would cap the team at 10. -->
-        <resourceLimitsQos>
-          <max_samples>256</max_samples>
-          <max_instances>256</max_instances>
-          <max_samples_per_instance>1</max_samples_per_instance>
-          <allocated_samples>16</allocated_samples>
-        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -90,13 +70,6 @@
     <data_reader profile_name="robot_status_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
-        <!-- One instance per robot; Fast DDS's default of 10 would cap the team at 10. -->
-        <resourceLimitsQos>
-          <max_samples>256</max_samples>
-          <max_instances>256</max_instances>
-          <max_samples_per_instance>1</max_samples_per_instance>
-          <allocated_samples>16</allocated_samples>
-        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>

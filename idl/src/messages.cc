@@ -1,6 +1,7 @@
 #include "haul/idl/messages.h"
 
 #include <cmath>
+#include <string>
 #include <utility>
 
 namespace haul::msg {
@@ -46,6 +47,14 @@ bool Known(RobotMode mode) { return std::string(ToString(mode)) != "unknown"; }
 bool Known(AgentState state) { return std::string(ToString(state)) != "unknown"; }
 
 }  // namespace
+
+std::string RobotCommandTopic(uint32_t robot_id) {
+  return "haul/robot/" + std::to_string(robot_id) + "/command";
+}
+
+std::string RobotStatusTopic(uint32_t robot_id) {
+  return "haul/robot/" + std::to_string(robot_id) + "/status";
+}
 
 const char* ToString(RobotMode mode) { return NameOf(kModeNames, mode); }
 const char* ToString(AgentState state) { return NameOf(kStateNames, state); }

@@ -1,5 +1,6 @@
 #include "haul/idl/topics.h"
 
+#include <atomic>
 #include <mutex>
 
 #include "mocap.h"
@@ -38,7 +39,9 @@ template <>
 struct Traits<RobotCommand> {
   using Wire = w::RobotCommand;
   using PubSub = w::RobotCommandPubSubType;
-  static constexpr const char* kTopic = kRobotCommandTopic;
+  static constexpr const char* kTopic = nullptr;  // one per robot: RobotCommandTopic(id)
+  static constexpr bool kPerRobot = true;
+  static constexpr const char* kName = "RobotCommand";
   static constexpr const char* kProfile = "robot_command";
 
   static void ToWire(const RobotCommand& m, Wire& out) {
@@ -72,7 +75,9 @@ template <>
 struct Traits<RobotStatus> {
   using Wire = w::RobotStatus;
   using PubSub = w::RobotStatusPubSubType;
-  static constexpr const char* kTopic = kRobotStatusTopic;
+  static constexpr const char* kTopic = nullptr;  // one per robot: RobotStatusTopic(id)
+  static constexpr bool kPerRobot = true;
+  static constexpr const char* kName = "RobotStatus";
   static constexpr const char* kProfile = "robot_status";
 
   static void ToWire(const RobotStatus& m, Wire& out) {
@@ -106,6 +111,8 @@ struct Traits<MocapFrame> {
   using Wire = w::MocapFrame;
   using PubSub = w::MocapFramePubSubType;
   static constexpr const char* kTopic = kMocapFrameTopic;
+  static constexpr bool kPerRobot = false;
+  static constexpr const char* kName = "MocapFrame";
   static constexpr const char* kProfile = "mocap_frame";
 
   static void ToWire(const MocapFrame& m, Wire& out) {
@@ -143,6 +150,8 @@ struct Traits<PlanStatus> {
   using Wire = w::PlanStatus;
   using PubSub = w::PlanStatusPubSubType;
   static constexpr const char* kTopic = kPlanStatusTopic;
+  static constexpr bool kPerRobot = false;
+  static constexpr const char* kName = "PlanStatus";
   static constexpr const char* kProfile = "plan_status";
 
   static void ToWire(const PlanStatus& m, Wire& out) {
@@ -183,8 +192,14 @@ struct Traits<PlanStatus> {
 };
 
 template <class Message>
-std::string TopicName(const TopicOptions& o) {
-  return o.topic.empty() ? Traits<Message>::kTopic : o.topic;
+std::string TopicName(const TopicOptions& o, const char* message) {
+  if (!o.topic.empty()) return o.topic;
+  if (Traits<Message>::kPerRobot) {
+    throw dds::DdsError(std::string(message) +
+                        " has one topic per robot: give its topic (haul::msg::" + message +
+                        "Topic(robot_id)) in TopicOptions");
+  }
+  return Traits<Message>::kTopic;
 }
 
 template <class Message>
@@ -206,7 +221,8 @@ Publisher<Message>::Publisher(dds::Participant& participant, const TopicOptions&
     : impl_(std::make_unique<Impl>()) {
   impl_->writer = std::make_unique<dds::RawWriter>(
       participant,
-      dds::WriterOptions{TopicName<Message>(options), ProfileName<Message>(options, "_writer")},
+      dds::WriterOptions{TopicName<Message>(options, Traits<Message>::kName),
+                         ProfileName<Message>(options, "_writer")},
       std::make_unique<typename Traits<Message>::PubSub>());
 }
 
@@ -241,8 +257,8 @@ Subscriber<Message>::Subscriber(dds::Participant& participant, OnMessage on_mess
   using Wire = typename Traits<Message>::Wire;
   reader_ = std::make_unique<dds::RawReader>(
       participant,
-      dds::ReaderOptions{TopicName<Message>(options), ProfileName<Message>(options, "_reader"),
-                         events},
+      dds::ReaderOptions{TopicName<Message>(options, Traits<Message>::kName),
+                         ProfileName<Message>(options, "_reader"), events},
       std::make_unique<typename Traits<Message>::PubSub>(),
       [on_message = std::move(on_message)](const void* sample) {
         on_message(Traits<Message>::FromWire(*static_cast<const Wire*>(sample)));
@@ -261,6 +277,73 @@ template <class Message>
 std::string Subscriber<Message>::QosSummary() const {
   return reader_->QosSummary();
 }
+
+TeamCommandPublisher::TeamCommandPublisher(dds::Participant& participant,
+                                           const std::vector<uint32_t>& robot_ids) {
+  for (uint32_t id : robot_ids) {
+    writers_[id] =
+        std::make_unique<Publisher<RobotCommand>>(participant, TopicOptions{RobotCommandTopic(id)});
+  }
+}
+
+bool TeamCommandPublisher::Publish(const RobotCommand& command) {
+  const auto it = writers_.find(command.robot_id);
+  return it != writers_.end() && it->second->Publish(command);
+}
+
+int TeamCommandPublisher::MatchedReaders(uint32_t robot_id) const {
+  const auto it = writers_.find(robot_id);
+  return it == writers_.end() ? 0 : it->second->MatchedReaders();
+}
+
+std::string TeamCommandPublisher::QosSummary() const {
+  return writers_.empty() ? "(no robots)" : writers_.begin()->second->QosSummary();
+}
+
+struct TeamStatusSubscriber::Impl {
+  std::atomic<uint64_t> misaddressed{0};
+  std::map<uint32_t, std::unique_ptr<Subscriber<RobotStatus>>> readers;
+};
+
+TeamStatusSubscriber::TeamStatusSubscriber(dds::Participant& participant,
+                                           const std::vector<uint32_t>& robot_ids,
+                                           Subscriber<RobotStatus>::OnMessage on_message,
+                                           const TeamStatusEvents& events)
+    : impl_(std::make_unique<Impl>()) {
+  for (uint32_t id : robot_ids) {
+    dds::ReaderEvents reader_events;
+    if (events.on_liveliness_changed) {
+      reader_events.on_liveliness_changed = [id, f = events.on_liveliness_changed](int alive,
+                                                                                   int not_alive) {
+        f(id, alive, not_alive);
+      };
+    }
+    Impl* impl = impl_.get();
+    impl_->readers[id] = std::make_unique<Subscriber<RobotStatus>>(
+        participant,
+        [id, impl, on_message](const RobotStatus& s) {
+          if (s.robot_id != id) {
+            impl->misaddressed.fetch_add(1);
+            return;
+          }
+          on_message(s);
+        },
+        TopicOptions{RobotStatusTopic(id)}, reader_events);
+  }
+}
+
+TeamStatusSubscriber::~TeamStatusSubscriber() = default;
+
+int TeamStatusSubscriber::MatchedWriters(uint32_t robot_id) const {
+  const auto it = impl_->readers.find(robot_id);
+  return it == impl_->readers.end() ? 0 : it->second->MatchedWriters();
+}
+
+std::string TeamStatusSubscriber::QosSummary() const {
+  return impl_->readers.empty() ? "(no robots)" : impl_->readers.begin()->second->QosSummary();
+}
+
+uint64_t TeamStatusSubscriber::MisaddressedSamples() const { return impl_->misaddressed.load(); }
 
 template class Publisher<RobotCommand>;
 template class Publisher<RobotStatus>;

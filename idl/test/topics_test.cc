@@ -53,7 +53,7 @@ bool WaitForMatch(const Pub& pub, const Sub& sub) {
 
 TEST(Topics, ProfilesFromTheXmlFileAreApplied) {
   dds::Participant participant(Options());
-  Publisher<RobotCommand> commands(participant);
+  Publisher<RobotCommand> commands(participant, {RobotCommandTopic(1)});
   EXPECT_EQ(commands.QosSummary(),
             "best_effort, keep_last 1, deadline 0.1 s, liveliness manual_by_topic lease 0.5 s");
   Subscriber<MocapFrame> mocap(participant, [](const MocapFrame&) {});
@@ -64,8 +64,9 @@ TEST(Topics, ProfilesFromTheXmlFileAreApplied) {
 TEST(Topics, RobotCommandArrivesFieldForField) {
   dds::Participant a(Options()), b(Options());
   Inbox<RobotCommand> inbox;
-  Subscriber<RobotCommand> sub(b, [&](const RobotCommand& c) { inbox.Put(c); });
-  Publisher<RobotCommand> pub(a);
+  Subscriber<RobotCommand> sub(b, [&](const RobotCommand& c) { inbox.Put(c); },
+                               {RobotCommandTopic(4)});
+  Publisher<RobotCommand> pub(a, {RobotCommandTopic(4)});
   ASSERT_TRUE(WaitForMatch(pub, sub));
   RobotCommand c;
   c.robot_id = 4;
@@ -135,29 +136,80 @@ TEST(Topics, MocapFrameAndPlanStatusCarryTheirSequences) {
   EXPECT_EQ(got_plans[0].mocap_frame_number, 77u);
 }
 
-TEST(Topics, OneInstancePerRobotForTeamsAboveTenRobots) {
-  dds::Participant a(Options()), b(Options());
-  std::mutex mutex;
-  std::set<uint32_t> seen;
-  Subscriber<RobotStatus> sub(b, [&](const RobotStatus& s) {
-    std::lock_guard<std::mutex> lock(mutex);
-    seen.insert(s.robot_id);
-  });
-  Publisher<RobotStatus> pub(a);
-  ASSERT_TRUE(WaitForMatch(pub, sub));
-  const uint32_t kRobots = 40;
-  for (int round = 0; round < 50; ++round) {
-    for (uint32_t id = 1; id <= kRobots; ++id) {
-      RobotStatus s;
-      s.robot_id = id;
-      pub.Publish(s);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    std::lock_guard<std::mutex> lock(mutex);
-    if (seen.size() == kRobots) break;
+TEST(Topics, CommandsAndStatusesHaveOneTopicPerRobot) {
+  EXPECT_EQ(RobotCommandTopic(3), "haul/robot/3/command");
+  EXPECT_EQ(RobotStatusTopic(12), "haul/robot/12/status");
+  dds::Participant p(Options());
+  try {
+    Publisher<RobotCommand> pub(p);
+    FAIL() << "expected an error";
+  } catch (const dds::DdsError& e) {
+    EXPECT_STREQ(e.what(),
+                 "RobotCommand has one topic per robot: give its topic "
+                 "(haul::msg::RobotCommandTopic(robot_id)) in TopicOptions");
   }
-  std::lock_guard<std::mutex> lock(mutex);
-  EXPECT_EQ(seen.size(), kRobots);
+  EXPECT_THROW(Subscriber<RobotStatus>(p, [](const RobotStatus&) {}), dds::DdsError);
+}
+
+// The planner's one writer per robot: each robot's reader gets its own commands only.
+TEST(Topics, TeamCommandPublisherSendsEachCommandOnItsRobotsTopic) {
+  dds::Participant a(Options()), b(Options());
+  Inbox<RobotCommand> one, two;
+  Subscriber<RobotCommand> sub1(b, [&](const RobotCommand& c) { one.Put(c); },
+                                {RobotCommandTopic(1)});
+  Subscriber<RobotCommand> sub2(b, [&](const RobotCommand& c) { two.Put(c); },
+                                {RobotCommandTopic(2)});
+  TeamCommandPublisher team(a, {1, 2});
+  for (int i = 0; i < 200 && (team.MatchedReaders(1) == 0 || team.MatchedReaders(2) == 0); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(team.MatchedReaders(1), 1);
+  ASSERT_EQ(team.MatchedReaders(2), 1);
+  EXPECT_EQ(team.MatchedReaders(9), 0);
+  RobotCommand c;
+  c.robot_id = 9;
+  EXPECT_FALSE(team.Publish(c)) << "robot 9 is not in the team";
+  for (int i = 0; i < 50 && (one.WaitFor(1, std::chrono::milliseconds(20)).empty() ||
+                             two.WaitFor(1, std::chrono::milliseconds(1)).empty());
+       ++i) {
+    c.robot_id = 1;
+    ASSERT_TRUE(team.Publish(c));
+    c.robot_id = 2;
+    ASSERT_TRUE(team.Publish(c));
+  }
+  const auto got1 = one.WaitFor(1, std::chrono::seconds(5));
+  const auto got2 = two.WaitFor(1, std::chrono::seconds(5));
+  ASSERT_FALSE(got1.empty());
+  ASSERT_FALSE(got2.empty());
+  for (const RobotCommand& g : got1) EXPECT_EQ(g.robot_id, 1u);
+  for (const RobotCommand& g : got2) EXPECT_EQ(g.robot_id, 2u);
+}
+
+// A status on robot 2's topic that says it is robot 1 is a robot speaking for another.
+TEST(Topics, TeamStatusSubscriberDropsAStatusNamingAnotherRobot) {
+  dds::Participant a(Options()), b(Options());
+  Inbox<RobotStatus> inbox;
+  TeamStatusSubscriber team(b, {1, 2}, [&](const RobotStatus& s) { inbox.Put(s); });
+  Publisher<RobotStatus> robot2(a, {RobotStatusTopic(2)});
+  for (int i = 0; i < 200 && team.MatchedWriters(2) == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(team.MatchedWriters(2), 1);
+  EXPECT_EQ(team.MatchedWriters(1), 0);
+  RobotStatus s;
+  for (int i = 0; i < 50 && team.MisaddressedSamples() == 0; ++i) {
+    s.robot_id = 1;
+    robot2.Publish(s);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_GT(team.MisaddressedSamples(), 0u);
+  for (int i = 0; i < 50 && inbox.WaitFor(1, std::chrono::milliseconds(20)).empty(); ++i) {
+    s.robot_id = 2;
+    robot2.Publish(s);
+  }
+  const auto got = inbox.WaitFor(1, std::chrono::seconds(5));
+  ASSERT_FALSE(got.empty());
+  for (const RobotStatus& g : got) EXPECT_EQ(g.robot_id, 2u);
 }
 
 TEST(Participant, MissingProfilesFileIsNamed) {
@@ -174,7 +226,7 @@ TEST(Participant, MissingProfilesFileIsNamed) {
 TEST(Participant, UnknownQosProfileIsNamed) {
   dds::Participant p(Options());
   try {
-    Publisher<RobotCommand> pub(p, TopicOptions{"", "no_such_profile"});
+    Publisher<RobotCommand> pub(p, TopicOptions{RobotCommandTopic(1), "no_such_profile"});
     FAIL() << "expected an error";
   } catch (const dds::DdsError& e) {
     EXPECT_NE(std::string(e.what()).find("from profile 'no_such_profile'"), std::string::npos)

@@ -154,7 +154,7 @@ struct LoopStats {
 };
 
 struct Io {
-  haul::msg::Publisher<haul::msg::RobotCommand>& commands;
+  haul::msg::TeamCommandPublisher& commands;
   haul::msg::Publisher<haul::msg::PlanStatus>& status;
   const InputStore& inputs;
 };
@@ -219,17 +219,19 @@ int Run(const Args& args, const haul::TeamConfig& config, OnlineController& cont
   haul::dds::Participant participant(po);
   const haul::MonotonicClock mono;
   InputStore store(mono);
-  haul::msg::Publisher<haul::msg::RobotCommand> commands(participant);
+  std::vector<uint32_t> robot_ids;
+  for (const haul::RobotConfig& r : config.robots) robot_ids.push_back(r.id);
+  haul::msg::TeamCommandPublisher commands(participant, robot_ids);
   haul::msg::Publisher<haul::msg::PlanStatus> status(participant);
-  haul::dds::ReaderEvents status_events;
-  status_events.on_liveliness_changed = [](int alive, int not_alive) {
-    std::fprintf(stderr, "haul-planner: RobotStatus writers alive %d, not alive %d\n", alive,
-                 not_alive);
+  haul::msg::TeamStatusEvents status_events;
+  status_events.on_liveliness_changed = [](uint32_t id, int alive, int not_alive) {
+    std::fprintf(stderr, "haul-planner: robot %u RobotStatus writers alive %d, not alive %d\n", id,
+                 alive, not_alive);
   };
   haul::msg::Subscriber<haul::msg::MocapFrame> mocap(
       participant, [&store](const haul::msg::MocapFrame& f) { store.OnMocap(f); });
-  haul::msg::Subscriber<haul::msg::RobotStatus> statuses(
-      participant, [&store](const haul::msg::RobotStatus& s) { store.OnStatus(s); }, {},
+  haul::msg::TeamStatusSubscriber statuses(
+      participant, robot_ids, [&store](const haul::msg::RobotStatus& s) { store.OnStatus(s); },
       status_events);
   std::fprintf(stderr,
                "haul-planner: team %s, %zu robots, domain %u, profiles %s\n"
@@ -247,6 +249,12 @@ int Run(const Args& args, const haul::TeamConfig& config, OnlineController& cont
   if (store.rejected_statuses() > 0) {
     std::fprintf(stderr, "haul-planner: %llu malformed RobotStatus samples were dropped\n",
                  static_cast<unsigned long long>(store.rejected_statuses()));
+  }
+  if (statuses.MisaddressedSamples() > 0) {
+    std::fprintf(stderr,
+                 "haul-planner: %llu RobotStatus samples named another robot than their topic's "
+                 "and were dropped\n",
+                 static_cast<unsigned long long>(statuses.MisaddressedSamples()));
   }
   std::fprintf(stderr, "haul-planner: exit %d: %s\n", controller.exit_code(),
                controller.exit_message().c_str());

@@ -112,7 +112,8 @@ int Run(const Args& args) {
   p.profiles_file = team.dds.profiles_file;
   p.name = "haul-agent-bench";
   haul::dds::Participant participant(p);
-  haul::msg::Publisher<haul::msg::RobotCommand> commands(participant);
+  haul::msg::Publisher<haul::msg::RobotCommand> commands(
+      participant, haul::msg::TopicOptions{haul::msg::RobotCommandTopic(robot->id)});
   const int64_t ready_by = mono.NowNs() + 15000000000LL;
   while (
       (commands.MatchedReaders() < 1 || peer.axis_state(0) != od::AxisState::kClosedLoopControl) &&

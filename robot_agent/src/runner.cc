@@ -98,14 +98,15 @@ class Process {
     p.profiles_file = loaded_.team.dds.profiles_file;
     p.name = "haul-agent-" + std::to_string(r.id);
     dds::Participant participant(p);
-    msg::Publisher<msg::RobotStatus> status(participant);
+    msg::Publisher<msg::RobotStatus> status(participant, {msg::RobotStatusTopic(r.id)});
     dds::ReaderEvents events;
     events.on_liveliness_changed = [this](int alive, int) {
       agent_->OnPlannerLiveliness(alive, mono_.NowNs());
     };
     events.on_deadline_missed = [this](uint32_t) { agent_->OnDeadlineMissed(); };
     msg::Subscriber<msg::RobotCommand> commands(
-        participant, [this](const msg::RobotCommand& c) { OnCommand(c); }, {}, events);
+        participant, [this](const msg::RobotCommand& c) { OnCommand(c); },
+        {msg::RobotCommandTopic(r.id)}, events);
     Say("command reader QoS: " + commands.QosSummary());
 
     std::thread reader([this] { ReadBus(); });

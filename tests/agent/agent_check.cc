@@ -106,14 +106,17 @@ class Check {
     p.name = "haul-agent-check";
     haul::dds::Participant participant(p);
     participant_ = &participant;
-    commands_ = std::make_unique<haul::msg::Publisher<haul::msg::RobotCommand>>(participant);
+    commands_ = std::make_unique<haul::msg::Publisher<haul::msg::RobotCommand>>(
+        participant, haul::msg::TopicOptions{haul::msg::RobotCommandTopic(robot_.id)});
     haul::msg::Subscriber<haul::msg::RobotStatus> statuses(
-        participant, [this](const haul::msg::RobotStatus& s) {
+        participant,
+        [this](const haul::msg::RobotStatus& s) {
           if (s.robot_id != robot_.id) return;
           std::lock_guard<std::mutex> lock(status_mutex_);
           status_ = s;
           ++statuses_;
-        });
+        },
+        haul::msg::TopicOptions{haul::msg::RobotStatusTopic(robot_.id)});
     peer_ = &peer;
     if (!SpawnAgent()) return 1;
     CheckStart();
@@ -318,7 +321,8 @@ class Check {
     // Well below cmd_timeout_s, so the stale path cannot pass for the liveliness one.
     const double bound_s = (slack_s_ > 0.1 ? 0.8 : 0.5) * robot_.cmd_timeout_s;
     const bool stopped = zero >= 0 && zero - lost <= static_cast<int64_t>(bound_s * 1e9);
-    commands_ = std::make_unique<haul::msg::Publisher<haul::msg::RobotCommand>>(*participant_);
+    commands_ = std::make_unique<haul::msg::Publisher<haul::msg::RobotCommand>>(
+        *participant_, haul::msg::TopicOptions{haul::msg::RobotCommandTopic(robot_.id)});
     const bool back = WaitFor(
         3.0, [&] { return Status().state == haul::msg::AgentState::kActive; }, &twist);
     Report(stopped && back, "planner-lost",

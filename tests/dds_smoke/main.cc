@@ -9,6 +9,7 @@
 // Both print one line per message sent and received, and exit 0 on success, 1 on timeout,
 // 2 on bad arguments. Used by the cross-process test and by deploy/demo.sh.
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -98,9 +99,9 @@ int RunPlanner(const Args& args, haul::dds::Participant& participant) {
   haul::MonotonicClock mono;
   std::mutex mutex;
   std::map<uint32_t, uint64_t> echoed;  // robot id -> last sequence seen in its status
-  haul::msg::Publisher<haul::msg::RobotCommand> commands(participant);
-  haul::msg::Subscriber<haul::msg::RobotStatus> statuses(
-      participant, [&](const haul::msg::RobotStatus& s) {
+  haul::msg::TeamCommandPublisher commands(participant, args.robots);
+  haul::msg::TeamStatusSubscriber statuses(
+      participant, args.robots, [&](const haul::msg::RobotStatus& s) {
         const std::string problem = haul::msg::CheckRobotStatus(s);
         std::lock_guard<std::mutex> lock(mutex);
         if (!problem.empty()) {
@@ -126,7 +127,10 @@ int RunPlanner(const Args& args, haul::dds::Participant& participant) {
   while (!g_stop && mono.NowNs() < deadline && !all_echoed()) {
     // Wait until every agent's reader is matched before the first command; after the last
     // sequence keep re-sending it until every robot has echoed it.
-    if (commands.MatchedReaders() < static_cast<int>(args.robots.size())) {
+    const bool all_matched = std::all_of(args.robots.begin(), args.robots.end(), [&](uint32_t id) {
+      return commands.MatchedReaders(id) > 0;
+    });
+    if (!all_matched) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       continue;
     }
@@ -158,22 +162,25 @@ int RunPlanner(const Args& args, haul::dds::Participant& participant) {
 int RunAgent(const Args& args, haul::dds::Participant& participant) {
   haul::WallClock wall;
   haul::MonotonicClock mono;
-  haul::msg::Publisher<haul::msg::RobotStatus> status(participant);
+  haul::msg::Publisher<haul::msg::RobotStatus> status(
+      participant, haul::msg::TopicOptions{haul::msg::RobotStatusTopic(args.robot_id)});
   std::atomic<uint64_t> last_sequence{0};
   haul::msg::Subscriber<haul::msg::RobotCommand> commands(
-      participant, [&](const haul::msg::RobotCommand& c) {
+      participant,
+      [&](const haul::msg::RobotCommand& c) {
         if (c.robot_id != args.robot_id) return;
         const std::string problem = haul::msg::CheckRobotCommand(c);
         if (!problem.empty()) {
           std::printf("agent %u: rejected command: %s\n", args.robot_id, problem.c_str());
           return;
         }
-        std::printf("agent %u: received command sequence %llu mode %s linear %.2f\n",
-                    args.robot_id, static_cast<unsigned long long>(c.sequence_number),
-                    haul::msg::ToString(c.mode), c.twist.linear_mps);
+        std::printf("agent %u: received command sequence %llu mode %s linear %.2f\n", args.robot_id,
+                    static_cast<unsigned long long>(c.sequence_number), haul::msg::ToString(c.mode),
+                    c.twist.linear_mps);
         std::fflush(stdout);
         if (c.sequence_number > last_sequence) last_sequence = c.sequence_number;
-      });
+      },
+      haul::msg::TopicOptions{haul::msg::RobotCommandTopic(args.robot_id)});
   std::printf("agent %u: command reader QoS: %s\n", args.robot_id, commands.QosSummary().c_str());
   const int64_t deadline = mono.NowNs() + static_cast<int64_t>(args.timeout_s * 1e9);
   uint64_t reported = 0;

@@ -23,10 +23,14 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
+#include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "haul/common/clock.h"
 #include "haul/common/team_config.h"
@@ -113,6 +117,32 @@ struct StallRecord {
   double last_moving_command_s = -1.0;  // last non-STOP command received during the stall
 };
 
+// The agents' side of the per-robot topics: one status writer and one command reader each.
+class AgentTopics {
+ public:
+  AgentTopics(haul::dds::Participant& participant, const haul::TeamConfig& config,
+              const std::function<void(const haul::msg::RobotCommand&)>& on_command) {
+    for (const haul::RobotConfig& r : config.robots) {
+      status_[r.id] = std::make_unique<haul::msg::Publisher<haul::msg::RobotStatus>>(
+          participant, haul::msg::TopicOptions{haul::msg::RobotStatusTopic(r.id)});
+      commands_.push_back(std::make_unique<haul::msg::Subscriber<haul::msg::RobotCommand>>(
+          participant,
+          [id = r.id, on_command](const haul::msg::RobotCommand& c) {
+            if (c.robot_id == id) on_command(c);
+          },
+          haul::msg::TopicOptions{haul::msg::RobotCommandTopic(r.id)}));
+    }
+  }
+  void Publish(const haul::msg::RobotStatus& s) {
+    const auto it = status_.find(s.robot_id);
+    if (it != status_.end()) it->second->Publish(s);
+  }
+
+ private:
+  std::map<uint32_t, std::unique_ptr<haul::msg::Publisher<haul::msg::RobotStatus>>> status_;
+  std::vector<std::unique_ptr<haul::msg::Subscriber<haul::msg::RobotCommand>>> commands_;
+};
+
 class FakeTeam {
  public:
   FakeTeam(const Args& args, const haul::TeamConfig& config)
@@ -131,8 +161,7 @@ class FakeTeam {
     if (lost_at_s_ >= 0) RecordAfterLoss(c);
   }
 
-  void Run(haul::msg::Publisher<haul::msg::MocapFrame>& mocap,
-           haul::msg::Publisher<haul::msg::RobotStatus>& status) {
+  void Run(haul::msg::Publisher<haul::msg::MocapFrame>& mocap, AgentTopics& status) {
     constexpr double kPeriodS = 0.01;
     auto next = std::chrono::steady_clock::now();
     int tick = 0;
@@ -224,7 +253,7 @@ class FakeTeam {
     std::fflush(stdout);
   }
 
-  void PublishStatuses(haul::msg::Publisher<haul::msg::RobotStatus>& status) {
+  void PublishStatuses(AgentTopics& status) {
     for (uint32_t id : world_.ids()) {
       const bool dead = args_.no_agent.count(id) || (id == args_.lose_id && lost_at_s_ >= 0);
       if (!dead) status.Publish(world_.Status(id, wall_.NowNs()));
@@ -258,13 +287,12 @@ int Run(const Args& args, const haul::TeamConfig& config, const haul::dds::Parti
   haul::dds::Participant participant(po);
   FakeTeam team(args, config);
   haul::msg::Publisher<haul::msg::MocapFrame> mocap(participant);
-  haul::msg::Publisher<haul::msg::RobotStatus> status(participant);
-  haul::msg::Subscriber<haul::msg::RobotCommand> commands(
-      participant, [&team](const haul::msg::RobotCommand& c) { team.OnCommand(c); });
+  AgentTopics agents(participant, config,
+                     [&team](const haul::msg::RobotCommand& c) { team.OnCommand(c); });
   std::printf("fake-team: %zu robots, domain %d, mocap writer QoS: %s\n", config.robots.size(),
               args.domain_id, mocap.QosSummary().c_str());
   std::fflush(stdout);
-  team.Run(mocap, status);
+  team.Run(mocap, agents);
   return 0;
 }
 

@@ -11,9 +11,11 @@
 
 namespace haul::msg {
 
-// Default topic names.
-inline constexpr const char* kRobotCommandTopic = "haul/robot_command";
-inline constexpr const char* kRobotStatusTopic = "haul/robot_status";
+// Topic names. Commands and statuses have one topic per robot, so that DDS Security can grant
+// robot i's agent robot i's topics and nothing else (deploy/security/README.md); a sample's
+// robot_id must still match its topic's robot, and readers drop one that does not.
+std::string RobotCommandTopic(uint32_t robot_id);  // "haul/robot/<id>/command"
+std::string RobotStatusTopic(uint32_t robot_id);   // "haul/robot/<id>/status"
 inline constexpr const char* kMocapFrameTopic = "haul/mocap_frame";
 inline constexpr const char* kPlanStatusTopic = "haul/plan_status";
 
@@ -24,9 +26,9 @@ struct RobotCommand {
   uint64_t sequence_number = 0;
   int64_t created_at_ns = 0;  // wall clock, ns since the Unix epoch
   RobotMode mode = RobotMode::kStop;
-  Twist2 twist;                     // body frame
-  double target_heading_rad = 0.0;  // world frame, for kPivot
-  int64_t expires_ns = 0;           // wall clock; ignore the command after this
+  Twist2 twist;                      // body frame
+  double target_heading_rad = 0.0;   // world frame, for kPivot
+  int64_t expires_ns = 0;            // wall clock; ignore the command after this
   uint64_t source_frame_number = 0;  // mocap frame it was computed from (latency tracing)
 };
 

@@ -43,7 +43,7 @@ namespace haul::agent {
 
 struct AgentCounters {
   uint64_t accepted = 0;
-  uint64_t other_robot = 0;         // commands for other robots (the topic is shared): ignored
+  uint64_t other_robot = 0;         // commands naming another robot: ignored
   uint64_t rejected_malformed = 0;  // non-finite field, unknown mode, bad pivot, bad stamps
   uint64_t rejected_out_of_range = 0;
   uint64_t rejected_expired = 0;
