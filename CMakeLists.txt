@@ -27,6 +27,7 @@ if(TARGET NLopt::nlopt_cxx)
 else()
   set(HAUL_NLOPT_TARGET NLopt::nlopt)
 endif()
+find_package(OpenSSL REQUIRED)  # DDS Security files are checked before Fast DDS sees them
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)

@@ -3,12 +3,13 @@ add_library(haul_common
   src/clock.cc
   src/yaml_config.cc
   src/dds.cc
+  src/dds_security.cc
   src/team_config.cc
   src/diff_drive.cc
 )
 add_library(haul::common ALIAS haul_common)
 target_include_directories(haul_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(haul_common PRIVATE yaml-cpp fastrtps fastcdr)
+target_link_libraries(haul_common PRIVATE yaml-cpp fastrtps fastcdr OpenSSL::Crypto)
 haul_warnings(haul_common)
 
 haul_add_test(common_se2_test SOURCES test/se2_test.cc LIBS haul::common)
@@ -17,3 +18,10 @@ haul_add_test(common_yaml_config_test SOURCES test/yaml_config_test.cc LIBS haul
 haul_add_test(common_team_config_test SOURCES test/team_config_test.cc LIBS haul::common)
 target_compile_definitions(common_team_config_test PRIVATE HAUL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 haul_add_test(common_diff_drive_test SOURCES test/diff_drive_test.cc LIBS haul::common)
+haul_add_test(common_dds_security_test SOURCES test/dds_security_test.cc LIBS haul::common
+  LABELS dds TIMEOUT 60)
+if(TARGET common_dds_security_test)
+  target_compile_definitions(common_dds_security_test PRIVATE
+    HAUL_SECURITY_SCRIPT="${PROJECT_SOURCE_DIR}/deploy/security/haul-security"
+    HAUL_DDS_PROFILES_FILE="${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml")
+endif()

@@ -11,6 +11,7 @@ packages=(
   libyaml-cpp-dev libnlopt-cxx-dev libgtest-dev
   can-utils iproute2 util-linux procps jq python3
   user-mode-linux kmod libsystemd-dev libpcap-dev clang libclang-rt-14-dev
+  openssl libssl-dev systemd
 )
 
 missing=()

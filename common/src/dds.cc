@@ -12,16 +12,51 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <climits>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <utility>
+
+#include "haul/common/dds_security.h"
 
 namespace haul::dds {
 
 namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+
+std::string Absolute(const std::string& path) {
+  char resolved[PATH_MAX];
+  return realpath(path.c_str(), resolved) != nullptr ? std::string(resolved) : path;
+}
+
+// The properties of Fast DDS's builtin security plugins for `files` (already checked).
+void AddSecurityProperties(const SecurityFiles& files, fdds::DomainParticipantQos* qos) {
+  const std::pair<const char*, std::string> properties[] = {
+      {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+      {"dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + Absolute(files.identity_ca)},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + Absolute(files.certificate)},
+      {"dds.sec.auth.builtin.PKI-DH.private_key", "file://" + Absolute(files.private_key)},
+      {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions_ca",
+       "file://" + Absolute(files.permissions_ca)},
+      {"dds.sec.access.builtin.Access-Permissions.governance",
+       "file://" + Absolute(files.governance)},
+      {"dds.sec.access.builtin.Access-Permissions.permissions",
+       "file://" + Absolute(files.permissions)},
+      {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
+  };
+  for (const auto& [name, value] : properties) {
+    qos->properties().properties().emplace_back(name, value);
+  }
+}
+
+}  // namespace
 
 class Participant::Impl {
  public:
@@ -45,7 +80,22 @@ class Participant::Impl {
       }
     }
     if (!options.name.empty()) qos.name(options.name);
+    security_ = options.security;
+    if (security_.enabled) {
+      files_ = SecurityFilesFor(security_.dir, security_.role);
+      if (security_.check_files) {
+        grant_ = CheckSecurityFiles(files_, static_cast<int64_t>(std::time(nullptr)));
+      }
+      AddSecurityProperties(files_, &qos);
+    }
     participant_ = factory->create_participant(options.domain_id, qos);
+    if (participant_ == nullptr && security_.enabled) {
+      throw DdsError("dds: Fast DDS refused a secure participant on domain " +
+                     std::to_string(options.domain_id) + " as role '" + security_.role +
+                     "' (files in " + security_.dir + "): its SECURITY error above says why; is " +
+                     files_.governance + " made for this domain (haul-security ... --domain " +
+                     std::to_string(options.domain_id) + ")?");
+    }
     if (participant_ == nullptr) {
       throw DdsError("dds: cannot create a participant on domain " +
                      std::to_string(options.domain_id));
@@ -77,6 +127,18 @@ class Participant::Impl {
   }
 
   const std::string& profiles_file() const { return profiles_file_; }
+  const SecurityOptions& security() const { return security_; }
+  // Why an entity on `topic` may have been refused: this role's permissions do not cover it.
+  std::string PermissionHint(const std::string& topic, bool publish) const {
+    if (!security_.enabled || !security_.check_files) return "";
+    const std::vector<std::string>& allowed = publish ? grant_.publish : grant_.subscribe;
+    if (GrantCovers(allowed, topic)) return "";
+    std::string list;
+    for (const std::string& t : allowed) list += (list.empty() ? "" : ", ") + t;
+    return "; DDS Security: role '" + security_.role + "' may not " +
+           (publish ? "publish" : "subscribe to") + " '" + topic + "' (" + files_.permissions +
+           " allows " + (list.empty() ? std::string("none") : list) + ")";
+  }
   fdds::Publisher* publisher() { return publisher_; }
   fdds::Subscriber* subscriber() { return subscriber_; }
 
@@ -91,6 +153,9 @@ class Participant::Impl {
   }
 
   std::string profiles_file_;
+  SecurityOptions security_;
+  SecurityFiles files_;
+  Grant grant_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
@@ -102,14 +167,20 @@ Participant::Participant(const ParticipantOptions& options)
     : impl_(std::make_unique<Impl>(options)) {}
 Participant::~Participant() = default;
 const std::string& Participant::profiles_file() const { return impl_->profiles_file(); }
+const SecurityOptions& Participant::security() const { return impl_->security(); }
 
 namespace {
 
 std::string ProfileError(Participant& p, const std::string& kind, const std::string& profile,
                          const std::string& topic) {
   const std::string file = p.profiles_file().empty() ? "dds" : p.profiles_file();
+  const std::string hint = p.impl().PermissionHint(topic, kind == "writer");
+  if (!hint.empty()) {
+    return "dds: cannot create a " + kind + " for topic '" + topic + "'" + hint;
+  }
   return file + ": cannot create a " + kind + " for topic '" + topic + "' from profile '" +
-         profile + "' (is it defined in that file, and is its QoS consistent?)";
+         profile + "' (is it defined in that file, and is its QoS consistent?" +
+         (p.security().enabled ? " Or did DDS Security refuse it?)" : ")");
 }
 
 std::string Seconds(const eprosima::fastrtps::Duration_t& d) {

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "haul/common/dds_security.h"
 #include "haul/common/yaml_config.h"
 
 namespace haul {
@@ -140,8 +141,17 @@ Obstacle ParseObstacle(const YamlNode& n) {
   return {n.Number("x_m"), n.Number("y_m"), n.NonNegativeNumberOr("radius_m", 0.0)};
 }
 
+DdsSecuritySettings ParseSecurity(const YamlNode& n) {
+  n.ExpectKeys({"enabled", "dir"});
+  DdsSecuritySettings s;
+  if (n.Has("enabled")) s.enabled = n.Child("enabled").AsBool();
+  s.dir = n.StringOr("dir", s.dir);
+  if (s.dir.empty()) n.Child("dir").Fail("expected a folder, got ''");
+  return s;
+}
+
 DdsSettings ParseDds(const YamlNode& n) {
-  n.ExpectKeys({"domain_id", "profiles_file"});
+  n.ExpectKeys({"domain_id", "profiles_file", "participant_profile", "security"});
   DdsSettings d;
   if (n.Has("domain_id")) {
     const YamlNode id = n.Child("domain_id");
@@ -151,7 +161,26 @@ DdsSettings ParseDds(const YamlNode& n) {
     d.domain_id = static_cast<uint32_t>(id.AsInteger());
   }
   d.profiles_file = n.StringOr("profiles_file", d.profiles_file);
+  d.participant_profile = n.StringOr("participant_profile", d.participant_profile);
+  if (d.participant_profile.empty()) {
+    n.Child("participant_profile").Fail("expected a participant profile name, got ''");
+  }
+  if (n.Has("security")) d.security = ParseSecurity(n.Child("security"));
   return d;
+}
+
+// With security on, the files every role shares must be there: named now, not at the first
+// participant.
+void CheckSecurityFolder(const TeamConfig& c) {
+  if (!c.dds.security.enabled) return;
+  for (const std::string& file : dds::SharedSecurityFiles(c.dds.security.dir)) {
+    if (!std::ifstream(file)) {
+      Fail(c, "dds.security.dir",
+           "DDS Security is enabled but " + file +
+               " cannot be read (make the folder with haul-security team; "
+               "deploy/security/README.md)");
+    }
+  }
 }
 
 std::string Ipv4(const YamlNode& n) {
@@ -334,6 +363,8 @@ TeamConfig ParseTeamConfig(const std::string& yaml_text, const std::string& sour
   c.payload_mocap_body = payload.String("mocap_body");
   if (root.Has("dds")) c.dds = ParseDds(root.Child("dds"));
   c.dds.profiles_file = ResolveRelativeTo(source_name, c.dds.profiles_file);
+  c.dds.security.dir = ResolveRelativeTo(source_name, c.dds.security.dir);
+  CheckSecurityFolder(c);
   if (root.Has("mocap")) c.mocap = ParseMocap(root.Child("mocap"));
   for (const YamlNode& r : root.Child("robots").Elements()) c.robots.push_back(ParseRobot(r));
   c.planner = ParsePlanner(root.Child("planner"));
@@ -400,6 +431,19 @@ void Validate(const TeamConfig& c) {
              std::to_string(c.planner.mocap_timeout_s));
   }
   ValidateOnlineLoop(c);
+}
+
+dds::ParticipantOptions ParticipantOptionsFor(const TeamConfig& team, const std::string& role,
+                                              const std::string& name) {
+  dds::ParticipantOptions o;
+  o.domain_id = team.dds.domain_id;
+  o.profiles_file = team.dds.profiles_file;
+  o.participant_profile = team.dds.participant_profile;
+  o.name = name;
+  o.security.enabled = team.dds.security.enabled;
+  o.security.dir = team.dds.security.dir;
+  o.security.role = role;
+  return o;
 }
 
 }  // namespace haul

@@ -59,6 +59,40 @@ TEST(TeamConfig, ShippedTeamFileLoads) {
   EXPECT_TRUE(std::ifstream(c.dds.profiles_file).good()) << c.dds.profiles_file;
 }
 
+TEST(TeamConfig, DdsParticipantProfileAndSecurityHaveDefaults) {
+  const TeamConfig c = ParseTeamConfig(kGood, "cfg/team.yaml");
+  EXPECT_EQ(c.dds.participant_profile, "haul_participant");
+  EXPECT_FALSE(c.dds.security.enabled);
+  EXPECT_EQ(c.dds.security.dir, "cfg/../security");
+  const TeamConfig l = ParseTeamConfig(
+      Replace(kGood, "payload:",
+              "dds: {participant_profile: haul_participant_loopback, security: {dir: /s}}\n"
+              "payload:"),
+      "team.yaml");
+  EXPECT_EQ(l.dds.participant_profile, "haul_participant_loopback");
+  EXPECT_EQ(l.dds.security.dir, "/s");
+  const dds::ParticipantOptions o = ParticipantOptionsFor(l, dds::AgentRole(3), "a3");
+  EXPECT_EQ(o.participant_profile, "haul_participant_loopback");
+  EXPECT_EQ(o.name, "a3");
+  EXPECT_FALSE(o.security.enabled);
+  EXPECT_EQ(o.security.role, "agent-3");
+}
+
+// The switch is checked when the file is loaded: a missing shared file is named at once.
+TEST(TeamConfig, SecurityOnWithoutItsFilesIsNamed) {
+  const std::string text = Replace(
+      kGood, "payload:", "dds: {security: {enabled: true, dir: /nonexistent/sec}}\npayload:");
+  EXPECT_EQ(ErrorOf(text),
+            "team.yaml: dds.security.dir: DDS Security is enabled but "
+            "/nonexistent/sec/identity_ca.cert.pem cannot be read (make the folder with "
+            "haul-security team; deploy/security/README.md)");
+  EXPECT_EQ(ErrorOf(Replace(kGood, "payload:", "dds: {security: {enabled: yes please}}\npayload:")),
+            "team.yaml: dds.security.enabled: expected true or false, got yes please");
+  EXPECT_NE(ErrorOf(Replace(kGood, "payload:", "dds: {security: {enable: true}}\npayload:"))
+                .find("dds.security.enable: unknown key"),
+            std::string::npos);
+}
+
 TEST(TeamConfig, NegativeWheelRadiusIsNamedWithItsValue) {
   EXPECT_EQ(ErrorOf(Replace(kGood, "wheel_radius_m: 0.035", "wheel_radius_m: -0.03")),
             "team.yaml: robots[2].wheel_radius_m: expected a positive number, got -0.03");

@@ -110,7 +110,7 @@ void BenchSessionAndMapper(const haul::TeamConfig& team) {
 // The child: a subscriber that only counts, until killed.
 [[noreturn]] void RunSubscriber(const haul::TeamConfig& team) {
   haul::dds::Participant participant(
-      {team.dds.domain_id, team.dds.profiles_file, "haul_participant", "bench-listener"});
+      haul::ParticipantOptionsFor(team, haul::dds::kMonitorRole, "bench-listener"));
   std::atomic<long> n{0};
   haul::msg::Subscriber<haul::msg::MocapFrame> sub(participant,
                                                    [&](const haul::msg::MocapFrame&) { ++n; });
@@ -142,7 +142,7 @@ void BenchLatency(const haul::TeamConfig& team, double seconds) {
   const pid_t child = fork();
   if (child == 0) RunSubscriber(team);
   haul::dds::Participant participant(
-      {team.dds.domain_id, team.dds.profiles_file, "haul_participant", "bench-bridge"});
+      haul::ParticipantOptionsFor(team, haul::dds::kBridgeRole, "bench-bridge"));
   haul::msg::Publisher<haul::msg::MocapFrame> publisher(participant);
 
   std::atomic<bool> done{false};

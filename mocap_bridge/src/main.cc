@@ -146,7 +146,7 @@ class Publishing {
  public:
   Publishing(const haul::TeamConfig& team, haul::mocap::UpAxis up)
       : participant_(
-            {team.dds.domain_id, team.dds.profiles_file, "haul_participant", "haul-mocap-bridge"}),
+            haul::ParticipantOptionsFor(team, haul::dds::kBridgeRole, "haul-mocap-bridge")),
         publisher_(participant_),
         mapper_(team, {up, Log}) {
     Log("mocap frame writer QoS: " + publisher_.QosSummary());

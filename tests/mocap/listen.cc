@@ -55,8 +55,11 @@ int main(int argc, char** argv) {
   }
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  haul::dds::Participant participant(
-      {static_cast<uint32_t>(domain), profiles, "haul_participant", "haul-mocap-listen"});
+  haul::dds::ParticipantOptions options;
+  options.domain_id = static_cast<uint32_t>(domain);
+  options.profiles_file = profiles;
+  options.name = "haul-mocap-listen";
+  haul::dds::Participant participant(options);
   std::mutex mutex;
   std::atomic<long> received{0};
   std::atomic<bool> deadline_missed{false}, writer_lost{false};

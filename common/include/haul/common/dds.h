@@ -28,6 +28,23 @@ class DdsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Security roles: whose certificate and permissions a process uses (the folder of that name in
+// the security dir).
+inline constexpr const char* kPlannerRole = "planner";  // haul-planner
+inline constexpr const char* kBridgeRole = "bridge";    // haul-mocap-bridge
+inline constexpr const char* kMonitorRole = "monitor";  // read-only tools: haul-launch, listeners
+std::string AgentRole(uint32_t robot_id);               // "agent-<id>": haul-agent --robot <id>
+
+// DDS Security (deploy/security/README.md; the files: haul/common/dds_security.h).
+struct SecurityOptions {
+  bool enabled = false;
+  std::string dir;   // the security folder (identity_ca.cert.pem, ..., ROLE/cert.pem, ...)
+  std::string role;  // whose identity: kPlannerRole, kBridgeRole, kMonitorRole, AgentRole(id)
+  // Check the files with CheckSecurityFiles before Fast DDS loads them. False only in tests
+  // that play an attacker, who would not run haul's checks.
+  bool check_files = true;
+};
+
 struct ParticipantOptions {
   uint32_t domain_id = 0;
   // XML profiles file. Empty: use $HAUL_DDS_PROFILES if set, else Fast DDS defaults (with a
@@ -36,13 +53,17 @@ struct ParticipantOptions {
   std::string participant_profile = "haul_participant";
   // Participant name seen in discovery tools; empty keeps the profile's name.
   std::string name;
+  // When enabled, the participant authenticates as `security.role`, encrypts and is access
+  // controlled (Fast DDS's builtin PKI-DH, Access-Permissions and AES-GCM-GMAC plugins), with
+  // the role's files checked first (CheckSecurityFiles).
+  SecurityOptions security;
 };
 
 class Participant {
  public:
   // Loads the XML profiles (before any QoS is read, or Fast DDS silently ignores them) and
   // creates the participant from `participant_profile`. Throws DdsError naming the file or
-  // profile that failed.
+  // profile that failed, or the security file that is wrong and why.
   explicit Participant(const ParticipantOptions& options);
   ~Participant();
   Participant(const Participant&) = delete;
@@ -50,6 +71,8 @@ class Participant {
 
   // The profiles file actually loaded (empty when running on Fast DDS defaults).
   const std::string& profiles_file() const;
+  // The security options in force ("enabled" false when DDS Security is off).
+  const SecurityOptions& security() const;
 
   class Impl;
   Impl& impl() { return *impl_; }

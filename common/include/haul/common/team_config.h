@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "haul/common/dds.h"
 #include "haul/common/se2.h"
 
 namespace haul {
@@ -87,9 +88,21 @@ struct PlannerSettings {
   double goal_hold_s = 0.5;             // STOP commands this long at the goal, then exit
 };
 
+// DDS Security for every process of the team (deploy/security/README.md): one switch.
+struct DdsSecuritySettings {
+  bool enabled = false;
+  // The security folder (haul-security team makes it), relative to the team file. Each process
+  // uses its role's identity in it: planner/, bridge/, monitor/, agent-<id>/.
+  std::string dir = "../security";
+};
+
 struct DdsSettings {
   uint32_t domain_id = 0;
   std::string profiles_file = "../dds/haul_profiles.xml";  // relative to the team file
+  // The participant profile in profiles_file: haul_participant (LAN), haul_participant_loopback
+  // (one host), haul_participant_discovery_client (through a Discovery Server).
+  std::string participant_profile = "haul_participant";
+  DdsSecuritySettings security;
 };
 
 // How haul-mocap-bridge reaches the motion-capture system (OptiTrack NatNet).
@@ -124,12 +137,20 @@ struct TeamConfig {
 
 // Loads and validates a team file. Throws ConfigError naming the file, the key path and the
 // value: "team.yaml: robots[2].wheel_radius_m: expected a positive number, got -0.03".
-// dds.profiles_file is resolved relative to the team file's folder.
+// dds.profiles_file and dds.security.dir are resolved relative to the team file's folder; with
+// dds.security.enabled, the files every role shares must be in dds.security.dir.
 TeamConfig LoadTeamConfig(const std::string& file_path);
 TeamConfig ParseTeamConfig(const std::string& yaml_text, const std::string& source_name);
 
 // Cross-field checks (unique ids, bodies and CAN node ids, sane limits). Throws ConfigError
 // naming `config.source` and the offending key.
 void Validate(const TeamConfig& config);
+
+// How a process of this team joins DDS: the team's domain, profiles file and participant
+// profile and, when dds.security.enabled, the identity of `role` (dds::kPlannerRole,
+// dds::kBridgeRole, dds::kMonitorRole, dds::AgentRole(id); haul/common/dds_security.h).
+// `name` is the participant name that discovery tools show.
+dds::ParticipantOptions ParticipantOptionsFor(const TeamConfig& team, const std::string& role,
+                                              const std::string& name);
 
 }  // namespace haul
