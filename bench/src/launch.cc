@@ -635,11 +635,7 @@ int RunLaunch(const Options& o, std::ostream& out, std::ostream& err) {
   std::signal(SIGINT, OnStopSignal);
   std::signal(SIGTERM, OnStopSignal);
   PlanLog plan;
-  dds::ParticipantOptions dds_options;
-  dds_options.domain_id = team.dds.domain_id;
-  dds_options.profiles_file = team.dds.profiles_file;
-  dds_options.name = "haul-launch";
-  dds::Participant participant(dds_options);
+  dds::Participant participant(ParticipantOptionsFor(team, dds::kMonitorRole, "haul-launch"));
   msg::Subscriber<msg::PlanStatus> plan_sub(participant, [&plan](const msg::PlanStatus& s) {
     std::lock_guard<std::mutex> lock(plan.mutex);
     if (s.iterations > 0) plan.solve_ms.push_back(s.solve_time_ms);

@@ -212,10 +212,9 @@ LoopStats RunLoop(const Args& args, double rate_hz, OnlineController* controller
 }
 
 int Run(const Args& args, const haul::TeamConfig& config, OnlineController& controller) {
-  haul::dds::ParticipantOptions po;
-  po.domain_id = args.domain_id >= 0 ? static_cast<uint32_t>(args.domain_id) : config.dds.domain_id;
-  po.profiles_file = config.dds.profiles_file;
-  po.name = "haul-planner " + config.team_name;
+  haul::dds::ParticipantOptions po = haul::ParticipantOptionsFor(
+      config, haul::dds::kPlannerRole, "haul-planner " + config.team_name);
+  if (args.domain_id >= 0) po.domain_id = static_cast<uint32_t>(args.domain_id);
   haul::dds::Participant participant(po);
   const haul::MonotonicClock mono;
   InputStore store(mono);

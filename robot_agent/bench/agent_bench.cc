@@ -107,11 +107,8 @@ int Run(const Args& args) {
   r.node_id = robot->can.right_node_id;
   od::AxisSimPeer peer(*bus, mono, {l, r}, on_frame);
 
-  haul::dds::ParticipantOptions p;
-  p.domain_id = team.dds.domain_id;
-  p.profiles_file = team.dds.profiles_file;
-  p.name = "haul-agent-bench";
-  haul::dds::Participant participant(p);
+  haul::dds::Participant participant(
+      haul::ParticipantOptionsFor(team, haul::dds::kPlannerRole, "haul-agent-bench"));
   haul::msg::Publisher<haul::msg::RobotCommand> commands(
       participant, haul::msg::TopicOptions{haul::msg::RobotCommandTopic(robot->id)});
   const int64_t ready_by = mono.NowNs() + 15000000000LL;

@@ -93,11 +93,8 @@ class Process {
     bus_ = can::OpenCanBus(loaded_.bus, bus_options);
     agent_ = std::make_unique<Agent>(r, *bus_, wall_);
 
-    dds::ParticipantOptions p;
-    p.domain_id = loaded_.team.dds.domain_id;
-    p.profiles_file = loaded_.team.dds.profiles_file;
-    p.name = "haul-agent-" + std::to_string(r.id);
-    dds::Participant participant(p);
+    dds::Participant participant(ParticipantOptionsFor(loaded_.team, dds::AgentRole(r.id),
+                                                       "haul-agent-" + std::to_string(r.id)));
     msg::Publisher<msg::RobotStatus> status(participant, {msg::RobotStatusTopic(r.id)});
     dds::ReaderEvents events;
     events.on_liveliness_changed = [this](int alive, int) {

@@ -100,11 +100,8 @@ class Check {
   int Run() {
     auto bus = haul::can::OpenCanBus(args_.can);
     Peer peer(*bus, mono_, robot_.can.left_node_id, robot_.can.right_node_id);
-    haul::dds::ParticipantOptions p;
-    p.domain_id = team_.dds.domain_id;
-    p.profiles_file = team_.dds.profiles_file;
-    p.name = "haul-agent-check";
-    haul::dds::Participant participant(p);
+    haul::dds::Participant participant(
+        haul::ParticipantOptionsFor(team_, haul::dds::kPlannerRole, "haul-agent-check"));
     participant_ = &participant;
     commands_ = std::make_unique<haul::msg::Publisher<haul::msg::RobotCommand>>(
         participant, haul::msg::TopicOptions{haul::msg::RobotCommandTopic(robot_.id)});

@@ -311,7 +311,8 @@ int main(int argc, char** argv) {
   haul::dds::ParticipantOptions po;
   po.domain_id = static_cast<uint32_t>(args.domain_id);
   po.profiles_file = config.dds.profiles_file;
-  po.name = "haul-fake-team";
+  po.participant_profile = config.dds.participant_profile;
+  po.name = "haul-fake-team";  // plays the bridge and every agent: no one identity (no security)
   try {
     return Run(args, config, po);
   } catch (const haul::dds::DdsError& e) {
