@@ -12,6 +12,15 @@ if(HAUL_BUILD_TESTS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds_exchange_test.sh
             $<TARGET_FILE:haul_dds_smoke> ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml)
   set_tests_properties(dds_exchange_test PROPERTIES TIMEOUT 45 LABELS "integration;dds")
+
+  # The participant profiles: loopback only, through a Discovery Server (and not without one),
+  # and the 3 s participant lease that drops a dead process.
+  add_test(NAME dds_profiles_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds_profiles_test.sh
+            $<TARGET_FILE:haul_dds_smoke> $<TARGET_FILE:haul_security_probe>
+            ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml
+            ${CMAKE_CURRENT_SOURCE_DIR}/agent/team_agent_test.yaml)
+  set_tests_properties(dds_profiles_test PROPERTIES TIMEOUT 90 LABELS "integration;dds")
 endif()
 
 # Each module's cross-process tests live in a folder of their own.
@@ -20,3 +29,4 @@ add_subdirectory(mocap)
 add_subdirectory(planner)
 add_subdirectory(sim)
 add_subdirectory(e2e)
+add_subdirectory(security)

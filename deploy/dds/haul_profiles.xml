@@ -1,11 +1,28 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
-  haul's Fast DDS QoS profiles. Every haul process loads this file before it creates any
-  entity (haul::dds::Participant does load_XML_profiles_file first), so nothing here is
-  silently ignored. Profile names are referenced from code; change values here, not names.
+  haul's Fast DDS profiles: the QoS of every topic, and how participants discover each other,
+  in one place. Every haul process loads this file before it creates any entity
+  (haul::dds::Participant does load_XML_profiles_file first), so nothing here is silently
+  ignored. Profile names are referenced from code and team files; change values here, not names.
 
-  Timing contract (50 Hz control loop, 120 Hz mocap). Commands and statuses have one topic per
-  robot, haul/robot/<id>/command and haul/robot/<id>/status, all with the profiles below:
+  Participants (the team file's dds.participant_profile picks one; deploy/README.md):
+    haul_participant                  the default, for a LAN: simple discovery (multicast), UDPv4
+                                      and shared memory. Participant lease 3 s, announced every
+                                      1 s: a robot that dies (power, kernel) is dropped within 3 s.
+    haul_participant_loopback         tests and single-host runs: UDPv4 on 127.0.0.1 only (unicast
+                                      discovery to the local ports, no multicast), shared memory.
+    haul_participant_discovery_client large teams or networks that drop multicast: discovery
+                                      through a Fast DDS Discovery Server (Debian's fastdds-tools:
+                                      `fastdds discovery -i 0 -l ADDRESS -p 11811`, or
+                                      deploy/systemd/haul-discovery-server.service); set its
+                                      ADDRESS below. Data still flows directly between processes.
+  Shared memory: Fast DDS's shared-memory transport works only between processes of one Unix
+  user (its /dev/shm segments are private to their owner), and a reader that cannot open a
+  writer's segment hears nothing, without an error. Run every haul process of a host as one
+  user (the units use the static user `haul`), or remove the SHM transport from the profile.
+
+  Topics (50 Hz control loop, 120 Hz mocap). Commands and statuses have one topic per robot,
+  haul/robot/<id>/command and haul/robot/<id>/status, all with the profiles below:
     robot_command : best effort, latest only, deadline 100 ms, liveliness MANUAL_BY_TOPIC
                     lease 500 ms (every write asserts it). A lost command is replaced by the next
                     one 20 ms later; a resent stale one would be worse. AUTOMATIC liveliness is
@@ -18,9 +35,78 @@
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>haul_udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+        <!-- Unicast discovery probes this many participant ports on 127.0.0.1 (4 by default;
+             the simulated team has eight participants). -->
+        <maxInitialPeersRange>32</maxInitialPeersRange>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>haul_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+    </transport_descriptors>
+
     <participant profile_name="haul_participant">
       <rtps>
         <name>haul</name>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>0</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <participant profile_name="haul_participant_loopback">
+      <rtps>
+        <name>haul</name>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>0</nanosec></leaseAnnouncement>
+          </discovery_config>
+          <!-- No multicast: discovery goes to the participant ports of 127.0.0.1. -->
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+        <defaultUnicastLocatorList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </defaultUnicastLocatorList>
+        <userTransports>
+          <transport_id>haul_udp_loopback</transport_id>
+          <transport_id>haul_shm</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <participant profile_name="haul_participant_discovery_client">
+      <rtps>
+        <name>haul</name>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>CLIENT</discoveryProtocol>
+            <discoveryServersList>
+              <!-- The GUID prefix of `fastdds discovery -i 0`; ADDRESS and port of the server. -->
+              <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
+                <metatrafficUnicastLocatorList>
+                  <locator><udpv4><address>127.0.0.1</address><port>11811</port></udpv4></locator>
+                </metatrafficUnicastLocatorList>
+              </RemoteServer>
+            </discoveryServersList>
+            <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>0</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
       </rtps>
     </participant>
 

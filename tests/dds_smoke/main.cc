@@ -2,6 +2,7 @@
 //
 //   haul-dds-smoke --role planner --robots 1,2 --count 5 [--profiles FILE] [--timeout-s 20]
 //   haul-dds-smoke --role agent --robot-id 1 --count 5 [--profiles FILE] [--timeout-s 20]
+//   (and --domain ID, --participant-profile NAME of the profiles file)
 //
 // The planner sends `count` commands to each robot (one every 50 ms, sequence 1..count) and
 // waits until every robot has echoed the last sequence in its RobotStatus. The agent checks
@@ -37,6 +38,7 @@ struct Args {
   int count = 5;
   double timeout_s = 20.0;
   std::string profiles;
+  std::string participant_profile = "haul_participant";
   uint32_t domain_id = 0;
 };
 
@@ -45,7 +47,8 @@ struct Args {
                "haul-dds-smoke: %s\n"
                "usage: haul-dds-smoke --role planner --robots ID[,ID...] [options]\n"
                "       haul-dds-smoke --role agent --robot-id ID [options]\n"
-               "options: --count N (5)  --timeout-s S (20)  --profiles FILE  --domain ID (0)\n",
+               "options: --count N (5)  --timeout-s S (20)  --profiles FILE  --domain ID (0)\n"
+               "         --participant-profile NAME (haul_participant)\n",
                error.c_str());
   std::exit(2);
 }
@@ -82,6 +85,8 @@ Args Parse(int argc, char** argv) {
       a.timeout_s = static_cast<double>(ParseInt(flag, value, 1, 3600));
     } else if (flag == "--profiles") {
       a.profiles = value;
+    } else if (flag == "--participant-profile") {
+      a.participant_profile = value;
     } else if (flag == "--domain") {
       a.domain_id = static_cast<uint32_t>(ParseInt(flag, value, 0, 232));
     } else {
@@ -220,6 +225,7 @@ int main(int argc, char** argv) {
   try {
     haul::dds::ParticipantOptions options;
     options.profiles_file = args.profiles;
+    options.participant_profile = args.participant_profile;
     options.domain_id = args.domain_id;
     options.name = "haul-dds-smoke-" + args.role;
     haul::dds::Participant participant(options);
