@@ -521,6 +521,14 @@ std::vector<can::CanFilter> Agent::ReceiveFilters(const RobotConfig& robot) {
   return filters;
 }
 
+std::vector<can::CanFrame> Agent::StopFrames(const RobotConfig& robot) {
+  std::vector<can::CanFrame> frames;
+  for (uint32_t node : {robot.can.left_node_id, robot.can.right_node_id}) {
+    MakeMotorDriver(robot.can.protocol, node)->Disable(&frames);
+  }
+  return frames;
+}
+
 void Agent::Start(int64_t now_ns) {
   std::lock_guard<std::mutex> lock(mutex_);
   state_->Start(now_ns);

@@ -8,6 +8,7 @@ namespace haul::agent {
 const char* const kUsage =
     "usage: haul-agent --config FILE --robot ID [--can BUS] [--trace FILE]\n"
     "       haul-agent --config FILE --robot ID [--can BUS] --dry-run --twist V_MPS,W_RADPS\n"
+    "       haul-agent --config FILE --robot ID [--can BUS] --stop-motors\n"
     "\n"
     "Drives robot ID's two motor controllers from its RobotCommand topic and publishes its\n"
     "RobotStatus (see robot_agent/README.md).\n"
@@ -19,6 +20,9 @@ const char* const kUsage =
     "                  (the mocap frame it came from, when its CAN frames were written)\n"
     "  --dry-run       print, in candump log format, the frames sent in steady state for\n"
     "  --twist V,W     the twist V m/s, W rad/s, without opening any bus or DDS; then exit\n"
+    "  --stop-motors   send zero speed then idle to both motor controllers (three times, 20 ms\n"
+    "                  apart) and exit, without DDS: systemd's ExecStopPost=, which stops the\n"
+    "                  motors even when the agent crashed\n"
     "  --help          this text\n"
     "Exit status: 0 after SIGINT/SIGTERM, 1 on a runtime failure (bus, DDS, controllers not\n"
     "starting), 2 on bad arguments or a bad team file.\n";
@@ -53,6 +57,10 @@ std::string ParseCli(const std::vector<std::string>& args, CliOptions* o) {
       o->dry_run = true;
       continue;
     }
+    if (flag == "--stop-motors") {
+      o->stop_motors = true;
+      continue;
+    }
     if (flag != "--config" && flag != "--robot" && flag != "--can" && flag != "--twist" &&
         flag != "--trace") {
       return "unknown flag '" + flag + "'";
@@ -83,6 +91,7 @@ std::string ParseCli(const std::vector<std::string>& args, CliOptions* o) {
   if (o->config_file.empty()) return "--config is required";
   if (o->robot_id == 0) return "--robot is required";
   if (o->dry_run != o->has_twist) return "--dry-run and --twist go together";
+  if (o->stop_motors && o->dry_run) return "--stop-motors and --dry-run exclude each other";
   return "";
 }
 

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (options.dry_run) return haul::agent::RunDryRun(options, std::cout, std::cerr);
+  if (options.stop_motors) return haul::agent::RunStopMotors(options, std::cout, std::cerr);
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   return haul::agent::RunAgentProcess(options, &g_stop);

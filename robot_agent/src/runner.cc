@@ -331,4 +331,31 @@ int RunDryRun(const CliOptions& options, std::ostream& out, std::ostream& err) {
   return 0;
 }
 
+int RunStopMotors(const CliOptions& options, std::ostream& out, std::ostream& err) {
+  Loaded loaded;
+  if (!Load(options, &loaded, err)) return 2;
+  const RobotConfig& r = loaded.robot;
+  try {
+    const std::vector<can::CanFrame> frames = Agent::StopFrames(r);
+    can::CanBusOptions bus_options;
+    bus_options.filters = {{0x7FF, 0x7FF}};  // sends only: receive (almost) nothing
+    bus_options.error_frames = false;
+    const std::unique_ptr<can::CanBus> bus = can::OpenCanBus(loaded.bus, bus_options);
+    // Three rounds: a controller that missed one (busy bus, still booting) gets the next.
+    int refused = 0;
+    for (int round = 0; round < 3; ++round) {
+      if (round > 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      for (const can::CanFrame& f : frames) refused += bus->Send(f) != can::SendResult::kOk;
+    }
+    out << "haul-agent[" << r.id << "]: --stop-motors: zero speed and idle sent to nodes "
+        << r.can.left_node_id << " and " << r.can.right_node_id << " on " << loaded.bus << " ("
+        << refused << " of " << 3 * frames.size() << " frames refused"
+        << (refused > 0 ? ": " + bus->last_error() : std::string()) << ")\n";
+    return refused == 0 ? 0 : 1;
+  } catch (const std::exception& e) {
+    err << "haul-agent: --stop-motors: " << e.what() << "\n";
+    return 1;
+  }
+}
+
 }  // namespace haul::agent

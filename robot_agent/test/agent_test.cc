@@ -121,6 +121,19 @@ class AgentTest : public ::testing::Test {
   uint64_t seq_ = 0;
 };
 
+// What --stop-motors sends: the same zero-then-idle as a normal shutdown, for both nodes.
+TEST(AgentStopFrames, AreZeroSpeedThenIdleForBothAxes) {
+  RobotConfig r = Robot();
+  r.can.left_node_id = 5;
+  r.can.right_node_id = 6;
+  const std::vector<can::CanFrame> frames = Agent::StopFrames(r);
+  ASSERT_EQ(frames.size(), 4u);
+  EXPECT_EQ(frames[0], od::EncodeSetInputVel(5, {0.0f, 0.0f}));
+  EXPECT_EQ(frames[1], od::EncodeSetAxisState(5, od::AxisState::kIdle));
+  EXPECT_EQ(frames[2], od::EncodeSetInputVel(6, {0.0f, 0.0f}));
+  EXPECT_EQ(frames[3], od::EncodeSetAxisState(6, od::AxisState::kIdle));
+}
+
 TEST_F(AgentTest, StartSetsVelocityRampModeAndClosedLoopThenWaitsForTheHeartbeat) {
   agent_.Start(now_);
   EXPECT_EQ(Status().state, msg::AgentState::kStarting);

@@ -2,7 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <memory>
 #include <sstream>
+#include <thread>
+#include <vector>
+
+#include "haul/robot_agent/agent.h"
+#include "haul/robot_agent/can_bus.h"
 
 #include "runner.h"
 
@@ -32,6 +39,10 @@ TEST(AgentCli, ParsesTheRunAndDryRunForms) {
   EXPECT_TRUE(d.dry_run);
   EXPECT_DOUBLE_EQ(d.twist.linear_mps, 0.1);
   EXPECT_DOUBLE_EQ(d.twist.angular_radps, -0.5);
+  CliOptions s;
+  ASSERT_EQ(ParseCli({"--config", "t.yaml", "--robot", "2", "--stop-motors"}, &s), "");
+  EXPECT_TRUE(s.stop_motors);
+  EXPECT_FALSE(s.dry_run);
   CliOptions h;
   EXPECT_EQ(ParseCli({"--help"}, &h), "");
   EXPECT_TRUE(h.help);
@@ -49,6 +60,9 @@ TEST(AgentCli, BadFlagsAndValuesAreNamed) {
             "--twist: expected V_MPS,W_RADPS (two finite numbers), got 'nan,0'");
   EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot", "1", "--dry-run"}),
             "--dry-run and --twist go together");
+  EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot", "1", "--stop-motors", "--dry-run", "--twist",
+                     "0,0"}),
+            "--stop-motors and --dry-run exclude each other");
 }
 
 CliOptions DryRun(const std::string& twist, uint32_t robot = 1) {
@@ -91,6 +105,43 @@ TEST(AgentDryRun, UnknownBusTransportIsNamedWithTheFlag) {
   EXPECT_EQ(err.str(),
             "haul-agent: --can: CAN bus 'udp:x': unknown transport 'udp' (expected "
             "socketcan:IFACE or unixbus:NAME)\n");
+}
+
+// --stop-motors on a real (userspace) bus: another node hears zero speed then idle for both
+// axes, three times.
+TEST(AgentStopMotors, SendsZeroSpeedAndIdleToBothAxesOnTheRobotsBus) {
+  char dir[] = "/tmp/haul-stop-motors.XXXXXX";
+  ASSERT_NE(mkdtemp(dir), nullptr);
+  setenv("HAUL_UNIXBUS_DIR", dir, 1);
+  const std::unique_ptr<can::CanBus> listener = can::OpenCanBus("unixbus:stop");
+  CliOptions o;
+  ASSERT_EQ(ParseCli({"--config", HAUL_TEAM_FILE, "--robot", "2", "--can", "unixbus:stop",
+                      "--stop-motors"},
+                     &o),
+            "");
+  // Read while it sends: a unix datagram socket queues only a few frames.
+  std::vector<can::CanFrame> heard;
+  std::thread reader([&] {
+    can::CanFrame f;
+    while (listener->Receive(&f, 300) == can::ReceiveResult::kFrame) heard.push_back(f);
+  });
+  std::ostringstream out, err;
+  const int status = RunStopMotors(o, out, err);
+  reader.join();
+  ASSERT_EQ(status, 0) << err.str();
+  EXPECT_EQ(out.str(),
+            "haul-agent[2]: --stop-motors: zero speed and idle sent to nodes 3 and 4 on "
+            "unixbus:stop (0 of 12 frames refused)\n");
+  RobotConfig robot2;
+  robot2.can.left_node_id = 3;
+  robot2.can.right_node_id = 4;
+  std::vector<can::CanFrame> want;
+  for (int round = 0; round < 3; ++round) {
+    for (const can::CanFrame& s : Agent::StopFrames(robot2)) want.push_back(s);
+  }
+  EXPECT_EQ(heard, want);
+  unsetenv("HAUL_UNIXBUS_DIR");
+  std::system((std::string("rm -rf ") + dir).c_str());
 }
 
 }  // namespace

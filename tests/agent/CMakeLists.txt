@@ -6,6 +6,12 @@ set_target_properties(haul_agent_check PROPERTIES OUTPUT_NAME haul-agent-check)
 target_link_libraries(haul_agent_check PRIVATE haul::can haul::idl haul::common Threads::Threads)
 haul_warnings(haul_agent_check)
 
+# Plays ODrive axes on a bus and prints what the host sent them (notify, stop and security tests).
+add_executable(haul_odrive_peer odrive_peer.cc)
+set_target_properties(haul_odrive_peer PROPERTIES OUTPUT_NAME haul-odrive-peer)
+target_link_libraries(haul_odrive_peer PRIVATE haul::can haul::common)
+haul_warnings(haul_odrive_peer)
+
 if(HAUL_BUILD_TESTS)
   set(HAUL_AGENT_BEHAVIOUR_ARGS
     ${CMAKE_CURRENT_SOURCE_DIR}/agent_behaviour_test.sh $<TARGET_FILE:haul_agent>
@@ -20,6 +26,21 @@ if(HAUL_BUILD_TESTS)
     COMMAND bash ${PROJECT_SOURCE_DIR}/tests/vcan/run_in_vcan.sh
             bash ${HAUL_AGENT_BEHAVIOUR_ARGS} socketcan:vcan0)
   set_tests_properties(agent_vcan_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 150 LABELS "integration;agent;vcan")
+
+  # What the systemd unit relies on (deploy/systemd/haul-agent@.service): READY=1 and WATCHDOG=1
+  # at the rate WATCHDOG_USEC asks for, none while the process is stopped (real time: alone);
+  # and ExecStopPost's --stop-motors idling both controllers after a SIGKILL.
+  set(HAUL_AGENT_SYSTEMD_ARGS $<TARGET_FILE:haul_agent> $<TARGET_FILE:haul_odrive_peer>
+    $<TARGET_FILE:haul_security_probe> ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml)
+  add_test(NAME agent_watchdog_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/agent_systemd_test.sh
+    watchdog ${HAUL_AGENT_SYSTEMD_ARGS})
+  set_tests_properties(agent_watchdog_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 60
+    LABELS "integration;agent;systemd")
+  add_test(NAME agent_stop_motors_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/agent_systemd_test.sh stop-after-crash
+            ${HAUL_AGENT_SYSTEMD_ARGS})
+  set_tests_properties(agent_stop_motors_test PROPERTIES TIMEOUT 60
+    LABELS "integration;agent;systemd")
 
   # The transports' unit tests again where SocketCAN is real (vcan0); the SocketCAN case fails
   # there rather than skip.

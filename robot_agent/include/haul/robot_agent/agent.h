@@ -74,6 +74,10 @@ class Agent {
 
   // Receive filters for the bus: every frame of the robot's two controllers.
   static std::vector<can::CanFilter> ReceiveFilters(const RobotConfig& robot);
+  // Zero speed then idle for both axes, left then right, whatever state they are in: what
+  // `haul-agent --stop-motors` sends after the agent died (systemd's ExecStopPost=). Throws
+  // std::invalid_argument as the constructor does.
+  static std::vector<can::CanFrame> StopFrames(const RobotConfig& robot);
 
   void Start(int64_t now_ns);
   void OnCommand(const msg::RobotCommand& command, int64_t now_ns);
