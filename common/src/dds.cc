@@ -85,6 +85,7 @@ class Participant::Impl {
       files_ = SecurityFilesFor(security_.dir, security_.role);
       if (security_.check_files) {
         grant_ = CheckSecurityFiles(files_, static_cast<int64_t>(std::time(nullptr)));
+        CheckDomain(files_, grant_, options.domain_id);
       }
       AddSecurityProperties(files_, &qos);
     }
@@ -92,9 +93,9 @@ class Participant::Impl {
     if (participant_ == nullptr && security_.enabled) {
       throw DdsError("dds: Fast DDS refused a secure participant on domain " +
                      std::to_string(options.domain_id) + " as role '" + security_.role +
-                     "' (files in " + security_.dir + "): its SECURITY error above says why; is " +
-                     files_.governance + " made for this domain (haul-security ... --domain " +
-                     std::to_string(options.domain_id) + ")?");
+                     "' (files in " + security_.dir + ")" +
+                     (security_.check_files ? ", although haul's checks of them passed" : "") +
+                     "; Fast DDS's log above may say more");
     }
     if (participant_ == nullptr) {
       throw DdsError("dds: cannot create a participant on domain " +

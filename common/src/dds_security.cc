@@ -203,6 +203,33 @@ std::vector<std::string> Topics(const std::string& grant, const std::string& kin
   return topics;
 }
 
+// The domain ids of every <domains> block: <id>N</id> and <id_range><min>A</min><max>B</max>.
+std::vector<DomainRange> Domains(const std::string& text) {
+  std::vector<DomainRange> out;
+  for (const std::string& block : Matches(text, std::regex("<domains>([\\s\\S]*?)</domains>"))) {
+    for (const std::string& id : Matches(block, std::regex("<id>\\s*([0-9]+)\\s*</id>"))) {
+      const uint32_t v = static_cast<uint32_t>(std::stoul(id));
+      out.push_back({v, v});
+    }
+    const std::regex range("<id_range>\\s*<min>\\s*([0-9]+)\\s*</min>\\s*<max>\\s*([0-9]+)");
+    for (auto it = std::sregex_iterator(block.begin(), block.end(), range);
+         it != std::sregex_iterator(); ++it) {
+      out.push_back({static_cast<uint32_t>(std::stoul((*it)[1].str())),
+                     static_cast<uint32_t>(std::stoul((*it)[2].str()))});
+    }
+  }
+  return out;
+}
+
+std::string DomainList(const std::vector<DomainRange>& domains) {
+  std::string list;
+  for (const DomainRange& d : domains) {
+    list += (list.empty() ? "" : ", ") + std::to_string(d.min) +
+            (d.max == d.min ? "" : ".." + std::to_string(d.max));
+  }
+  return list.empty() ? "none" : list;
+}
+
 Grant ParseGrant(const SecurityFiles& f, const std::string& document, X509* cert) {
   const std::vector<std::string> grants =
       Matches(document, std::regex("<grant\\b[^>]*>([\\s\\S]*?)</grant>"));
@@ -219,6 +246,7 @@ Grant ParseGrant(const SecurityFiles& f, const std::string& document, X509* cert
   }
   g.publish = Topics(grants[0], "publish");
   g.subscribe = Topics(grants[0], "subscribe");
+  g.domains = Domains(grants[0]);
   return g;
 }
 
@@ -258,10 +286,32 @@ Grant CheckSecurityFiles(const SecurityFiles& f, int64_t now_unix_s) {
   CheckValidity(f.certificate, cert.get(), now_unix_s);
   CheckIssuedBy(f, cert.get(), identity_ca.get(), now_unix_s);
   CheckKey(f, cert.get());
-  VerifiedContent(f.governance, f.permissions_ca, permissions_ca.get(), now_unix_s);
+  const std::string governance =
+      VerifiedContent(f.governance, f.permissions_ca, permissions_ca.get(), now_unix_s);
   const std::string permissions =
       VerifiedContent(f.permissions, f.permissions_ca, permissions_ca.get(), now_unix_s);
-  return ParseGrant(f, permissions, cert.get());
+  Grant g = ParseGrant(f, permissions, cert.get());
+  g.governance_domains = Domains(governance);
+  return g;
+}
+
+bool DomainsCover(const std::vector<DomainRange>& domains, uint32_t domain_id) {
+  return std::any_of(domains.begin(), domains.end(), [&](const DomainRange& d) {
+    return d.min <= domain_id && domain_id <= d.max;
+  });
+}
+
+void CheckDomain(const SecurityFiles& f, const Grant& g, uint32_t domain_id) {
+  const std::string fix =
+      " (make it for this domain: haul-security ... --domain " + std::to_string(domain_id) + ")";
+  if (!DomainsCover(g.governance_domains, domain_id)) {
+    Fail(f.governance, "has rules for domain " + DomainList(g.governance_domains) + ", not " +
+                           std::to_string(domain_id) + fix);
+  }
+  if (!DomainsCover(g.domains, domain_id)) {
+    Fail(f.permissions,
+         "grants domain " + DomainList(g.domains) + ", not " + std::to_string(domain_id) + fix);
+  }
 }
 
 bool GrantCovers(const std::vector<std::string>& expressions, const std::string& topic) {

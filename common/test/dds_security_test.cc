@@ -34,7 +34,7 @@ class DdsSecurity : public ::testing::Test {
     ASSERT_NE(mkdtemp(pattern), nullptr);
     g_root = pattern;
     ASSERT_EQ(Shell("bash " HAUL_SECURITY_SCRIPT " team " + g_root +
-                  "/good --domain 5 --robots 1,3 --team t >/dev/null"),
+                    "/good --domain 5 --robots 1,3 --team t >/dev/null"),
               0);
   }
   static void TearDownTestSuite() { Shell("rm -rf " + g_root); }
@@ -96,8 +96,8 @@ TEST_F(DdsSecurity, PermissionsSignedByAnotherCaAreRejected) {
   ASSERT_EQ(Shell("bash " HAUL_SECURITY_SCRIPT " init " + g_root + "/rogue >/dev/null"), 0);
   ASSERT_EQ(
       Shell("openssl smime -sign -text -in " + dir + "/agent-3/permissions.xml -out " + dir +
-          "/agent-3/permissions.p7s -signer " + g_root + "/rogue/permissions_ca.cert.pem -inkey " +
-          g_root + "/rogue/ca/permissions_ca.key.pem"),
+            "/agent-3/permissions.p7s -signer " + g_root +
+            "/rogue/permissions_ca.cert.pem -inkey " + g_root + "/rogue/ca/permissions_ca.key.pem"),
       0);
   EXPECT_EQ(ErrorOf(dir, "agent-3"),
             "DDS Security: " + dir + "/agent-3/permissions.p7s: signature does not verify " +
@@ -110,8 +110,8 @@ TEST_F(DdsSecurity, PermissionsSignedByAnotherCaAreRejected) {
 TEST_F(DdsSecurity, PermissionsSignedByTheParticipantItselfAreRejected) {
   const std::string dir = Copy("self_signed");
   ASSERT_EQ(Shell("openssl smime -sign -text -in " + dir + "/agent-3/permissions.xml -out " + dir +
-                "/agent-3/permissions.p7s -signer " + dir + "/agent-3/cert.pem -inkey " + dir +
-                "/agent-3/key.pem"),
+                  "/agent-3/permissions.p7s -signer " + dir + "/agent-3/cert.pem -inkey " + dir +
+                  "/agent-3/key.pem"),
             0);
   EXPECT_NE(ErrorOf(dir, "agent-3")
                 .find("/agent-3/permissions.p7s: signature does not verify "
@@ -124,8 +124,8 @@ TEST_F(DdsSecurity, AGovernanceChangedAfterSigningIsRejected) {
   const std::string dir = Copy("tampered");
   // Turn encryption off in the signed text, leaving the signature as it was.
   ASSERT_EQ(Shell("sed -i 's|<allow_unauthenticated_participants>false<|"
-                "<allow_unauthenticated_participants>true<|' " +
-                dir + "/governance.p7s"),
+                  "<allow_unauthenticated_participants>true<|' " +
+                  dir + "/governance.p7s"),
             0);
   ASSERT_NE(Read(dir + "/governance.p7s"), Read(g_root + "/good/governance.p7s"));
   EXPECT_EQ(ErrorOf(dir, "agent-3"),
@@ -140,9 +140,9 @@ TEST_F(DdsSecurity, AnExpiredCertificateIsRejected) {
   const std::string a = dir + "/agent-3";
   ASSERT_EQ(
       Shell("openssl req -new -key " + a + "/key.pem -subj /O=haul-t/CN=agent-3 -out " + a +
-          "/c.csr && openssl x509 -req -in " + a + "/c.csr -CA " + dir +
-          "/identity_ca.cert.pem -CAkey " + dir +
-          "/ca/identity_ca.key.pem -set_serial 77 -days -1 -out " + a + "/cert.pem 2>/dev/null"),
+            "/c.csr && openssl x509 -req -in " + a + "/c.csr -CA " + dir +
+            "/identity_ca.cert.pem -CAkey " + dir +
+            "/ca/identity_ca.key.pem -set_serial 77 -days -1 -out " + a + "/cert.pem 2>/dev/null"),
       0);
   const std::string error = ErrorOf(dir, "agent-3");
   EXPECT_EQ(error.rfind("DDS Security: " + a + "/cert.pem: certificate expired on ", 0), 0u)
@@ -163,10 +163,10 @@ TEST_F(DdsSecurity, ACertificateBeforeItsTimeIsRejected) {
 TEST_F(DdsSecurity, ACertificateOfAnotherIdentityCaIsRejected) {
   const std::string dir = Copy("foreign_cert");
   ASSERT_EQ(Shell("bash " HAUL_SECURITY_SCRIPT " team " + g_root +
-                "/foreign --domain 5 --robots 3 --team t >/dev/null"),
+                  "/foreign --domain 5 --robots 3 --team t >/dev/null"),
             0);
   ASSERT_EQ(Shell("cp " + g_root + "/foreign/agent-3/cert.pem " + g_root +
-                "/foreign/agent-3/key.pem " + dir + "/agent-3/"),
+                  "/foreign/agent-3/key.pem " + dir + "/agent-3/"),
             0);
   EXPECT_EQ(ErrorOf(dir, "agent-3"),
             "DDS Security: " + dir + "/agent-3/cert.pem: not a certificate of the identity CA " +
@@ -178,8 +178,8 @@ TEST_F(DdsSecurity, AnotherRolesKeyOrPermissionsAreRejected) {
   ASSERT_EQ(Shell("cp " + dir + "/agent-1/key.pem " + dir + "/agent-3/key.pem"), 0);
   EXPECT_EQ(ErrorOf(dir, "agent-3"), "DDS Security: " + dir + "/agent-3/key.pem: not the private " +
                                          "key of " + dir + "/agent-3/cert.pem");
-  ASSERT_EQ(Shell("cp " + g_root + "/good/agent-3/key.pem " + dir + "/agent-3/key.pem && cp " + dir +
-                "/agent-1/permissions.p7s " + dir + "/agent-3/permissions.p7s"),
+  ASSERT_EQ(Shell("cp " + g_root + "/good/agent-3/key.pem " + dir + "/agent-3/key.pem && cp " +
+                  dir + "/agent-1/permissions.p7s " + dir + "/agent-3/permissions.p7s"),
             0);
   EXPECT_EQ(ErrorOf(dir, "agent-3"),
             "DDS Security: " + dir +
@@ -197,6 +197,35 @@ TEST_F(DdsSecurity, OneCaForIdentitiesAndPermissionsIsRefused) {
                 "makes them)");
 }
 
+// The folder is made for one domain; a team file on another is told so, file named.
+TEST_F(DdsSecurity, FilesOfAnotherDomainAreNamed) {
+  const SecurityFiles f = SecurityFilesFor(g_root + "/good", "agent-3");
+  const Grant g = CheckSecurityFiles(f, std::time(nullptr));
+  EXPECT_TRUE(DomainsCover(g.domains, 5));
+  EXPECT_TRUE(DomainsCover(g.governance_domains, 5));
+  EXPECT_FALSE(DomainsCover(g.domains, 6));
+  EXPECT_NO_THROW(CheckDomain(f, g, 5));
+  try {
+    CheckDomain(f, g, 7);
+    FAIL() << "expected an error";
+  } catch (const DdsError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "DDS Security: " + f.governance +
+                  ": has rules for domain 5, not 7 (make it for this domain: haul-security ... "
+                  "--domain 7)");
+  }
+  Grant ranged = g;
+  ranged.governance_domains = {{0, 10}};
+  try {
+    CheckDomain(f, ranged, 7);
+    FAIL() << "expected an error";
+  } catch (const DdsError& e) {
+    EXPECT_EQ(std::string(e.what()), "DDS Security: " + f.permissions +
+                                         ": grants domain 5, not 7 (make it for this domain: "
+                                         "haul-security ... --domain 7)");
+  }
+}
+
 // The Participant runs the checks before Fast DDS sees the files; good files make a secure
 // participant.
 TEST_F(DdsSecurity, TheParticipantChecksTheFilesFirst) {
@@ -205,7 +234,7 @@ TEST_F(DdsSecurity, TheParticipantChecksTheFilesFirst) {
   o.domain_id = 5;
   o.security = {true, Copy("participant_one_ca"), "agent-3"};
   ASSERT_EQ(Shell("cp " + o.security.dir + "/identity_ca.cert.pem " + o.security.dir +
-                "/permissions_ca.cert.pem"),
+                  "/permissions_ca.cert.pem"),
             0);
   try {
     Participant p(o);
@@ -214,6 +243,9 @@ TEST_F(DdsSecurity, TheParticipantChecksTheFilesFirst) {
     EXPECT_NE(std::string(e.what()).find("CVE-2023-24010"), std::string::npos) << e.what();
   }
   o.security.dir = g_root + "/good";
+  o.domain_id = 6;
+  EXPECT_THROW(Participant{o}, DdsError) << "the folder is made for domain 5";
+  o.domain_id = 5;
   Participant p(o);
   EXPECT_TRUE(p.security().enabled);
   EXPECT_EQ(p.security().role, "agent-3");

@@ -33,11 +33,20 @@ SecurityFiles SecurityFilesFor(const std::string& dir, const std::string& role);
 // The files that every role of a security folder needs (checked when a team file is loaded).
 std::vector<std::string> SharedSecurityFiles(const std::string& dir);
 
-// What a checked permissions document grants (from its first grant).
+// DDS domain ids as a governance or permissions document lists them: single ids and ranges.
+struct DomainRange {
+  uint32_t min = 0;
+  uint32_t max = 0;
+};
+
+// What a checked permissions document grants (from its first grant), and the domains its
+// governance rules cover.
 struct Grant {
   std::string subject_name;            // as written, e.g. "CN=agent-3,O=haul square4"
   std::vector<std::string> publish;    // topic expressions (fnmatch), e.g. "haul/robot/3/status"
   std::vector<std::string> subscribe;  // topic expressions
+  std::vector<DomainRange> domains;    // of the grant's allow rules
+  std::vector<DomainRange> governance_domains;  // of the governance's domain rules
 };
 
 // Checks `files` as Fast DDS would and more, at time `now_unix_s`, and returns the grant of the
@@ -54,5 +63,10 @@ Grant CheckSecurityFiles(const SecurityFiles& files, int64_t now_unix_s);
 
 // True when `topic` matches one of the topic expressions (fnmatch, as Fast DDS matches them).
 bool GrantCovers(const std::vector<std::string>& expressions, const std::string& topic);
+bool DomainsCover(const std::vector<DomainRange>& domains, uint32_t domain_id);
+
+// Throws DdsError naming the file when the governance or the permissions of `grant` do not
+// cover `domain_id` (they are made for one domain: haul-security ... --domain ID).
+void CheckDomain(const SecurityFiles& files, const Grant& grant, uint32_t domain_id);
 
 }  // namespace haul::dds
