@@ -5,3 +5,16 @@ add_executable(haul_security_probe probe.cc)
 set_target_properties(haul_security_probe PROPERTIES OUTPUT_NAME haul-security-probe)
 target_link_libraries(haul_security_probe PRIVATE haul::idl haul::common)
 haul_warnings(haul_security_probe)
+
+if(HAUL_BUILD_TESTS)
+  # Who may drive robot 1 and publish mocap with DDS Security on (no certificate, robot 3's
+  # certificate with its own, a rogue CA's and self-signed permissions; the planner as the
+  # control), and bad files refused with an error naming them. Real time: alone.
+  add_test(NAME security_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security_test.sh $<TARGET_FILE:haul_agent>
+            $<TARGET_FILE:haul_odrive_peer> $<TARGET_FILE:haul_security_probe>
+            ${PROJECT_SOURCE_DIR}/deploy/security/haul-security
+            ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml)
+  set_tests_properties(security_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120
+    LABELS "integration;security")
+endif()
