@@ -169,6 +169,10 @@ Participant::Participant(const ParticipantOptions& options)
 Participant::~Participant() = default;
 const std::string& Participant::profiles_file() const { return impl_->profiles_file(); }
 const SecurityOptions& Participant::security() const { return impl_->security(); }
+std::string Participant::SecuritySummary() const {
+  const SecurityOptions& s = security();
+  return s.enabled ? "DDS Security on, as " + s.role + " (" + s.dir + ")" : "DDS Security off";
+}
 
 namespace {
 

@@ -149,7 +149,8 @@ class Publishing {
             haul::ParticipantOptionsFor(team, haul::dds::kBridgeRole, "haul-mocap-bridge")),
         publisher_(participant_),
         mapper_(team, {up, Log}) {
-    Log("mocap frame writer QoS: " + publisher_.QosSummary());
+    Log("mocap frame writer QoS: " + publisher_.QosSummary() + "; " +
+        participant_.SecuritySummary());
   }
 
   void Publish(const haul::mocap::FrameSource& source) {

@@ -233,15 +233,15 @@ int Run(const Args& args, const haul::TeamConfig& config, OnlineController& cont
       participant, robot_ids, [&store](const haul::msg::RobotStatus& s) { store.OnStatus(s); },
       status_events);
   std::fprintf(stderr,
-               "haul-planner: team %s, %zu robots, domain %u, profiles %s\n"
+               "haul-planner: team %s, %zu robots, domain %u, profiles %s, %s\n"
                "haul-planner: command writer QoS: %s\n"
                "haul-planner: mocap reader QoS: %s\n"
                "haul-planner: status reader QoS: %s\n",
                config.team_name.c_str(), config.robots.size(), po.domain_id,
                participant.profiles_file().empty() ? "(none: Fast DDS defaults)"
                                                    : participant.profiles_file().c_str(),
-               commands.QosSummary().c_str(), mocap.QosSummary().c_str(),
-               statuses.QosSummary().c_str());
+               participant.SecuritySummary().c_str(), commands.QosSummary().c_str(),
+               mocap.QosSummary().c_str(), statuses.QosSummary().c_str());
   const LoopStats stats =
       RunLoop(args, config.planner.control_rate_hz, &controller, {commands, status, store});
   stats.Print(controller.solves());

@@ -104,7 +104,7 @@ class Process {
     msg::Subscriber<msg::RobotCommand> commands(
         participant, [this](const msg::RobotCommand& c) { OnCommand(c); },
         {msg::RobotCommandTopic(r.id)}, events);
-    Say("command reader QoS: " + commands.QosSummary());
+    Say("command reader QoS: " + commands.QosSummary() + "; " + participant.SecuritySummary());
 
     std::thread reader([this] { ReadBus(); });
     const int status_code = Loop(status);

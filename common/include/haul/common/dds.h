@@ -73,6 +73,8 @@ class Participant {
   const std::string& profiles_file() const;
   // The security options in force ("enabled" false when DDS Security is off).
   const SecurityOptions& security() const;
+  // For the log at start: "DDS Security on, as planner (/etc/haul/security)" or "... off".
+  std::string SecuritySummary() const;
 
   class Impl;
   Impl& impl() { return *impl_; }
