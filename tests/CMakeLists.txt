@@ -30,3 +30,10 @@ add_subdirectory(planner)
 add_subdirectory(sim)
 add_subdirectory(e2e)
 add_subdirectory(security)
+
+if(HAUL_BUILD_TESTS)
+  # `cmake --install` to a temporary prefix; every systemd unit through systemd-analyze verify.
+  add_test(NAME deploy_install_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/deploy_install_test.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(deploy_install_test PROPERTIES TIMEOUT 60 LABELS "deploy;systemd")
+endif()

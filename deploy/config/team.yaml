@@ -14,6 +14,14 @@ payload:
 dds:
   domain_id: 0                 # 0..232; every process of one team uses the same domain
   profiles_file: ../dds/haul_profiles.xml   # QoS profiles; relative to this file
+  participant_profile: haul_participant     # in profiles_file: haul_participant (LAN),
+                               #   haul_participant_loopback (one host), or
+                               #   haul_participant_discovery_client (via a Discovery Server)
+  security:                    # DDS Security for every process (deploy/security/README.md)
+    enabled: false             # true: authenticated, encrypted, access-controlled DDS
+    dir: ../security           # relative to this file: haul-security team makes it; each
+                               #   process uses its role's identity in it (planner/, bridge/,
+                               #   monitor/, agent-<id>/)
 
 mocap:                          # haul-mocap-bridge: how to reach OptiTrack Motive (NatNet)
   source: natnet:multicast      # default --source: natnet:multicast | natnet:unicast[:HOST] |
