@@ -170,7 +170,7 @@ struct LoopStats {
 };
 
 struct Io {
-  haul::msg::Publisher<haul::msg::RobotCommand>& commands;
+  haul::msg::TeamCommandPublisher& commands;
   haul::msg::Publisher<haul::msg::PlanStatus>& status;
   const InputStore& inputs;
 };
@@ -239,35 +239,36 @@ LoopStats RunLoop(const Args& args, double rate_hz, OnlineController* controller
 }
 
 int Run(const Args& args, const haul::TeamConfig& config, OnlineController& controller) {
-  haul::dds::ParticipantOptions po;
-  po.domain_id = args.domain_id >= 0 ? static_cast<uint32_t>(args.domain_id) : config.dds.domain_id;
-  po.profiles_file = config.dds.profiles_file;
-  po.name = "haul-planner " + config.team_name;
+  haul::dds::ParticipantOptions po = haul::ParticipantOptionsFor(
+      config, haul::dds::kPlannerRole, "haul-planner " + config.team_name);
+  if (args.domain_id >= 0) po.domain_id = static_cast<uint32_t>(args.domain_id);
   haul::dds::Participant participant(po);
   const haul::MonotonicClock mono;
   InputStore store(mono);
-  haul::msg::Publisher<haul::msg::RobotCommand> commands(participant);
+  std::vector<uint32_t> robot_ids;
+  for (const haul::RobotConfig& r : config.robots) robot_ids.push_back(r.id);
+  haul::msg::TeamCommandPublisher commands(participant, robot_ids);
   haul::msg::Publisher<haul::msg::PlanStatus> status(participant);
-  haul::dds::ReaderEvents status_events;
-  status_events.on_liveliness_changed = [](int alive, int not_alive) {
-    std::fprintf(stderr, "haul-planner: RobotStatus writers alive %d, not alive %d\n", alive,
-                 not_alive);
+  haul::msg::TeamStatusEvents status_events;
+  status_events.on_liveliness_changed = [](uint32_t id, int alive, int not_alive) {
+    std::fprintf(stderr, "haul-planner: robot %u RobotStatus writers alive %d, not alive %d\n", id,
+                 alive, not_alive);
   };
   haul::msg::Subscriber<haul::msg::MocapFrame> mocap(
       participant, [&store](const haul::msg::MocapFrame& f) { store.OnMocap(f); });
-  haul::msg::Subscriber<haul::msg::RobotStatus> statuses(
-      participant, [&store](const haul::msg::RobotStatus& s) { store.OnStatus(s); }, {},
+  haul::msg::TeamStatusSubscriber statuses(
+      participant, robot_ids, [&store](const haul::msg::RobotStatus& s) { store.OnStatus(s); },
       status_events);
   std::fprintf(stderr,
-               "haul-planner: team %s, %zu robots, domain %u, profiles %s\n"
+               "haul-planner: team %s, %zu robots, domain %u, profiles %s, %s\n"
                "haul-planner: command writer QoS: %s\n"
                "haul-planner: mocap reader QoS: %s\n"
                "haul-planner: status reader QoS: %s\n",
                config.team_name.c_str(), config.robots.size(), po.domain_id,
                participant.profiles_file().empty() ? "(none: Fast DDS defaults)"
                                                    : participant.profiles_file().c_str(),
-               commands.QosSummary().c_str(), mocap.QosSummary().c_str(),
-               statuses.QosSummary().c_str());
+               participant.SecuritySummary().c_str(), commands.QosSummary().c_str(),
+               mocap.QosSummary().c_str(), statuses.QosSummary().c_str());
   std::fprintf(stderr, "haul-planner: warm-up solves took %.1f ms\n", controller.WarmUp());
   const LoopStats stats =
       RunLoop(args, config.planner.control_rate_hz, &controller, {commands, status, store});
@@ -275,6 +276,12 @@ int Run(const Args& args, const haul::TeamConfig& config, OnlineController& cont
   if (store.rejected_statuses() > 0) {
     std::fprintf(stderr, "haul-planner: %llu malformed RobotStatus samples were dropped\n",
                  static_cast<unsigned long long>(store.rejected_statuses()));
+  }
+  if (statuses.MisaddressedSamples() > 0) {
+    std::fprintf(stderr,
+                 "haul-planner: %llu RobotStatus samples named another robot than their topic's "
+                 "and were dropped\n",
+                 static_cast<unsigned long long>(statuses.MisaddressedSamples()));
   }
   std::fprintf(stderr, "haul-planner: exit %d: %s\n", controller.exit_code(),
                controller.exit_message().c_str());

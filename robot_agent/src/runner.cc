@@ -93,20 +93,18 @@ class Process {
     bus_ = can::OpenCanBus(loaded_.bus, bus_options);
     agent_ = std::make_unique<Agent>(r, *bus_, wall_);
 
-    dds::ParticipantOptions p;
-    p.domain_id = loaded_.team.dds.domain_id;
-    p.profiles_file = loaded_.team.dds.profiles_file;
-    p.name = "haul-agent-" + std::to_string(r.id);
-    dds::Participant participant(p);
-    msg::Publisher<msg::RobotStatus> status(participant);
+    dds::Participant participant(ParticipantOptionsFor(loaded_.team, dds::AgentRole(r.id),
+                                                       "haul-agent-" + std::to_string(r.id)));
+    msg::Publisher<msg::RobotStatus> status(participant, {msg::RobotStatusTopic(r.id)});
     dds::ReaderEvents events;
     events.on_liveliness_changed = [this](int alive, int) {
       agent_->OnPlannerLiveliness(alive, mono_.NowNs());
     };
     events.on_deadline_missed = [this](uint32_t) { agent_->OnDeadlineMissed(); };
     msg::Subscriber<msg::RobotCommand> commands(
-        participant, [this](const msg::RobotCommand& c) { OnCommand(c); }, {}, events);
-    Say("command reader QoS: " + commands.QosSummary());
+        participant, [this](const msg::RobotCommand& c) { OnCommand(c); },
+        {msg::RobotCommandTopic(r.id)}, events);
+    Say("command reader QoS: " + commands.QosSummary() + "; " + participant.SecuritySummary());
 
     std::thread reader([this] { ReadBus(); });
     const int status_code = Loop(status);
@@ -331,6 +329,33 @@ int RunDryRun(const CliOptions& options, std::ostream& out, std::ostream& err) {
   const std::string interface = spec.transport == "socketcan" ? spec.name : loaded.bus;
   for (const can::CanFrame& f : frames) out << can::CandumpLogLine(0.0, interface, f) << "\n";
   return 0;
+}
+
+int RunStopMotors(const CliOptions& options, std::ostream& out, std::ostream& err) {
+  Loaded loaded;
+  if (!Load(options, &loaded, err)) return 2;
+  const RobotConfig& r = loaded.robot;
+  try {
+    const std::vector<can::CanFrame> frames = Agent::StopFrames(r);
+    can::CanBusOptions bus_options;
+    bus_options.filters = {{0x7FF, 0x7FF}};  // sends only: receive (almost) nothing
+    bus_options.error_frames = false;
+    const std::unique_ptr<can::CanBus> bus = can::OpenCanBus(loaded.bus, bus_options);
+    // Three rounds: a controller that missed one (busy bus, still booting) gets the next.
+    int refused = 0;
+    for (int round = 0; round < 3; ++round) {
+      if (round > 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      for (const can::CanFrame& f : frames) refused += bus->Send(f) != can::SendResult::kOk;
+    }
+    out << "haul-agent[" << r.id << "]: --stop-motors: zero speed and idle sent to nodes "
+        << r.can.left_node_id << " and " << r.can.right_node_id << " on " << loaded.bus << " ("
+        << refused << " of " << 3 * frames.size() << " frames refused"
+        << (refused > 0 ? ": " + bus->last_error() : std::string()) << ")\n";
+    return refused == 0 ? 0 : 1;
+  } catch (const std::exception& e) {
+    err << "haul-agent: --stop-motors: " << e.what() << "\n";
+    return 1;
+  }
 }
 
 }  // namespace haul::agent

@@ -2,6 +2,7 @@
 //
 //   haul-dds-smoke --role planner --robots 1,2 --count 5 [--profiles FILE] [--timeout-s 20]
 //   haul-dds-smoke --role agent --robot-id 1 --count 5 [--profiles FILE] [--timeout-s 20]
+//   (and --domain ID, --participant-profile NAME of the profiles file)
 //
 // The planner sends `count` commands to each robot (one every 50 ms, sequence 1..count) and
 // waits until every robot has echoed the last sequence in its RobotStatus. The agent checks
@@ -9,6 +10,7 @@
 // Both print one line per message sent and received, and exit 0 on success, 1 on timeout,
 // 2 on bad arguments. Used by the cross-process test and by deploy/demo.sh.
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -36,6 +38,7 @@ struct Args {
   int count = 5;
   double timeout_s = 20.0;
   std::string profiles;
+  std::string participant_profile = "haul_participant";
   uint32_t domain_id = 0;
 };
 
@@ -44,7 +47,8 @@ struct Args {
                "haul-dds-smoke: %s\n"
                "usage: haul-dds-smoke --role planner --robots ID[,ID...] [options]\n"
                "       haul-dds-smoke --role agent --robot-id ID [options]\n"
-               "options: --count N (5)  --timeout-s S (20)  --profiles FILE  --domain ID (0)\n",
+               "options: --count N (5)  --timeout-s S (20)  --profiles FILE  --domain ID (0)\n"
+               "         --participant-profile NAME (haul_participant)\n",
                error.c_str());
   std::exit(2);
 }
@@ -81,6 +85,8 @@ Args Parse(int argc, char** argv) {
       a.timeout_s = static_cast<double>(ParseInt(flag, value, 1, 3600));
     } else if (flag == "--profiles") {
       a.profiles = value;
+    } else if (flag == "--participant-profile") {
+      a.participant_profile = value;
     } else if (flag == "--domain") {
       a.domain_id = static_cast<uint32_t>(ParseInt(flag, value, 0, 232));
     } else {
@@ -98,9 +104,9 @@ int RunPlanner(const Args& args, haul::dds::Participant& participant) {
   haul::MonotonicClock mono;
   std::mutex mutex;
   std::map<uint32_t, uint64_t> echoed;  // robot id -> last sequence seen in its status
-  haul::msg::Publisher<haul::msg::RobotCommand> commands(participant);
-  haul::msg::Subscriber<haul::msg::RobotStatus> statuses(
-      participant, [&](const haul::msg::RobotStatus& s) {
+  haul::msg::TeamCommandPublisher commands(participant, args.robots);
+  haul::msg::TeamStatusSubscriber statuses(
+      participant, args.robots, [&](const haul::msg::RobotStatus& s) {
         const std::string problem = haul::msg::CheckRobotStatus(s);
         std::lock_guard<std::mutex> lock(mutex);
         if (!problem.empty()) {
@@ -126,7 +132,10 @@ int RunPlanner(const Args& args, haul::dds::Participant& participant) {
   while (!g_stop && mono.NowNs() < deadline && !all_echoed()) {
     // Wait until every agent's reader is matched before the first command; after the last
     // sequence keep re-sending it until every robot has echoed it.
-    if (commands.MatchedReaders() < static_cast<int>(args.robots.size())) {
+    const bool all_matched = std::all_of(args.robots.begin(), args.robots.end(), [&](uint32_t id) {
+      return commands.MatchedReaders(id) > 0;
+    });
+    if (!all_matched) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       continue;
     }
@@ -158,22 +167,25 @@ int RunPlanner(const Args& args, haul::dds::Participant& participant) {
 int RunAgent(const Args& args, haul::dds::Participant& participant) {
   haul::WallClock wall;
   haul::MonotonicClock mono;
-  haul::msg::Publisher<haul::msg::RobotStatus> status(participant);
+  haul::msg::Publisher<haul::msg::RobotStatus> status(
+      participant, haul::msg::TopicOptions{haul::msg::RobotStatusTopic(args.robot_id)});
   std::atomic<uint64_t> last_sequence{0};
   haul::msg::Subscriber<haul::msg::RobotCommand> commands(
-      participant, [&](const haul::msg::RobotCommand& c) {
+      participant,
+      [&](const haul::msg::RobotCommand& c) {
         if (c.robot_id != args.robot_id) return;
         const std::string problem = haul::msg::CheckRobotCommand(c);
         if (!problem.empty()) {
           std::printf("agent %u: rejected command: %s\n", args.robot_id, problem.c_str());
           return;
         }
-        std::printf("agent %u: received command sequence %llu mode %s linear %.2f\n",
-                    args.robot_id, static_cast<unsigned long long>(c.sequence_number),
-                    haul::msg::ToString(c.mode), c.twist.linear_mps);
+        std::printf("agent %u: received command sequence %llu mode %s linear %.2f\n", args.robot_id,
+                    static_cast<unsigned long long>(c.sequence_number), haul::msg::ToString(c.mode),
+                    c.twist.linear_mps);
         std::fflush(stdout);
         if (c.sequence_number > last_sequence) last_sequence = c.sequence_number;
-      });
+      },
+      haul::msg::TopicOptions{haul::msg::RobotCommandTopic(args.robot_id)});
   std::printf("agent %u: command reader QoS: %s\n", args.robot_id, commands.QosSummary().c_str());
   const int64_t deadline = mono.NowNs() + static_cast<int64_t>(args.timeout_s * 1e9);
   uint64_t reported = 0;
@@ -213,6 +225,7 @@ int main(int argc, char** argv) {
   try {
     haul::dds::ParticipantOptions options;
     options.profiles_file = args.profiles;
+    options.participant_profile = args.participant_profile;
     options.domain_id = args.domain_id;
     options.name = "haul-dds-smoke-" + args.role;
     haul::dds::Participant participant(options);
