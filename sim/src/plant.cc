@@ -170,6 +170,12 @@ void Plant::Impl::Apply(const PlantEvent& e) {
       axis.SetAxisError(e.axis_error, now_ns, &log);
       break;
     }
+    case PlantEventType::kRobotRemoved:
+      for (size_t i = 0; i < team.robots.size(); ++i) {
+        if (team.robots[i].id == e.robot_id) sim.Remove(i);
+      }
+      log.Add(now_ns, "event robot_removed robot=" + std::to_string(e.robot_id));
+      break;
     case PlantEventType::kMocapDropout:
     case PlantEventType::kCanFlood:
     case PlantEventType::kCanDrop:

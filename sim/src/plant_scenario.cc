@@ -20,6 +20,7 @@ constexpr planner::NamedValue<PlantEventType> kEventTypes[] = {
     {PlantEventType::kMocapDropout, "mocap_dropout"},
     {PlantEventType::kCanFlood, "can_flood"},
     {PlantEventType::kCanDrop, "can_drop"},
+    {PlantEventType::kRobotRemoved, "robot_removed"},
 };
 constexpr planner::NamedValue<WheelSide> kSides[] = {{WheelSide::kLeft, "left"},
                                                      {WheelSide::kRight, "right"}};
@@ -145,13 +146,17 @@ PlantMotorOptions ReadMotors(const YamlNode& root) {
   return m;
 }
 
-void ReadController(const YamlNode& e, const TeamConfig& team, PlantEvent* event) {
+void ReadRobot(const YamlNode& e, const TeamConfig& team, PlantEvent* event) {
   const YamlNode robot = e.Child("robot");
   const int64_t id = robot.AsInteger();
   if (id < 1 || !team.FindRobot(static_cast<uint32_t>(id))) {
     robot.Fail("no robot " + robot.Describe() + " in " + team.source);
   }
   event->robot_id = static_cast<uint32_t>(id);
+}
+
+void ReadController(const YamlNode& e, const TeamConfig& team, PlantEvent* event) {
+  ReadRobot(e, team, event);
   event->side = ParseNamed(e.Child("side"), WheelSideFromName);
 }
 
@@ -206,6 +211,10 @@ void ReadEventFields(const YamlNode& e, const TeamConfig& team, PlantEvent* ev) 
       if (!e.Has("fraction")) e.Child("fraction");  // "missing required key"
       ev->fraction = ReadFraction(e, "fraction", 0.0, true);
       ev->duration_s = e.PositiveNumber("duration_s");
+      break;
+    case PlantEventType::kRobotRemoved:
+      e.ExpectKeys({"time_s", "type", "robot"});
+      ReadRobot(e, team, ev);
       break;
   }
 }

@@ -2,6 +2,7 @@
 
 #include "haul/planner/checks.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -80,6 +81,7 @@ TeamSim::TeamSim(std::vector<planner::RobotSpec> robots, const Pose2& X_WP_start
     X_WR_.push_back({p.x_m, p.y_m, yaws.empty() ? X_WP_start.yaw_rad : WrapAngle(yaws[i])});
   }
   actual_.assign(robots_.size(), {});
+  carried_.assign(robots_.size(), true);
 }
 
 void TeamSim::Drive(const std::vector<planner::WheelSpeeds>& commands, double duration_s) {
@@ -117,7 +119,25 @@ void TeamSim::Step(const std::vector<planner::WheelSpeeds>& commands, double dt_
   ApplyDisturbanceIfDue();
 }
 
-void TeamSim::FitPayload() { X_WP_ = FitRigid(robots_, X_WR_, X_WP_.yaw_rad); }
+void TeamSim::FitPayload() {
+  if (std::find(carried_.begin(), carried_.end(), false) == carried_.end()) {
+    X_WP_ = FitRigid(robots_, X_WR_, X_WP_.yaw_rad);
+    return;
+  }
+  std::vector<planner::RobotSpec> robots;
+  std::vector<Pose2> poses;
+  for (size_t i = 0; i < robots_.size(); ++i) {
+    if (!carried_[i]) continue;
+    robots.push_back(robots_[i]);
+    poses.push_back(X_WR_[i]);
+  }
+  if (!robots.empty()) X_WP_ = FitRigid(robots, poses, X_WP_.yaw_rad);
+}
+
+void TeamSim::Remove(size_t robot) {
+  carried_.at(robot) = false;
+  FitPayload();
+}
 
 void TeamSim::ApplyDisturbanceIfDue() {
   if (!options_.disturbance || disturbance_applied_ || time_s_ < options_.disturbance->time_s) {

@@ -23,7 +23,8 @@ std::string ErrorOf(const std::string& yaml, const TeamConfig& team = TwoRobots(
 TEST(PlantScenario, NamesRoundTrip) {
   for (const auto type :
        {PlantEventType::kPush, PlantEventType::kControllerSilent, PlantEventType::kControllerError,
-        PlantEventType::kMocapDropout, PlantEventType::kCanFlood, PlantEventType::kCanDrop}) {
+        PlantEventType::kMocapDropout, PlantEventType::kCanFlood, PlantEventType::kCanDrop,
+        PlantEventType::kRobotRemoved}) {
     EXPECT_EQ(PlantEventTypeFromName(PlantEventTypeName(type)), type);
   }
   for (const auto side : {WheelSide::kLeft, WheelSide::kRight}) {
@@ -106,6 +107,13 @@ TEST(PlantScenario, RejectsBadFilesNamingTheField) {
   EXPECT_NE(ErrorOf("start: [0, 0, 0]\n"
                     "events: [{time_s: 1, type: controller_silent, robot: 9, side: left}]\n")
                 .find("events[0].robot: no robot 9 in team.yaml"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("start: [0, 0, 0]\nevents: [{time_s: 1, type: robot_removed, robot: 9}]\n")
+                .find("events[0].robot: no robot 9 in team.yaml"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("start: [0, 0, 0]\n"
+                    "events: [{time_s: 1, type: robot_removed, robot: 1, side: left}]\n")
+                .find("side"),
             std::string::npos);
   EXPECT_NE(ErrorOf("start: [0, 0, 0]\n"
                     "events: [{time_s: 1, type: controller_silent, robot: 1, side: middle}]\n")

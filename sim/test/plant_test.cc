@@ -251,6 +251,25 @@ TEST(PlantMotion, APivotTurnsInPlace) {
   EXPECT_NEAR(X.yaw_rad, 2 * 2.0 * 0.033 / 0.287 * 1.0, 3e-3);  // 2 r w / L t
 }
 
+TEST(PlantMotion, ARemovedRobotNoLongerCarriesThePayload) {
+  PlantDriver d("events: [{time_s: 0.5, type: robot_removed, robot: 7}]\n");
+  d.CloseLoops();
+  // After its removal robot 7 (config index 1) reverses on its own wheels while robot 1 drives
+  // forward: the payload goes with robot 1, which alone carries it now.
+  d.RunTo(1500 * kMs, [&](int64_t t_ns) {
+    const double w = t_ns >= 500 * kMs ? 5.0 : 0.0;
+    d.Wheels(0, w, w);
+    d.Wheels(1, -w, -w);
+  });
+  EXPECT_TRUE(d.LogHas("0.500 event robot_removed robot=7"));
+  const PlantTruth truth = d.plant_.Truth();
+  const double travelled = 5.0 * 0.033 * 1.0;
+  EXPECT_NEAR(truth.robots_W[0].x_m, 1.0 + travelled, 2e-3);
+  EXPECT_NEAR(truth.robots_W[1].x_m, -1.0 - travelled, 2e-3);
+  EXPECT_NEAR(truth.payload_W.x_m, travelled, 2e-3);  // not dragged back by robot 7
+  EXPECT_NEAR(truth.payload_W.yaw_rad, 0.0, 1e-9);
+}
+
 TEST(PlantMotion, APushMovesThePayloadByTheVector) {
   PlantDriver d("events: [{time_s: 0.5, type: push, dx_m: 0.1, dy_m: -0.4}]\n");
   d.RunTo(499 * kMs);

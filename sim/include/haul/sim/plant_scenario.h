@@ -24,6 +24,7 @@ enum class PlantEventType {
   kMocapDropout,      // no NatNet frame is sent for duration_s
   kCanFlood,          // foreign frames at rate_hz for duration_s
   kCanDrop,           // each of the sim's frames (both ways) lost with `fraction` for duration_s
+  kRobotRemoved,      // one robot is taken out from under the payload: the others carry it
 };
 // "push", "controller_silent", ...; FromName throws std::invalid_argument listing the names.
 std::string_view PlantEventTypeName(PlantEventType type);
@@ -39,7 +40,7 @@ struct PlantEvent {
   double time_s = 0.0;
   PlantEventType type = PlantEventType::kPush;
   Vec2 push_W;            // push
-  uint32_t robot_id = 0;  // controller_silent, controller_error
+  uint32_t robot_id = 0;  // controller_silent, controller_error, robot_removed
   WheelSide side = WheelSide::kLeft;
   uint32_t axis_error = 0;  // controller_error: ODrive axis error bits, non-zero
   // mocap_dropout, can_flood, can_drop: how long; controller_silent: 0 = for good.

@@ -49,6 +49,11 @@ class TeamSim {
   void Drive(const std::vector<planner::WheelSpeeds>& commands, double duration_s);
   // Shifts the payload and every robot by `shift_W` at once (a push), now.
   void Push(const Vec2& shift_W);
+  // Takes robot i out from under the payload (as an operator lifts a failed robot away): from
+  // now on the payload is the rigid fit of the other robots' offsets, and robot i still moves on
+  // its own wheels. With no robot left under it the payload stays where it is.
+  void Remove(size_t robot);
+  bool carries(size_t robot) const { return carried_.at(robot); }
 
   const Pose2& payload_W() const { return X_WP_; }
   const std::vector<Pose2>& robots_W() const { return X_WR_; }
@@ -67,6 +72,7 @@ class TeamSim {
   TeamSimOptions options_;
   std::vector<Pose2> X_WR_;
   std::vector<planner::WheelSpeeds> actual_;  // wheel speeds after lag
+  std::vector<bool> carried_;                 // robot i is under the payload
   Pose2 X_WP_;
   double time_s_ = 0.0;
   bool disturbance_applied_ = false;
