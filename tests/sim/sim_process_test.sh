@@ -143,6 +143,8 @@ for pattern in "axis_state robot=1 side=left node=1 state=closed_loop_control pr
                "event mocap_dropout duration_s=0.5" "event_end mocap_dropout"; do
   grep -q "$pattern" "$work/events.log" || fail "events log lacks '$pattern'"
 done
+head -1 "$work/events.log" | grep -Eq "^0\.000 start wall_ns=[0-9]{19}$" ||
+  fail "the events log does not start with time 0 on the wall clock"
 grep -q "flood 1000," "$work/sim.log" || fail "the flood did not send 1000 frames"
 head -1 "$work/trace.csv" | grep -qx "frame_number,send_wall_ns" || fail "trace header"
 awk -F, 'NR > 1 && $1 > 960 && $1 <= 1020 { bad++ } NR > 1 { n++ }
