@@ -238,6 +238,18 @@ class Agent::State {
 
   // ---- phases ----
   void StepEnabling(int64_t now, std::vector<can::CanFrame>* out) {
+    // A controller whose own watchdog expired while no agent fed it (this agent was killed and
+    // restarted) is re-armed once: its error cleared, closed loop asked again. Other errors stay.
+    for (int side : {kLeft, kRight}) {
+      const AxisFeedback& f = drivers_[side]->feedback();
+      if (f.enabled || !f.error || watchdog_cleared_[side]) continue;
+      if (!drivers_[side]->ClearWatchdogError(out)) continue;
+      watchdog_cleared_[side] = true;
+      drivers_[side]->Enable(out);
+      Log("", Axis(side) + " reports " + f.error_text +
+                  " (its watchdog expired while no agent fed it): errors cleared, enabling again",
+          now);
+    }
     if (drivers_[kLeft]->feedback().enabled && drivers_[kRight]->feedback().enabled) {
       Log("",
           "both axes in closed-loop control after " + Fixed(S(now - enable_started_ns_), 3) + " s",
@@ -498,6 +510,7 @@ class Agent::State {
   uint32_t fault_bits_ = 0;
   int64_t fault_since_ns_ = 0;
   bool estopped_[2] = {false, false};
+  bool watchdog_cleared_[2] = {false, false};  // ClearWatchdogError done once per start
   bool healthy_idled_ = false;
   bool bus_off_ = false;
   int64_t last_bus_error_ns_ = -1;

@@ -24,6 +24,7 @@ class OdriveDriver final : public MotorDriver {
       feedback_.last_status_ns = now_ns;
       feedback_.enabled = hb->axis_state == od::AxisState::kClosedLoopControl;
       feedback_.error = hb->axis_error != 0;
+      axis_error_ = hb->axis_error;
       feedback_.state = od::ToString(hb->axis_state);
       feedback_.error_text.clear();
       if (feedback_.error) {
@@ -57,10 +58,16 @@ class OdriveDriver final : public MotorDriver {
   void Estop(std::vector<can::CanFrame>* out) override {
     out->push_back(od::EncodeEstop(node_id_));
   }
+  bool ClearWatchdogError(std::vector<can::CanFrame>* out) override {
+    if (axis_error_ != od::kAxisErrorWatchdogTimerExpired) return false;
+    out->push_back(od::EncodeClearErrors(node_id_));
+    return true;
+  }
   const AxisFeedback& feedback() const override { return feedback_; }
 
  private:
   uint32_t node_id_;
+  uint32_t axis_error_ = 0;  // from the last heartbeat
   AxisFeedback feedback_;
 };
 

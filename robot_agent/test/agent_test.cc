@@ -162,6 +162,33 @@ TEST_F(AgentTest, StartWaitNamesAControllerThatStaysIdleWithAnError) {
             "last heartbeat says idle, axis error 0x00000100");
 }
 
+TEST_F(AgentTest, StartReArmsAControllerWhoseWatchdogExpiredWhileNoAgentFedIt) {
+  // What a killed agent leaves behind: the controller's own watchdog latched its error and
+  // dropped it to idle. The restarted agent clears that error (once) and closes the loop.
+  axes_[1].SetAxisError(od::kAxisErrorWatchdogTimerExpired);
+  agent_.Start(now_);
+  RunFor(0.4);
+  EXPECT_TRUE(agent_.ready()) << log_;
+  EXPECT_TRUE(SentSince(0, od::EncodeClearErrors(2)));
+  EXPECT_FALSE(SentSince(0, od::EncodeClearErrors(1))) << "only the axis that needed it";
+  EXPECT_EQ(axes_[1].axis_error(), 0u);
+  EXPECT_EQ(Status().fault_bits, 0u);
+  EXPECT_NE(log_.find("right motor controller (node 2) reports axis error 0x00000800 (its "
+                      "watchdog expired while no agent fed it): errors cleared"),
+            std::string::npos)
+      << log_;
+}
+
+TEST_F(AgentTest, StartLeavesAnyOtherControllerErrorLatched) {
+  axes_[0].SetAxisError(od::kAxisErrorWatchdogTimerExpired | 0x100);
+  agent_.Start(now_);
+  RunFor(3.1);
+  EXPECT_FALSE(agent_.ready());
+  EXPECT_FALSE(SentSince(0, od::EncodeClearErrors(1)));
+  EXPECT_NE(agent_.start_error().find("axis error 0x00000900"), std::string::npos)
+      << agent_.start_error();
+}
+
 TEST_F(AgentTest, StepReportsTheMocapFrameOfTheCommandItActsOn) {
   StartAndWaitReady();
   msg::RobotCommand c = Command(++seq_, 0.1, 0.0);

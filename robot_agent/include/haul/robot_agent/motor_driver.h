@@ -53,6 +53,10 @@ class MotorDriver {
   virtual void Disable(std::vector<can::CanFrame>* out) = 0;
   // The controller's emergency stop.
   virtual void Estop(std::vector<can::CanFrame>* out) = 0;
+  // When the last status says the controller's only error is its own command watchdog having
+  // expired (whoever fed it went silent: a killed agent), appends the frames that clear it and
+  // returns true, so a restarted agent can re-arm the axis. Any other error stays latched (false).
+  virtual bool ClearWatchdogError(std::vector<can::CanFrame>* out) = 0;
   virtual const AxisFeedback& feedback() const = 0;
 };
 

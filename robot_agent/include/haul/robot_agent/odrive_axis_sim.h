@@ -22,8 +22,6 @@
 
 namespace haul::can::odrive {
 
-inline constexpr uint32_t kAxisErrorEstopRequested = 0x800;  // ODrive AXIS_ERROR_ESTOP_REQUESTED
-
 struct AxisSimOptions {
   uint32_t node_id = 0;
   double heartbeat_period_s = 0.1;  // ODrive's default heartbeat rate

@@ -27,6 +27,10 @@ enum class CmdId : uint32_t {
   kClearErrors = 0x018,  // not in the DBC (zero-length frame in ODrive firmware 0.5.x)
 };
 
+// Axis error bits (ODrive firmware 0.5.x AXIS_ERROR_*) that haul sets or reads by name.
+inline constexpr uint32_t kAxisErrorWatchdogTimerExpired = 0x800;  // axis.config.watchdog_timeout
+inline constexpr uint32_t kAxisErrorEstopRequested = 0x4000;       // an Estop was received
+
 enum class AxisState : uint32_t {
   kUndefined = 0,
   kIdle = 1,

@@ -42,7 +42,7 @@
 
 namespace haul::sim {
 
-inline constexpr uint32_t kAxisErrorWatchdogTimerExpired = 0x800;  // ODrive AXIS_ERROR_...
+inline constexpr uint32_t kAxisErrorWatchdogTimerExpired = can::odrive::kAxisErrorWatchdogTimerExpired;
 
 struct PlantOptions {
   uint64_t seed = 1;                  // every random draw (noise, dropouts, drops) from it
