@@ -96,7 +96,7 @@ void ParseOnlineLoop(const YamlNode& n, PlannerSettings* p) {
   if (n.Has("on_robot_loss")) {
     const YamlNode v = n.Child("on_robot_loss");
     if (!FromString(v.AsString(), &p->on_robot_loss)) {
-      v.Fail("expected stop or replan, got " + v.Describe());
+      v.Fail("expected stop, replan or wait, got " + v.Describe());
     }
   }
   p->heading_tolerance_rad = n.PositiveNumberOr("heading_tolerance_rad", p->heading_tolerance_rad);
@@ -302,12 +302,14 @@ const char* ToString(RobotLossPolicy policy) {
       return "stop";
     case RobotLossPolicy::kReplan:
       return "replan";
+    case RobotLossPolicy::kWait:
+      return "wait";
   }
   return "unknown";
 }
 
 bool FromString(const std::string& text, RobotLossPolicy* policy) {
-  for (RobotLossPolicy p : {RobotLossPolicy::kStop, RobotLossPolicy::kReplan}) {
+  for (RobotLossPolicy p : {RobotLossPolicy::kStop, RobotLossPolicy::kReplan, RobotLossPolicy::kWait}) {
     if (text == ToString(p)) {
       *policy = p;
       return true;

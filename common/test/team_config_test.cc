@@ -242,6 +242,11 @@ TEST(TeamConfig, OnlineLoopKeysHaveDefaultsAndParse) {
               "command_expiry_s: 0.2, goal_hold_s: 1}"),
       "team.yaml");
   EXPECT_EQ(c.planner.on_robot_loss, RobotLossPolicy::kReplan);
+  EXPECT_EQ(ParseTeamConfig(Replace(kGood, "planner: {goal: [5, 3, 0]}",
+                                    "planner: {goal: [5, 3, 0], on_robot_loss: wait}"),
+                            "team.yaml")
+                .planner.on_robot_loss,
+            RobotLossPolicy::kWait);
   EXPECT_DOUBLE_EQ(c.planner.start_timeout_s, 4.0);
   EXPECT_DOUBLE_EQ(c.planner.heading_tolerance_rad, 0.1);
   EXPECT_DOUBLE_EQ(c.planner.heading_gain, 3.0);
@@ -266,7 +271,7 @@ TEST(TeamConfig, BadOnlineLoopValuesAreNamed) {
         Replace(kGood, "planner: {goal: [5, 3, 0]}", "planner: {goal: [5, 3, 0], " + keys + "}"));
   };
   EXPECT_EQ(error("on_robot_loss: retry"),
-            "team.yaml: planner.on_robot_loss: expected stop or replan, got retry");
+            "team.yaml: planner.on_robot_loss: expected stop, replan or wait, got retry");
   EXPECT_EQ(error("command_expiry_s: 0.01"),
             "team.yaml: planner.command_expiry_s: expected at least one control period "
             "(0.020000 s), got 0.010000");

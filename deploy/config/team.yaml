@@ -90,7 +90,9 @@ planner:
   robot_status_timeout_s: 0.3  # no status from a robot for this long: stop the team
   start_timeout_s: 10.0        # haul-planner waits this long for every mocap body and agent
   on_robot_loss: stop          # robot lost (liveliness, status timeout, fault bit): stop the
-                               #   team and exit 3 | replan: drop it, re-measure, continue
+                               #   team and exit 3 | replan: drop it, re-measure, continue |
+                               #   wait: stop the team until it is back (its agent restarted),
+                               #   at most start_timeout_s, re-measure, continue (else exit 3)
   heading_tolerance_rad: 0.05  # robots pivot until this close to the travel heading
   heading_gain: 2.0            # 1/s: heading-correction yaw rate per rad of error (driving)
   along_track_gain: 0.5        # 1/s: extra speed per m behind the plan (driving)

@@ -134,6 +134,8 @@ struct OnlineController::Impl {
   int exit_code = kExitFailure;
   std::string exit_message;
   std::vector<uint32_t> lost;  // ids lost, awaiting removal in kRecover
+  int64_t wait_until_ns = -1;  // on_robot_loss wait: the lost robots must be back by then
+  std::string lost_what;       // why they were lost, for the final message
   OnlineOutputs* out = nullptr;
   OnlineTime now;
   uint64_t frame_number = 0;
@@ -150,6 +152,7 @@ struct OnlineController::Impl {
   void TickStopping(const OnlineInputs& in);
 
   bool CheckRobots(const OnlineInputs& in);
+  bool LostRobotsBack(const OnlineInputs& in);
   void OnRobotsLost(const std::vector<std::string>& problems);
   bool StartMission(const Measurement& m, bool check_formation);
   void PlanAndExecute(const Measurement& m);
@@ -308,6 +311,12 @@ void OnlineController::Impl::OnRobotsLost(const std::vector<std::string>& proble
                               }),
                team.end());
     End(OnlineState::kRecover, kExitFailure, what + "; re-planning with the remaining robots");
+  } else if (config.planner.on_robot_loss == RobotLossPolicy::kWait) {
+    End(OnlineState::kRecover, kExitFailure,
+        what + "; team stopped, waiting up to " + Fixed(config.planner.start_timeout_s, 1) +
+            " s (start_timeout_s) for it to come back");
+    wait_until_ns = now.mono_ns + Nanoseconds(config.planner.start_timeout_s);
+    lost_what = what;
   } else {
     End(OnlineState::kStopped, kExitFault, what);
   }
@@ -530,6 +539,7 @@ void OnlineController::Impl::TickStopping(const OnlineInputs& in) {
     done = true;
     return;
   }
+  if (wait_until_ns >= 0 && !LostRobotsBack(in)) return;
   const Measurement m = internal::Measure(config.payload_mocap_body, Members(), in.mocap);
   const std::string stale =
       internal::MocapStale(in.mocap, now.mono_ns, config.planner.mocap_timeout_s);
@@ -539,6 +549,28 @@ void OnlineController::Impl::TickStopping(const OnlineInputs& in) {
   }
   StartMission(m, /*check_formation=*/false);
   StopAll(m.X_WP.yaw_rad);
+}
+
+// on_robot_loss wait: true once every member is healthy and ready again; until then STOP, and
+// kStopped (exit 3) when they are not back by wait_until_ns.
+bool OnlineController::Impl::LostRobotsBack(const OnlineInputs& in) {
+  std::vector<std::string> problems;
+  for (const Member& m : team) {
+    const std::string problem = internal::StartProblem(*m.config, in, now.mono_ns, config.planner);
+    if (!problem.empty()) problems.push_back(problem);
+  }
+  if (problems.empty()) {
+    wait_until_ns = -1;
+    Event("lost robots back: every agent ready again");
+    return true;
+  }
+  if (now.mono_ns > wait_until_ns) {
+    End(OnlineState::kStopped, kExitFault,
+        lost_what + "; not back within " + Fixed(config.planner.start_timeout_s, 1) +
+            " s (start_timeout_s): " + internal::Join(problems, "; "));
+  }
+  StopAll(0.0);
+  return false;
 }
 
 OnlineController::OnlineController(const TeamConfig& config, const ExecutionOptions& execution)

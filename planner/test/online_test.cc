@@ -344,6 +344,42 @@ TEST(OnlineController, ReplansWithTheRemainingRobotsAfterALoss) {
   EXPECT_EQ(loop.controller().formation().size(), 2u);
 }
 
+TEST(OnlineController, WaitsForALostRobotToComeBackThenGoesOnWithIt) {
+  Loop loop(Replace(kTwoRobots, "goal_hold_s: 0.2", "goal_hold_s: 0.2, on_robot_loss: wait"));
+  loop.RunFor(1.0);
+  ASSERT_EQ(loop.controller().state(), OnlineState::kRunning);
+  loop.silent_agents = {2};  // its agent was killed; systemd restarts it
+  loop.world().Freeze(2);
+  loop.RunFor(0.32);
+  EXPECT_EQ(loop.controller().state(), OnlineState::kRecover);
+  for (int i = 0; i < 50; ++i) {
+    const OnlineOutputs out = loop.Tick();
+    EXPECT_TRUE(AllStop(out, 2)) << "the whole team holds STOP while robot 2 is away";
+  }
+  EXPECT_EQ(loop.controller().state(), OnlineState::kRecover);
+  loop.silent_agents.clear();
+  loop.world().Unfreeze(2);
+  loop.RunFor(0.1);
+  EXPECT_EQ(loop.controller().state(), OnlineState::kRunning);
+  EXPECT_EQ(loop.controller().team(), (std::vector<uint32_t>{1, 2}));
+  loop.RunUntilDone(60.0);
+  EXPECT_EQ(loop.controller().exit_code(), kExitGoal) << loop.controller().exit_message();
+}
+
+TEST(OnlineController, StopsWhenALostRobotIsNotBackWithinTheStartTimeout) {
+  Loop loop(Replace(kTwoRobots, "goal_hold_s: 0.2", "goal_hold_s: 0.2, on_robot_loss: wait"));
+  loop.RunFor(1.0);
+  loop.silent_agents = {1};
+  loop.RunFor(0.32 + 2.0 + 0.1);  // start_timeout_s is 2
+  EXPECT_EQ(loop.controller().state(), OnlineState::kStopped);
+  EXPECT_NE(loop.controller().exit_message().find("not back within 2.0 s (start_timeout_s): "
+                                                  "robot 1: no RobotStatus"),
+            std::string::npos)
+      << loop.controller().exit_message();
+  loop.RunUntilDone(1.0);
+  EXPECT_EQ(loop.controller().exit_code(), kExitFault);
+}
+
 TEST(OnlineController, StopsOnRobotLossWhenThePolicyIsStop) {
   Loop loop(kTwoRobots);
   loop.RunFor(1.0);

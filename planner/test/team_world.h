@@ -35,6 +35,7 @@ class TeamWorld {
   void SetRobotPose(uint32_t robot_id, const Pose2& X_W) { robots_.at(robot_id).X_W = X_W; }
   // A lost robot no longer moves, stays where it is and no longer carries the payload.
   void Freeze(uint32_t robot_id) { robots_.at(robot_id).frozen = true; }
+  void Unfreeze(uint32_t robot_id) { robots_.at(robot_id).frozen = false; }
   const std::vector<uint32_t>& ids() const { return ids_; }
 
  private:

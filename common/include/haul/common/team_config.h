@@ -61,8 +61,8 @@ struct Obstacle {
 
 // What haul-planner does when a robot is lost (liveliness, status timeout or a fault bit):
 // stop the team and exit, or stop, drop the robot, re-measure the formation and continue.
-enum class RobotLossPolicy : uint32_t { kStop = 0, kReplan = 1 };
-const char* ToString(RobotLossPolicy policy);                       // "stop", "replan"
+enum class RobotLossPolicy : uint32_t { kStop = 0, kReplan = 1, kWait = 2 };
+const char* ToString(RobotLossPolicy policy);  // "stop", "replan", "wait"
 bool FromString(const std::string& text, RobotLossPolicy* policy);  // false: no such policy
 
 struct PlannerSettings {
@@ -79,6 +79,9 @@ struct PlannerSettings {
   double robot_status_timeout_s = 0.3;
   // haul-planner's online loop (planner/include/haul/planner/online.h).
   double start_timeout_s = 10.0;  // bounded wait for every mocap body and agent at start
+  // stop: stop the team, exit 3; replan: drop the robot, re-measure, go on; wait: stop the team
+  // until the robot is healthy again (an agent restarted), at most start_timeout_s, then go on
+  // with it, or stop and exit 3.
   RobotLossPolicy on_robot_loss = RobotLossPolicy::kStop;
   double heading_tolerance_rad = 0.05;  // robots pivot until within this of the travel heading
   double heading_gain = 2.0;            // 1/s: yaw rate per rad of heading error while driving
