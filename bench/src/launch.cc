@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iomanip>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -49,8 +50,13 @@ struct Child {
   int term_signal = 0;  // when a signal ended it
   bool stop_sent = false;
   bool killed = false;  // needed SIGKILL
+  std::vector<std::string> argv;
+  std::string log_path;
+  int instance = 1;                 // 2, 3, ... for restarts
+  bool killed_by_schedule = false;  // a ScheduledAction's SIGKILL
   std::string Describe() const {
     if (running) return "running";
+    if (killed_by_schedule) return "killed by the schedule (SIGKILL)";
     if (term_signal != 0) {
       return std::string("ended by signal ") + strsignal(term_signal) +
              (killed ? " (did not stop in time)" : "");
@@ -60,6 +66,7 @@ struct Child {
   // A crash: ended on its own by a signal, or ended with an error before it was told to stop,
   // or would not stop when told.
   bool Crashed() const {
+    if (killed_by_schedule) return false;
     if (killed) return true;
     if (term_signal != 0) return !(stop_sent && (term_signal == SIGTERM || term_signal == SIGINT));
     return false;
@@ -73,7 +80,7 @@ class ProcessGroup {
   ~ProcessGroup() { StopAll(2.0); }
 
   void Start(const std::string& name, const std::vector<std::string>& argv,
-             const std::string& log_path) {
+             const std::string& log_path, bool append = false) {
     const pid_t parent = getpid();
     const pid_t pid = fork();
     if (pid < 0) throw std::runtime_error("haul-launch: fork failed for " + name);
@@ -81,7 +88,8 @@ class ProcessGroup {
       setpgid(0, 0);
       prctl(PR_SET_PDEATHSIG, SIGKILL);
       if (getppid() != parent) _exit(127);
-      const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int fd =
+          open(log_path.c_str(), O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
       if (fd >= 0) {
         dup2(fd, STDOUT_FILENO);
         dup2(fd, STDERR_FILENO);
@@ -96,7 +104,43 @@ class ProcessGroup {
       _exit(127);
     }
     setpgid(pid, pid);
-    children_.push_back({name, pid, true});
+    Child c;
+    c.name = name;
+    c.pid = pid;
+    c.running = true;
+    c.argv = argv;
+    c.log_path = log_path;
+    for (const Child& earlier : children_) c.instance += earlier.name == name ? 1 : 0;
+    children_.push_back(c);
+  }
+
+  // SIGKILL to the running instance of `name` (its whole group), as a crash would end it.
+  // False when it is not running.
+  bool Kill(const std::string& name) {
+    Child* c = Latest(name);
+    if (c == nullptr || !c->running) return false;
+    c->killed_by_schedule = true;
+    kill(-c->pid, SIGKILL);
+    int status = 0;
+    waitpid(c->pid, &status, 0);
+    c->running = false;
+    c->term_signal = SIGKILL;
+    return true;
+  }
+
+  // Starts `name` again with its arguments, its log appended to (as systemd's Restart= would).
+  // False when it was never started or is still running.
+  bool Restart(const std::string& name) {
+    const Child* c = Latest(name);
+    if (c == nullptr || c->running) return false;
+    const std::vector<std::string> argv = c->argv;
+    const std::string log = c->log_path;
+    if (std::FILE* f = std::fopen(log.c_str(), "a")) {
+      std::fprintf(f, "---- haul-launch: %s restarted ----\n", name.c_str());
+      std::fclose(f);
+    }
+    Start(name, argv, log, /*append=*/true);
+    return true;
   }
 
   // Reaps whatever has exited; returns the names of children that ended since the last call.
@@ -154,12 +198,14 @@ class ProcessGroup {
     return false;
   }
 
+  // The latest instance of `name`.
   const Child* Find(const std::string& name) const {
-    for (const Child& c : children_) {
-      if (c.name == name) return &c;
+    for (auto it = children_.rbegin(); it != children_.rend(); ++it) {
+      if (it->name == name) return &*it;
     }
     return nullptr;
   }
+  Child* Latest(const std::string& name) { return const_cast<Child*>(Find(name)); }
   const std::vector<Child>& children() const { return children_; }
 
  private:
@@ -168,11 +214,7 @@ class ProcessGroup {
 
 // ---- options -------------------------------------------------------------------------
 
-struct Options {
-  std::string team_file, scenario_file, out_dir, bus = "auto", bin_dir;
-  double timeout_s = 150.0;
-  std::vector<std::string> planner_args;
-};
+using Options = TeamRun;
 
 std::string ExeDir() {
   char buffer[4096];
@@ -294,10 +336,15 @@ std::vector<TruthSample> LoadTruth(const std::string& path, const TeamConfig& te
   const size_t t = index("t_s"), px = index("payload_x_m"), py = index("payload_y_m"),
                pyaw = index("payload_yaw_rad");
   std::vector<std::array<size_t, 3>> robot_columns;
+  std::vector<std::array<size_t, 2>> wheel_columns;  // empty without wheel columns
+  bool wheels = true;
   for (const RobotConfig& r : team.robots) {
     const std::string p = "r" + std::to_string(r.id) + "_";
     robot_columns.push_back({index(p + "x_m"), index(p + "y_m"), index(p + "yaw_rad")});
+    wheels = wheels && column.count(p + "left_radps") && column.count(p + "right_radps");
+    if (wheels) wheel_columns.push_back({index(p + "left_radps"), index(p + "right_radps")});
   }
+  if (!wheels) wheel_columns.clear();
   std::vector<TruthSample> samples;
   for (int line_no = 2; std::getline(in, line); ++line_no) {
     if (line.empty()) continue;
@@ -314,6 +361,7 @@ std::vector<TruthSample> LoadTruth(const std::string& path, const TeamConfig& te
     if (v.size() < column.size()) continue;  // a last line cut short by the stop
     TruthSample s{v[t], {v[px], v[py], v[pyaw]}, {}};
     for (const auto& c : robot_columns) s.robots_W.push_back({v[c[0]], v[c[1]], v[c[2]]});
+    for (const auto& c : wheel_columns) s.wheels_radps.emplace_back(v[c[0]], v[c[1]]);
     samples.push_back(s);
   }
   if (samples.empty()) throw std::runtime_error(path + ": no samples");
@@ -441,7 +489,7 @@ std::string MetricsJson(const TeamConfig& team, const RunOutcome& r) {
   w.Key("processes").BeginArray();
   for (const Child& c : r.processes) {
     w.BeginObject().Key("name").String(c.name).Key("outcome").String(c.Describe());
-    w.Key("crashed").Bool(c.Crashed()).EndObject();
+    w.Key("instance").Integer(c.instance).Key("crashed").Bool(c.Crashed()).EndObject();
   }
   w.EndArray().Key("path").BeginArray();
   for (size_t k = 0; k < r.truth.size(); k += 5) {  // every 5th sample (10 Hz at 50 Hz truth)
@@ -543,13 +591,35 @@ struct Binaries {
   std::string sim, agent, bridge, planner;
 };
 
-void StartTeam(const Options& o, const TeamConfig& team, const Binaries& bin,
-               const std::string& bus, const std::string& logs, ProcessGroup* procs) {
+int64_t WallNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// The launcher's own record of what it did, for TeamRunResult::timeline.
+struct Timeline {
+  std::vector<TimelineEntry> entries;
+  void Add(const std::string& what) { entries.push_back({WallNs(), what}); }
+};
+
+std::vector<std::string> AgentNames(const TeamConfig& team) {
+  std::vector<std::string> names;
+  for (const RobotConfig& r : team.robots) names.push_back("haul-agent-" + std::to_string(r.id));
+  return names;
+}
+
+// Starts haul-sim, the agents and the bridge; returns haul-planner's command line, which the
+// caller starts (at once, or at planner_start_s).
+std::vector<std::string> StartTeam(const Options& o, const TeamConfig& team, const Binaries& bin,
+                                   const std::string& bus, const std::string& logs,
+                                   ProcessGroup* procs, Timeline* timeline) {
   procs->Start("haul-sim",
                {bin.sim, "--config", o.team_file, "--scenario", o.scenario_file, "--bus", bus,
                 "--truth", logs + "/truth.csv", "--events-log", logs + "/events.log",
                 "--mocap-trace", logs + "/mocap_trace.csv"},
                logs + "/haul-sim.log");
+  timeline->Add("start haul-sim");
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // axes and NatNet server up
   for (const RobotConfig& r : team.robots) {
     const std::string id = std::to_string(r.id);
@@ -557,26 +627,102 @@ void StartTeam(const Options& o, const TeamConfig& team, const Binaries& bin,
                  {bin.agent, "--config", o.team_file, "--robot", id, "--can", bus, "--trace",
                   logs + "/agent_" + id + "_trace.csv"},
                  logs + "/haul-agent-" + id + ".log");
+    timeline->Add("start haul-agent-" + id);
   }
   procs->Start("haul-mocap-bridge",
                {bin.bridge, "--config", o.team_file, "--source", "natnet:unicast:127.0.0.1"},
                logs + "/haul-mocap-bridge.log");
+  timeline->Add("start haul-mocap-bridge");
   std::vector<std::string> planner = {bin.planner, "--config", o.team_file, "--max-duration-s",
                                       std::to_string(static_cast<int>(o.timeout_s))};
   planner.insert(planner.end(), o.planner_args.begin(), o.planner_args.end());
-  procs->Start("haul-planner", planner, logs + "/haul-planner.log");
+  return planner;
 }
 
-// Waits for the planner to end the mission, the timeout, a signal, or the plant to die.
-void WaitForMission(const Options& o, ProcessGroup* procs, PlanLog* plan, std::ostream& err) {
-  const auto start = SteadyClock::now();
+// Plays the scheduled actions as they fall due (times since `start`), in order of time.
+class Schedule {
+ public:
+  Schedule(const Options& o, std::vector<std::string> planner_argv, const std::string& logs)
+      : logs_(logs) {
+    actions_ = o.actions;
+    extras_ = o.extras;
+    extras_.push_back({"haul-planner", std::move(planner_argv)});
+    actions_.push_back({ScheduledAction::Kind::kStart, o.planner_start_s, "haul-planner"});
+    std::stable_sort(actions_.begin(), actions_.end(),
+                     [](const ScheduledAction& a, const ScheduledAction& b) {
+                       return a.at_s < b.at_s;
+                     });
+  }
+
+  void PlayDue(double elapsed_s, ProcessGroup* procs, Timeline* timeline, std::ostream& err) {
+    while (next_ < actions_.size() && actions_[next_].at_s <= elapsed_s) {
+      const ScheduledAction& a = actions_[next_++];
+      bool done = false;
+      switch (a.kind) {
+        case ScheduledAction::Kind::kKill:
+          done = procs->Kill(a.process);
+          if (done) timeline->Add("kill " + a.process);
+          break;
+        case ScheduledAction::Kind::kRestart:
+          done = procs->Restart(a.process);
+          if (done) timeline->Add("restart " + a.process);
+          break;
+        case ScheduledAction::Kind::kStart:
+          for (const ExtraProcess& x : extras_) {
+            if (x.name != a.process) continue;
+            procs->Start(x.name, x.argv, logs_ + "/" + x.name + ".log");
+            timeline->Add("start " + x.name);
+            done = true;
+          }
+          break;
+      }
+      const char* verb = a.kind == ScheduledAction::Kind::kKill      ? "kill"
+                         : a.kind == ScheduledAction::Kind::kRestart ? "restart"
+                                                                     : "start";
+      err << "haul-launch: t = " << std::fixed << std::setprecision(2) << elapsed_s
+          << std::defaultfloat << " s: " << verb << " " << a.process
+          << (done ? "" : " (not possible: not running / never started / unknown)") << "\n";
+    }
+  }
+
+  // True while an action for `name` is still to come (the mission is not over if its planner
+  // is to be restarted).
+  bool Pending(const std::string& name) const {
+    for (size_t k = next_; k < actions_.size(); ++k) {
+      if (actions_[k].process == name) return true;
+    }
+    return false;
+  }
+  std::vector<std::string> ExtraNames() const {
+    std::vector<std::string> names;
+    for (const ExtraProcess& x : extras_) {
+      if (x.name != "haul-planner") names.push_back(x.name);
+    }
+    return names;
+  }
+
+ private:
+  std::string logs_;
+  std::vector<ScheduledAction> actions_;
+  std::vector<ExtraProcess> extras_;
+  size_t next_ = 0;
+};
+
+// Waits for the planner to end the mission, the timeout, a signal, or the plant to die, playing
+// the schedule meanwhile.
+void WaitForMission(const Options& o, ProcessGroup* procs, PlanLog* plan, Schedule* schedule,
+                    Timeline* timeline, SteadyClock::time_point start, std::ostream& err) {
   auto last_progress = start;
   while (!g_stop_requested) {
+    const double elapsed = std::chrono::duration<double>(SteadyClock::now() - start).count();
+    schedule->PlayDue(elapsed, procs, timeline, err);
     for (const std::string& name : procs->Reap()) {
       err << "haul-launch: " << name << " ended: " << procs->Find(name)->Describe() << "\n";
+      timeline->Add("ended " + name + " " + procs->Find(name)->Describe());
     }
-    if (!procs->Find("haul-planner")->running || !procs->Find("haul-sim")->running) return;
-    const double elapsed = std::chrono::duration<double>(SteadyClock::now() - start).count();
+    const Child* planner = procs->Find("haul-planner");
+    if (planner != nullptr && !planner->running && !schedule->Pending("haul-planner")) return;
+    if (!procs->Find("haul-sim")->running) return;
     if (elapsed > o.timeout_s) {
       err << "haul-launch: mission not over after " << o.timeout_s << " s: stopping\n";
       return;
@@ -587,16 +733,15 @@ void WaitForMission(const Options& o, ProcessGroup* procs, PlanLog* plan, std::o
       err << "haul-launch: t = " << static_cast<int>(elapsed) << " s, " << plan->solve_ms.size()
           << " solves, planner: " << plan->last_detail << "\n";
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
 }
 
-void StopTeam(const TeamConfig& team, ProcessGroup* procs) {
+void StopTeam(const TeamConfig& team, const std::vector<std::string>& extras, ProcessGroup* procs) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // last truth rows
   procs->Stop({"haul-planner"}, 3.0);
-  std::vector<std::string> agents;
-  for (const RobotConfig& r : team.robots) agents.push_back("haul-agent-" + std::to_string(r.id));
-  procs->Stop(agents, 3.0);  // while the controllers still listen to their stop frames
+  procs->Stop(extras, 3.0);
+  procs->Stop(AgentNames(team), 3.0);  // while the controllers still listen to their stop frames
   procs->Stop({"haul-mocap-bridge"}, 3.0);
   procs->Stop({"haul-sim"}, 3.0);
 }
@@ -614,7 +759,9 @@ void WarnIfUnixBusQueueIsShort(const std::string& bus, std::ostream& err) {
   }
 }
 
-int RunLaunch(const Options& o, std::ostream& out, std::ostream& err) {
+}  // namespace
+
+TeamRunResult RunTeam(const TeamRun& o, std::ostream& err) {
   TeamConfig team;
   try {
     team = LoadTeamConfig(o.team_file);
@@ -650,11 +797,18 @@ int RunLaunch(const Options& o, std::ostream& out, std::ostream& err) {
         (s.detail.empty() ? "" : " (" + s.detail.substr(0, s.detail.find(':')) + ")");
   });
   ProcessGroup procs;
-  StartTeam(o, team, bin, r.bus, logs, &procs);
-  WaitForMission(o, &procs, &plan, err);
-  StopTeam(team, &procs);
+  Timeline timeline;
+  const auto start = SteadyClock::now();
+  Schedule schedule(o, StartTeam(o, team, bin, r.bus, logs, &procs, &timeline), logs);
+  WaitForMission(o, &procs, &plan, &schedule, &timeline, start, err);
+  StopTeam(team, schedule.ExtraNames(), &procs);
+  for (const Child& c : procs.children()) {
+    if (c.stop_sent || c.killed) timeline.Add("stopped " + c.name + " " + c.Describe());
+  }
   const Child* planner = procs.Find("haul-planner");
-  r.planner_exit = planner->term_signal == 0 ? planner->exit_code : -planner->term_signal;
+  if (planner != nullptr) {
+    r.planner_exit = planner->term_signal == 0 ? planner->exit_code : -planner->term_signal;
+  }
   r.processes = procs.children();
   for (const Child& c : r.processes) r.any_crashed = r.any_crashed || c.Crashed();
   r.truth = LoadTruth(logs + "/truth.csv", team);
@@ -671,7 +825,26 @@ int RunLaunch(const Options& o, std::ostream& out, std::ostream& err) {
   r.e2e_ms = EndToEndLatenciesMs(logs + "/mocap_trace.csv", traces);
   WriteTextFile("--out", o.out_dir + "/metrics.json", MetricsJson(team, r));
   WriteTextFile("--out", o.out_dir + "/paths.svg", PathsSvg(team, r));
-  out << SummaryTable(r) << "report: " << o.out_dir << "\n";
+  TeamRunResult result;
+  result.bus = r.bus;
+  result.metrics = r.metrics;
+  result.truth = r.truth;
+  result.planner_exit = r.planner_exit;
+  result.any_crashed = r.any_crashed;
+  for (const Child& c : r.processes) {
+    result.processes.push_back({c.name, c.instance, c.Describe(), c.Crashed(), c.killed_by_schedule});
+  }
+  result.timeline = timeline.entries;
+  result.e2e_ms = r.e2e_ms;
+  result.summary = SummaryTable(r);
+  return result;
+}
+
+namespace {
+
+int RunLaunch(const Options& o, std::ostream& out, std::ostream& err) {
+  const TeamRunResult r = RunTeam(o, err);
+  out << r.summary << "report: " << o.out_dir << "\n";
   return (r.planner_exit == 0 && r.metrics.reached_goal && !r.any_crashed) ? 0 : 1;
 }
 

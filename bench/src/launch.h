@@ -14,8 +14,10 @@
 // DIR/logs/ (every process's output, the ground truth and the traces). The last line printed is
 // "report: DIR". Exit status 0 when the mission reached the goal and no process crashed.
 
+#include <cstdint>
 #include <iosfwd>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "haul/common/se2.h"
@@ -28,6 +30,9 @@ struct TruthSample {
   double t_s = 0.0;
   Pose2 payload_W;
   std::vector<Pose2> robots_W;  // team-file order
+  // (left, right) wheel speeds as the wheels turn, rad/s, team-file order; empty when the file
+  // has no wheel columns.
+  std::vector<std::pair<double, double>> wheels_radps = {};
 };
 
 // Parses haul-sim's truth CSV for the robots of `team`. Throws std::runtime_error naming the
@@ -59,5 +64,63 @@ std::vector<double> EndToEndLatenciesMs(const std::string& mocap_trace,
 
 int Launch(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 std::string LaunchUsage();
+
+// ---- one run, as code (haul-launch's command line and haul-drill both use it) -------------
+
+// A process fault the launcher plays at a time since it started haul-sim: SIGKILL a process
+// (its whole group), start it again with the same arguments and log (as systemd's Restart=
+// would), or start an extra process (TeamRun::extras, e.g. a rogue DDS writer).
+struct ScheduledAction {
+  enum class Kind { kKill, kRestart, kStart };
+  Kind kind = Kind::kKill;
+  double at_s = 0.0;
+  std::string process;  // "haul-planner", "haul-agent-<id>", "haul-mocap-bridge" or an extra's
+};
+struct ExtraProcess {
+  std::string name;
+  std::vector<std::string> argv;  // argv[0]: the executable's path
+};
+
+struct TeamRun {
+  std::string team_file, scenario_file, out_dir;
+  std::string bus = "auto";
+  std::string bin_dir;
+  double timeout_s = 150.0;
+  std::vector<std::string> planner_args;
+  double planner_start_s = 0.0;  // > 0: haul-planner starts this long after haul-sim
+  std::vector<ScheduledAction> actions;
+  std::vector<ExtraProcess> extras;
+};
+
+struct ProcessOutcome {
+  std::string name;
+  int instance = 1;  // 2, 3, ... for restarts
+  std::string outcome;  // "exit 0", "ended by signal Killed", ...
+  bool crashed = false;
+  bool killed_by_schedule = false;  // a ScheduledAction's SIGKILL: expected, not a crash
+};
+
+// What the launcher did, on the wall clock (CLOCK_REALTIME ns): "start haul-agent-2",
+// "kill haul-agent-2", "restart haul-agent-2", "ended haul-planner exit 0".
+struct TimelineEntry {
+  int64_t wall_ns = 0;
+  std::string what;
+};
+
+struct TeamRunResult {
+  std::string bus;
+  RunMetrics metrics;
+  std::vector<TruthSample> truth;
+  int planner_exit = -1;  // of the last haul-planner; -signal when a signal ended it
+  bool any_crashed = false;
+  std::vector<ProcessOutcome> processes;
+  std::vector<TimelineEntry> timeline;
+  std::vector<double> e2e_ms;
+  std::string summary;  // haul-launch's summary table
+};
+
+// Runs the team as haul-launch does and writes the same report into run.out_dir. Throws
+// UsageError (flags.h) for a bad team file, std::runtime_error for a failed start.
+TeamRunResult RunTeam(const TeamRun& run, std::ostream& err);
 
 }  // namespace haul::bench
