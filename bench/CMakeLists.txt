@@ -38,3 +38,23 @@ set_target_properties(haul_launch_cli PROPERTIES OUTPUT_NAME haul-launch)
 target_link_libraries(haul_launch_cli PRIVATE haul_launch)
 haul_warnings(haul_launch_cli)
 haul_add_test(bench_launch_test SOURCES test/launch_test.cc LIBS haul_launch)
+
+# haul-drill: failure-injection drills (tests/drills) run through haul-launch's run.
+add_library(haul_drill src/drill_spec.cc src/drill_measure.cc src/drill_run.cc)
+target_include_directories(haul_drill PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(haul_drill PUBLIC haul_launch haul::plant haul::can PRIVATE yaml-cpp)
+target_compile_definitions(haul_drill PRIVATE HAUL_DRILL_DIR="${PROJECT_SOURCE_DIR}/tests/drills")
+haul_warnings(haul_drill)
+add_executable(haul_drill_cli src/drill_main.cc)
+set_target_properties(haul_drill_cli PROPERTIES OUTPUT_NAME haul-drill)
+target_link_libraries(haul_drill_cli PRIVATE haul_drill)
+haul_warnings(haul_drill_cli)
+add_executable(haul_drill_rogue src/rogue_main.cc)
+set_target_properties(haul_drill_rogue PROPERTIES OUTPUT_NAME haul-drill-rogue)
+target_link_libraries(haul_drill_rogue PRIVATE haul::idl haul::common)
+haul_warnings(haul_drill_rogue)
+# haul-drill finds the rogue next to itself.
+add_dependencies(haul_drill_cli haul_drill_rogue)
+haul_add_test(bench_drill_test SOURCES test/drill_test.cc LIBS haul_drill)
+target_compile_definitions(bench_drill_test PRIVATE
+  HAUL_DRILL_DIR="${PROJECT_SOURCE_DIR}/tests/drills")

@@ -1,0 +1,491 @@
+// haul-drill: running drills (what the drill watches on DDS and on the CAN bus while RunTeam
+// plays the team and the faults) and the command line.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <mutex>
+#include <ostream>
+#include <sstream>
+#include <thread>
+
+#include "drill.h"
+#include "flags.h"
+#include "haul/common/yaml_config.h"
+#include "haul/idl/topics.h"
+#include "haul/robot_agent/can_bus.h"
+#include "haul/robot_agent/odrive_can_simple.h"
+#include "json_writer.h"
+
+#ifndef HAUL_DRILL_DIR
+#define HAUL_DRILL_DIR "tests/drills"
+#endif
+
+namespace haul::bench {
+namespace {
+
+int64_t WallNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// What the drill sees on DDS: planner states, the planner's commands (only those an agent would
+// take: the rogue's are not the planner's), agents' fault flags and mocap arrivals. Wall clock.
+class Observer {
+ public:
+  struct WallEvent {
+    int64_t wall_ns;
+    std::string source, what;
+  };
+  struct Tick {
+    int64_t created_ns;
+    std::map<uint32_t, bool> stop;
+  };
+
+  explicit Observer(const TeamConfig& team)
+      : team_(team),
+        participant_(Options(team)),
+        plan_(participant_, [this](const msg::PlanStatus& s) { OnPlan(s); }),
+        commands_(participant_, [this](const msg::RobotCommand& c) { OnCommand(c); }),
+        status_(participant_, [this](const msg::RobotStatus& s) { OnStatus(s); }),
+        mocap_(participant_, [this](const msg::MocapFrame&) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          mocap_ns_.push_back(WallNs());
+        }) {}
+
+  std::vector<WallEvent> events() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return events_;
+  }
+  std::vector<Tick> ticks() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<Tick> out;
+    for (const auto& [created, stop] : ticks_) out.push_back({created, stop});
+    return out;
+  }
+  std::vector<int64_t> mocap() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return mocap_ns_;
+  }
+
+ private:
+  static dds::ParticipantOptions Options(const TeamConfig& team) {
+    dds::ParticipantOptions o;
+    o.domain_id = team.dds.domain_id;
+    o.profiles_file = team.dds.profiles_file;
+    o.name = "haul-drill";
+    return o;
+  }
+  void OnPlan(const msg::PlanStatus& s) {
+    const std::string state = s.detail.substr(0, s.detail.find(':'));
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (state == plan_state_) return;
+    plan_state_ = state;
+    events_.push_back({WallNs(), "planner", state});
+    events_.push_back({WallNs(), "planner-detail", s.detail});
+  }
+  void OnCommand(const msg::RobotCommand& c) {
+    const int64_t now = WallNs();
+    const RobotConfig* r = team_.FindRobot(c.robot_id);
+    if (r == nullptr || !msg::CheckRobotCommand(c).empty() || c.expires_ns <= now ||
+        std::abs(c.twist.linear_mps) > r->max_linear_mps * (1 + 1e-9) ||
+        std::abs(c.twist.angular_radps) > r->max_angular_radps * (1 + 1e-9)) {
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    ticks_[c.created_at_ns][c.robot_id] = c.mode == msg::RobotMode::kStop;
+  }
+  void OnStatus(const msg::RobotStatus& s) {
+    if (!msg::CheckRobotStatus(s).empty()) return;
+    const int64_t now = WallNs();
+    constexpr uint32_t kNotRobot = msg::kFaultCommandStale | msg::kFaultBadCommand;
+    const bool flags[3] = {s.state == msg::AgentState::kFault || (s.fault_bits & ~kNotRobot) != 0,
+                           (s.fault_bits & msg::kFaultCommandStale) != 0,
+                           (s.fault_bits & msg::kFaultBadCommand) != 0};
+    static const char* kNames[3] = {"fault", "stale", "bad_command"};
+    const std::string source = "agent" + std::to_string(s.robot_id);
+    std::lock_guard<std::mutex> lock(mutex_);
+    Agent& a = agents_[s.robot_id];
+    if (a.last_ns > 0 && now - a.last_ns > 200000000) events_.push_back({now, source, "back"});
+    a.last_ns = now;
+    for (int k = 0; k < 3; ++k) {
+      if (flags[k] && !a.flags[k]) {
+        char bits[16];
+        std::snprintf(bits, sizeof(bits), "0x%x", s.fault_bits);
+        events_.push_back({now, source, kNames[k]});
+        events_.push_back({now, source + "-detail",
+                           std::string(kNames[k]) + ": state " + msg::ToString(s.state) +
+                               ", fault bits " + bits});
+      }
+      a.flags[k] = flags[k];
+    }
+  }
+
+  struct Agent {
+    int64_t last_ns = 0;
+    bool flags[3] = {false, false, false};
+  };
+  TeamConfig team_;
+  mutable std::mutex mutex_;
+  std::vector<WallEvent> events_;
+  std::map<int64_t, std::map<uint32_t, bool>> ticks_;
+  std::vector<int64_t> mocap_ns_;
+  std::string plan_state_;
+  std::map<uint32_t, Agent> agents_;
+  dds::Participant participant_;
+  msg::Subscriber<msg::PlanStatus> plan_;
+  msg::Subscriber<msg::RobotCommand> commands_;
+  msg::Subscriber<msg::RobotStatus> status_;
+  msg::Subscriber<msg::MocapFrame> mocap_;
+};
+
+// Every Set_Input_Vel on the bus, as one more node would hear it (an independent witness of
+// what the agents command their controllers).
+class BusRecorder {
+ public:
+  explicit BusRecorder(const std::string& spec) {
+    can::CanBusOptions o;
+    o.error_frames = false;
+    o.receive_buffer_bytes = 1 << 20;
+    bus_ = can::OpenCanBus(spec, o);
+    thread_ = std::thread([this] { Run(); });
+  }
+  ~BusRecorder() { Stop(); }
+  void Stop() {
+    running_ = false;
+    if (thread_.joinable()) thread_.join();
+  }
+  struct Setpoint {
+    int64_t wall_ns;
+    uint32_t node;
+    float vel;
+  };
+  const std::vector<Setpoint>& setpoints() const { return setpoints_; }  // after Stop
+  uint64_t frames() const { return frames_; }
+
+ private:
+  void Run() {
+    can::CanFrame f;
+    while (running_) {
+      if (bus_->Receive(&f, 20) != can::ReceiveResult::kFrame) continue;
+      ++frames_;
+      if (const auto v = can::odrive::DecodeSetInputVel(f)) {
+        setpoints_.push_back({WallNs(), can::odrive::NodeOf(f.id), v->vel_rev_s});
+      }
+    }
+  }
+  std::unique_ptr<can::CanBus> bus_;
+  std::atomic<bool> running_{true};
+  std::thread thread_;
+  std::vector<Setpoint> setpoints_;
+  uint64_t frames_ = 0;
+};
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string ExeDir() {
+  char buffer[4096];
+  const ssize_t n = readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
+  if (n <= 0) return ".";
+  std::string path(buffer, static_cast<size_t>(n));
+  return path.substr(0, path.find_last_of('/'));
+}
+
+struct Cli {
+  std::vector<std::string> drills;  // files
+  bool list = false;
+  std::string out_dir, json_file, bus, team_file, scenario_file, bin_dir;
+  std::string dir = HAUL_DRILL_DIR;
+};
+
+Cli ParseCli(const std::vector<std::string>& args) {
+  Cli c;
+  bool all = false;
+  std::vector<std::string> names;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& flag = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw UsageError(flag + " needs a value");
+      return args[++i];
+    };
+    if (flag == "--all") {
+      all = true;
+    } else if (flag == "--list") {
+      c.list = true;
+    } else if (flag == "--drill") {
+      names.push_back(value());
+    } else if (flag == "--dir") {
+      c.dir = value();
+    } else if (flag == "--out") {
+      c.out_dir = value();
+    } else if (flag == "--json") {
+      c.json_file = value();
+    } else if (flag == "--bus") {
+      c.bus = value();
+    } else if (flag == "--team") {
+      c.team_file = value();
+    } else if (flag == "--scenario") {
+      c.scenario_file = value();
+    } else if (flag == "--bin-dir") {
+      c.bin_dir = value();
+    } else {
+      throw UsageError("unknown flag '" + flag + "'");
+    }
+  }
+  if (c.list || all) {
+    c.drills = ListDrillFiles(c.dir);
+    if (c.drills.empty()) throw UsageError("no drill files (*.yaml) in " + c.dir);
+  }
+  for (const std::string& n : names) {
+    const bool path = n.find('/') != std::string::npos || n.find(".yaml") != std::string::npos;
+    const std::string file = path ? n : c.dir + "/" + n + ".yaml";
+    if (access(file.c_str(), R_OK) != 0) {
+      throw UsageError("--drill " + n + ": no drill file " + file + " (haul-drill --list)");
+    }
+    if (!all) c.drills.push_back(file);
+  }
+  if (c.drills.empty()) throw UsageError("say which drills: --all, --drill NAME or --list");
+  if (!c.team_file.empty() && c.scenario_file.empty()) {
+    throw UsageError("--team needs --scenario too (a team and scenario pair)");
+  }
+  if (c.team_file.empty() && !c.scenario_file.empty()) {
+    throw UsageError("--scenario needs --team too (a team and scenario pair)");
+  }
+  return c;
+}
+
+// Events-log lines "<t_s> <what>" on the simulator's time; the first says time 0 on the wall.
+int64_t ReadSimEvents(const std::string& path, std::vector<DrillEvent>* events,
+                      std::vector<uint32_t>* removed) {
+  std::ifstream in(path);
+  int64_t start_wall_ns = 0;
+  for (std::string line; std::getline(in, line);) {
+    const size_t space = line.find(' ');
+    if (space == std::string::npos) continue;
+    const double t = std::strtod(line.c_str(), nullptr);
+    const std::string what = line.substr(space + 1);
+    if (what.rfind("start wall_ns=", 0) == 0) {
+      start_wall_ns = std::strtoll(what.c_str() + 14, nullptr, 10);
+      continue;
+    }
+    events->push_back({t, "sim", what});
+    if (what.rfind("event robot_removed robot=", 0) == 0) {
+      removed->push_back(static_cast<uint32_t>(std::strtoul(what.c_str() + 26, nullptr, 10)));
+    }
+  }
+  return start_wall_ns;
+}
+
+std::string EventsText(const std::vector<DrillEvent>& events) {
+  std::string text;
+  char stamp[32];
+  for (const DrillEvent& e : events) {
+    std::snprintf(stamp, sizeof(stamp), "%9.3f ", e.t_s);
+    text += stamp + e.source + ": " + e.what + "\n";
+  }
+  return text;
+}
+
+DrillReport RunDrill(const Cli& cli, DrillSpec spec, const std::string& bus, std::ostream& err) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  DrillReport report;
+  report.drill = spec.name;
+  report.out_dir = cli.out_dir + "/" + spec.name;
+  if (!cli.team_file.empty()) {
+    spec.team_file = cli.team_file;
+    spec.scenario_file = cli.scenario_file;
+  }
+  if (system(("mkdir -p '" + report.out_dir + "'").c_str()) != 0) {
+    throw std::runtime_error("cannot create " + report.out_dir);
+  }
+  const auto [team_file, scenario_file] = WriteDrillFiles(spec, report.out_dir);
+  ResolveCriteria(DrillVariables(team_file, scenario_file), &spec);
+  DrillRecord record;
+  record.team = LoadTeamConfig(team_file);
+
+  TeamRun run;
+  run.team_file = team_file;
+  run.scenario_file = scenario_file;
+  run.out_dir = report.out_dir;
+  run.bus = bus;
+  run.bin_dir = cli.bin_dir;
+  run.timeout_s = spec.timeout_s;
+  run.planner_start_s = spec.planner_start_s;
+  for (const DrillProcessAction& a : spec.processes) {
+    run.actions.push_back({a.action == "kill" ? ScheduledAction::Kind::kKill
+                                              : ScheduledAction::Kind::kRestart,
+                           a.time_s, a.process});
+  }
+  if (spec.rogue) {
+    const std::string rogue =
+        (cli.bin_dir.empty() ? ExeDir() : cli.bin_dir) + "/haul-drill-rogue";
+    char rate[32], duration[32];
+    std::snprintf(rate, sizeof(rate), "%g", spec.rogue->rate_hz);
+    std::snprintf(duration, sizeof(duration), "%g", spec.rogue->duration_s);
+    run.extras.push_back({"haul-drill-rogue",
+                          {rogue, "--config", team_file, "--robot",
+                           std::to_string(spec.rogue->robot), "--rate-hz", rate, "--duration-s",
+                           duration}});
+    run.actions.push_back({ScheduledAction::Kind::kStart, spec.rogue->time_s, "haul-drill-rogue"});
+  }
+
+  Observer observer(record.team);
+  BusRecorder recorder(bus);
+  const TeamRunResult result = RunTeam(run, err);
+  recorder.Stop();
+
+  const std::string logs = report.out_dir + "/logs";
+  int64_t t0 = ReadSimEvents(logs + "/events.log", &record.events, &record.removed);
+  for (const TimelineEntry& e : result.timeline) {
+    if (t0 == 0 && e.what == "start haul-sim") t0 = e.wall_ns;
+  }
+  auto sim_time = [t0](int64_t wall_ns) { return static_cast<double>(wall_ns - t0) * 1e-9; };
+  for (const TimelineEntry& e : result.timeline) {
+    record.events.push_back({sim_time(e.wall_ns), "launcher", e.what});
+    if (e.what == "start haul-planner" && !std::isfinite(record.planner_started_s)) {
+      record.planner_started_s = sim_time(e.wall_ns);
+    }
+  }
+  for (const Observer::WallEvent& e : observer.events()) {
+    record.events.push_back({sim_time(e.wall_ns), e.source, e.what});
+  }
+  std::stable_sort(record.events.begin(), record.events.end(),
+                   [](const DrillEvent& a, const DrillEvent& b) { return a.t_s < b.t_s; });
+  for (const Observer::Tick& t : observer.ticks()) {
+    record.commands.push_back({sim_time(t.created_ns), t.stop});
+  }
+  for (const BusRecorder::Setpoint& p : recorder.setpoints()) {
+    record.setpoints.push_back({sim_time(p.wall_ns), p.node, p.vel});
+  }
+  for (int64_t ns : observer.mocap()) record.mocap_t_s.push_back(sim_time(ns));
+  record.truth = result.truth;
+  record.planner_exit = result.planner_exit;
+  record.processes = result.processes;
+  for (const RobotConfig& r : record.team.robots) {
+    record.agent_counts[r.id] =
+        ParseAgentCounts(ReadText(logs + "/haul-agent-" + std::to_string(r.id) + ".log"));
+  }
+  record.rogue = ParseRogueCounts(ReadText(logs + "/haul-drill-rogue.log"));
+
+  report.measures = MeasureDrill(spec, record);
+  report.verdict = JudgeDrill(spec, record, report.measures);
+  report.measures.notes.push_back("haul-planner exit " + std::to_string(result.planner_exit) +
+                                  "; " + std::to_string(recorder.frames()) +
+                                  " CAN frames heard by the drill");
+  report.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  // The run's timeline, and the drill's own report next to the launcher's.
+  WriteTextFile("--out", report.out_dir + "/timeline.log", EventsText(record.events));
+  WriteTextFile("--out", report.out_dir + "/drill.json", DrillJson({report}));
+  return report;
+}
+
+}  // namespace
+
+std::string DrillUsage() {
+  return R"(usage: haul-drill (--all | --drill NAME ... | --list) [options]
+
+Failure-injection drills: each drill file (tests/drills/*.yaml) names a team and scenario, a
+fault (simulator events, process kills and restarts, a rogue DDS writer) and pass criteria.
+haul-drill runs each one end to end through the real processes (haul-launch's run: haul-sim,
+one haul-agent per robot, haul-mocap-bridge, haul-planner), one after the other, watches DDS and
+the CAN bus, measures from the simulator's ground truth and logs, and prints a table: drill,
+verdict, time to detect, to the safe state, to recover, final distance to the goal, minimum
+obstacle clearance, maximum inter-robot error. A failing drill names the criteria it missed.
+
+  --all              every drill in the drill folder
+  --drill NAME       one drill (a name in the folder, or a path to a drill file); repeatable
+  --list             list the drills and what each does, run nothing
+  --dir DIR          the drill folder (default: the source tree's tests/drills)
+  --out DIR          reports: DIR/<drill>/ with the launcher's report (metrics.json, paths.svg,
+                     logs/), the run's team.yaml and scenario.yaml, timeline.log and drill.json
+                     (default: /tmp/haul-drill-<pid>)
+  --json FILE        write the results as a JSON list of objects: drill, passed, missed,
+                     detect_s, safe_s, recover_s, distance_to_goal_m, min_clearance_m,
+                     max_inter_robot_error_m, and more figures (null: not measured)
+  --bus SPEC         the CAN bus: unixbus:NAME (default: a fresh userspace bus per drill) or
+                     socketcan:IFACE (e.g. socketcan:vcan0)
+  --team FILE        run every drill on this team file instead of its own ...
+  --scenario FILE    ... with this scenario (e.g. the rate-reduced user-mode Linux pair); the
+                     drills' overrides, events and criteria apply on top
+  --bin-dir DIR      where the haul binaries are (default: the build tree, then PATH)
+  --help             this text
+
+Exit status: 0 when every drill run passed, 1 when one failed, 2 for bad arguments or a bad
+drill file (the message names the file, the key and the value).
+)";
+}
+
+int DrillMain(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  for (const std::string& a : args) {
+    if (a == "--help" || a == "-h") {
+      out << DrillUsage();
+      return 0;
+    }
+  }
+  Cli cli;
+  std::vector<DrillSpec> specs;
+  try {
+    cli = ParseCli(args);
+    for (const std::string& f : cli.drills) specs.push_back(LoadDrill(f));
+  } catch (const UsageError& e) {
+    err << "haul-drill: " << e.what() << "\n(see haul-drill --help)\n";
+    return 2;
+  } catch (const std::exception& e) {
+    err << "haul-drill: " << e.what() << "\n";
+    return 2;
+  }
+  if (cli.list) {
+    for (const DrillSpec& s : specs) {
+      out << s.name << "  (" << s.file << ")\n    " << s.description << "\n";
+    }
+    return 0;
+  }
+  if (cli.out_dir.empty()) cli.out_dir = "/tmp/haul-drill-" + std::to_string(getpid());
+  std::vector<DrillReport> reports;
+  int status = 0;
+  for (size_t k = 0; k < specs.size(); ++k) {
+    const std::string bus = !cli.bus.empty() ? cli.bus
+                                             : "unixbus:haul-drill-" + std::to_string(getpid()) +
+                                                   "-" + std::to_string(k + 1);
+    out << "[" << k + 1 << "/" << specs.size() << "] " << specs[k].name << ": "
+        << specs[k].description << "\n";
+    out.flush();
+    try {
+      reports.push_back(RunDrill(cli, specs[k], bus, err));
+    } catch (const ConfigError& e) {
+      err << "haul-drill: " << e.what() << "\n";
+      return 2;
+    } catch (const UsageError& e) {
+      err << "haul-drill: " << specs[k].file << ": " << e.what() << "\n";
+      return 2;
+    } catch (const std::exception& e) {
+      DrillReport failed;
+      failed.drill = specs[k].name;
+      failed.verdict.missed.push_back(std::string("run: ") + e.what());
+      reports.push_back(failed);
+    }
+    const DrillReport& r = reports.back();
+    if (!r.verdict.passed) status = 1;
+    out << "[" << k + 1 << "/" << specs.size() << "] " << r.drill << ": "
+        << (r.verdict.passed ? "PASS" : "FAIL") << " in " << static_cast<int>(r.wall_s) << " s ("
+        << r.out_dir << ")\n";
+    for (const std::string& n : r.measures.notes) out << "    " << n << "\n";
+    for (const std::string& m : r.verdict.missed) out << "    missed " << m << "\n";
+    out.flush();
+  }
+  out << "\n" << DrillTable(reports);
+  if (!cli.json_file.empty()) WriteTextFile("--json", cli.json_file, DrillJson(reports));
+  out << "reports: " << cli.out_dir << "\n";
+  return status;
+}
+
+}  // namespace haul::bench
