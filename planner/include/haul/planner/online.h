@@ -27,7 +27,10 @@
 //                   STOP each tick; back to kRunning when fresh frames return.
 //   kRecover        a robot was lost and on_robot_loss is replan: STOP for goal_hold_s, drop the
 //                   robot, re-measure the remaining formation from mocap, re-plan from the
-//                   measured pose.
+//                   measured pose. With on_robot_loss wait: STOP (at least goal_hold_s) until
+//                   every robot is healthy and ready again (its agent restarted), then
+//                   re-measure and re-plan with all of them; not back within start_timeout_s:
+//                   kStopped, exit 3.
 //   kGoal           the centroid is within goal_tolerance_m: STOP for goal_hold_s, then done
 //                   with exit 0.
 //   kStopped        a fault (a robot lost with on_robot_loss: stop, the planner failing
