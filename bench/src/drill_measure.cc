@@ -12,6 +12,9 @@ namespace {
 
 bool Measured(double v) { return std::isfinite(v); }
 
+// Before anything on the simulator's time (the launcher starts processes before its time 0).
+constexpr double kBeforeAll = -1e9;
+
 std::string Fixed(double v, int digits) {
   if (!Measured(v)) return "-";
   char text[64];
@@ -73,12 +76,12 @@ double InjectTime(const DrillSpec& spec, const DrillRecord& r) {
     if (Measured(v) && (!Measured(t) || v < t)) t = v;
   };
   for (const std::string& type : spec.sim_event_types) {
-    take(FindMarker(r.events, "sim:event " + type, 0.0));
+    take(FindMarker(r.events, "sim:event " + type, kBeforeAll));
   }
   for (const DrillProcessAction& a : spec.processes) {
-    take(FindMarker(r.events, "launcher:" + a.action + " " + a.process, 0.0));
+    take(FindMarker(r.events, "launcher:" + a.action + " " + a.process, kBeforeAll));
   }
-  if (spec.rogue) take(FindMarker(r.events, "launcher:start haul-drill-rogue", 0.0));
+  if (spec.rogue) take(FindMarker(r.events, "launcher:start haul-drill-rogue", kBeforeAll));
   return t;
 }
 
@@ -215,7 +218,7 @@ DrillMeasures MeasureDrill(const DrillSpec& spec, const DrillRecord& r) {
   }
   if (spec.criteria.rearmed_robot) {
     const std::string id = std::to_string(*spec.criteria.rearmed_robot);
-    const double restart = FindMarker(r.events, "launcher:restart haul-agent-" + id, 0.0);
+    const double restart = FindMarker(r.events, "launcher:restart haul-agent-" + id, kBeforeAll);
     const double left = FindMarker(
         r.events, "sim:axis_state robot=" + id + " side=left node=" +
                       std::to_string(RobotOf(r.team, *spec.criteria.rearmed_robot)->can.left_node_id) +
@@ -232,7 +235,7 @@ DrillMeasures MeasureDrill(const DrillSpec& spec, const DrillRecord& r) {
                       " after its agent's restart");
   }
   if (spec.rogue) {
-    const double from = FindMarker(r.events, "launcher:start haul-drill-rogue", 0.0);
+    const double from = FindMarker(r.events, "launcher:start haul-drill-rogue", kBeforeAll);
     const double to = r.planner_started_s;
     const std::vector<size_t> one = RobotIndices(r.team, {spec.rogue->robot});
     const RobotConfig* robot = RobotOf(r.team, spec.rogue->robot);

@@ -639,7 +639,10 @@ std::vector<std::string> StartTeam(const Options& o, const TeamConfig& team, con
   return planner;
 }
 
-// Plays the scheduled actions as they fall due (times since `start`), in order of time.
+// Plays the scheduled actions as they fall due, in order of time. Times are on haul-sim's
+// clock (its events log's first line: time 0 on the wall clock), so a kill and a simulator
+// event scheduled for the same time happen together however long haul-sim took to start; on
+// the launcher's (since it started haul-sim) only if that line does not come within 10 s.
 class Schedule {
  public:
   Schedule(const Options& o, std::vector<std::string> planner_argv, const std::string& logs)
@@ -654,7 +657,21 @@ class Schedule {
                      });
   }
 
-  void PlayDue(double elapsed_s, ProcessGroup* procs, Timeline* timeline, std::ostream& err) {
+  void PlayDue(double launcher_s, ProcessGroup* procs, Timeline* timeline, std::ostream& err) {
+    if (sim_start_wall_ns_ == 0) {
+      std::ifstream in(logs_ + "/events.log");
+      std::string line;
+      const std::string key = "0.000 start wall_ns=";
+      if (std::getline(in, line) && line.rfind(key, 0) == 0 && line.size() > key.size() + 10) {
+        sim_start_wall_ns_ = std::strtoll(line.c_str() + key.size(), nullptr, 10);
+      }
+    }
+    double elapsed_s = launcher_s;
+    if (sim_start_wall_ns_ != 0) {
+      elapsed_s = static_cast<double>(WallNs() - sim_start_wall_ns_) * 1e-9;
+    } else if (launcher_s < 10.0) {
+      return;  // haul-sim has not started its clock yet
+    }
     while (next_ < actions_.size() && actions_[next_].at_s <= elapsed_s) {
       const ScheduledAction& a = actions_[next_++];
       bool done = false;
@@ -706,6 +723,7 @@ class Schedule {
   std::vector<ScheduledAction> actions_;
   std::vector<ExtraProcess> extras_;
   size_t next_ = 0;
+  int64_t sim_start_wall_ns_ = 0;
 };
 
 // Waits for the planner to end the mission, the timeout, a signal, or the plant to die, playing

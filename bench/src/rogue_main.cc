@@ -108,6 +108,7 @@ int main(int argc, char** argv) {
         c.twist = {10.0 * robot->max_linear_mps, 0.0};
       } else {
         c.twist = {0.5 * robot->max_linear_mps, 0.0};
+        c.created_at_ns = now - 1100000000;  // well formed, but it expired a second ago
         c.expires_ns = now - 1000000000;
       }
       if (commands.Publish(c)) ++sent[kind];

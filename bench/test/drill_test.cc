@@ -340,7 +340,12 @@ TEST(MeasureDrill, TheRogueAloneMustNotMoveAWheel) {
   r.setpoints = {{2.0, 3, 0.0f}, {2.0, 4, 0.0f}};
   r.rogue = {true, 30, 30, 30};
   r.agent_counts[2] = {true, 0, 30, 29, 30, 0};
-  EXPECT_TRUE(JudgeDrill(spec, r, MeasureDrill(spec, r)).passed);
+  const DrillMeasures still = MeasureDrill(spec, r);
+  EXPECT_TRUE(JudgeDrill(spec, r, still).passed);
+  EXPECT_NE(still.notes.back().find("alone with the rogue for 3.00 s: 150 truth samples and 2 "
+                                    "setpoints of its wheels, all zero"),
+            std::string::npos)
+      << still.notes.back();
   r.setpoints.push_back({3.0, 4, 0.1f});  // one non-zero setpoint while the rogue spoke
   r.agent_counts[2].out_of_range = 20;
   const DrillVerdict v = JudgeDrill(spec, r, MeasureDrill(spec, r));

@@ -232,6 +232,7 @@ class Runner {
     const int64_t start_ns = mono_.NowNs();
     // Time 0 on the wall clock, so other processes' logs can be put on the simulator's time.
     files_.events.Line("0.000 start wall_ns=" + std::to_string(wall_.NowNs()));
+    files_.events.Flush();  // at once: haul-launch schedules faults on this time
     int64_t next_truth_ns = 0, next_flush_ns = 1000000000;
     const auto end_ns = static_cast<int64_t>(args_.duration_s * 1e9);
     while (!g_stop) {
