@@ -77,6 +77,7 @@ double InjectTime(const DrillSpec& spec, const DrillRecord& r) {
   };
   for (const std::string& type : spec.sim_event_types) {
     take(FindMarker(r.events, "sim:event " + type, kBeforeAll));
+    take(FindMarker(r.events, "sim:" + type + " ", kBeforeAll));  // controller_silent's own line
   }
   for (const DrillProcessAction& a : spec.processes) {
     take(FindMarker(r.events, "launcher:" + a.action + " " + a.process, kBeforeAll));
@@ -205,8 +206,14 @@ DrillMeasures MeasureDrill(const DrillSpec& spec, const DrillRecord& r) {
         FindMarker(r.events, "sim:watchdog_expired " + robot + " side=right", m.inject_s) -
         m.inject_s;
     const std::vector<size_t> one = RobotIndices(r.team, {*spec.criteria.watchdog_robot});
-    // From when its wheels were at rest and stayed so to the end of the run.
-    for (size_t k = r.truth.size(); k-- > 0;) {
+    // From when its wheels were at rest and stayed so, to the end of the run or until its agent
+    // was started again (which may drive them).
+    const double until = FindMarker(
+        r.events, "launcher:restart haul-agent-" + std::to_string(*spec.criteria.watchdog_robot),
+        m.inject_s);
+    size_t last = r.truth.size();
+    while (last > 0 && Measured(until) && r.truth[last - 1].t_s >= until) --last;
+    for (size_t k = last; k-- > 0;) {
       if (r.truth[k].t_s < m.inject_s || !AtRest(r.truth[k], one, at_rest)) break;
       m.watchdog_wheels_at_rest_s = r.truth[k].t_s - m.inject_s;
     }
@@ -214,7 +221,8 @@ DrillMeasures MeasureDrill(const DrillSpec& spec, const DrillRecord& r) {
                       "'s wheels: its controllers' watchdog expired " +
                       Seconds(m.watchdog_left_s) + " (left) and " + Seconds(m.watchdog_right_s) +
                       " (right) after the fault; wheels at rest from " +
-                      Seconds(m.watchdog_wheels_at_rest_s) + " to the end");
+                      Seconds(m.watchdog_wheels_at_rest_s) +
+                      (Measured(until) ? " until its agent's restart" : " to the end"));
   }
   if (spec.criteria.rearmed_robot) {
     const std::string id = std::to_string(*spec.criteria.rearmed_robot);

@@ -84,8 +84,9 @@ class Observer {
     std::lock_guard<std::mutex> lock(mutex_);
     if (state == plan_state_) return;
     plan_state_ = state;
-    events_.push_back({WallNs(), "planner", state});
-    events_.push_back({WallNs(), "planner-detail", s.detail});
+    // When the planner decided (its wall clock; the same host's), not when the drill heard it.
+    events_.push_back({s.created_at_ns, "planner", state});
+    events_.push_back({s.created_at_ns, "planner-detail", s.detail});
   }
   void OnCommand(const msg::RobotCommand& c) {
     const int64_t now = WallNs();

@@ -394,14 +394,17 @@ void Apply(const std::vector<std::pair<std::string, DrillValue>>& overrides,
     YAML::Node v;
     char* end = nullptr;
     const double literal = std::strtod(value.text.c_str(), &end);
-    const bool is_name = std::all_of(value.text.begin(), value.text.end(), [](char c) {
-      return std::isalpha(static_cast<unsigned char>(c)) || c == '_';
-    });
+    // An expression has an operator or is a variable; anything else is a word or a path.
+    const bool expression = value.text.find_first_of("*+") != std::string::npos ||
+                            value.text.find(" - ") != std::string::npos ||
+                            vars.count(value.text) != 0;
     try {
       if (*end == '\0' && !value.text.empty()) {
         v = literal;
-      } else if (is_name && vars.count(value.text) == 0) {
-        v = value.text;  // a word: "replan"
+      } else if (key == "dds.profiles_file") {
+        v = AbsolutePath(ResolveRelativeTo(drill_file, value.text));
+      } else if (!expression) {
+        v = value.text;  // "replan"
       } else {
         v = EvaluateDrillValue(value.text, vars);
       }
@@ -430,9 +433,18 @@ std::pair<std::string, std::string> WriteDrillFiles(const DrillSpec& spec, const
     team["dds"]["profiles_file"] = AbsolutePath(
         ResolveRelativeTo(spec.team_file, team["dds"]["profiles_file"].as<std::string>()));
   }
-  Apply(spec.team_overrides, vars, spec.file, "team_overrides", &team);
   YAML::Node scenario = YAML::LoadFile(spec.scenario_file);
   Apply(spec.scenario_overrides, vars, spec.file, "scenario_overrides", &scenario);
+  const std::string scenario_path = dir + "/scenario.yaml";
+  // The team's overrides see the scenario's (heartbeat_timeout_s: 6 * heartbeat_period_s).
+  WriteYaml(scenario, scenario_path, "");
+  std::map<std::string, double> team_vars = vars;
+  try {
+    team_vars = DrillVariables(spec.team_file, scenario_path);
+  } catch (const ConfigError& e) {
+    throw ConfigError(spec.file + ": the run's files are invalid: " + e.what());
+  }
+  Apply(spec.team_overrides, team_vars, spec.file, "team_overrides", &team);
   const YAML::Node drill = YAML::LoadFile(spec.file);
   if (drill["sim_events"]) {
     if (!scenario["events"] || scenario["events"].IsNull()) {
@@ -443,7 +455,6 @@ std::pair<std::string, std::string> WriteDrillFiles(const DrillSpec& spec, const
   const std::string header = "# Written by haul-drill for " + spec.file + " from " +
                              spec.team_file + " and " + spec.scenario_file + "\n";
   const std::string team_path = dir + "/team.yaml";
-  const std::string scenario_path = dir + "/scenario.yaml";
   WriteYaml(team, team_path, header);
   WriteYaml(scenario, scenario_path, header);
   // Checked as the processes will read them, so a bad override or event names the drill file.
