@@ -17,9 +17,21 @@
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <!-- UDPv4 only, no shared-memory transport: with Fast DDS 2.9.1's shared memory, a process
+         that was SIGKILLed and restarted on the same host (an agent or the bridge as systemd
+         restarts them) gets no more samples from the writers that outlived it; over UDP it is
+         matched again and served (tests/drills/agent_crash_restart.yaml). -->
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>haul_udp</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
     <participant profile_name="haul_participant">
       <rtps>
         <name>haul</name>
+        <userTransports><transport_id>haul_udp</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
     </participant>
 
