@@ -35,7 +35,15 @@
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <!-- haul_participant is UDPv4 only, no shared-memory transport: with Fast DDS 2.9.1's shared
+         memory, a process that was SIGKILLed and restarted on the same host (an agent or the
+         bridge as systemd restarts them) gets no more samples from the writers that outlived it;
+         over UDP it is matched again and served (tests/drills/agent_crash_restart.yaml). -->
     <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>haul_udp</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
       <transport_descriptor>
         <transport_id>haul_udp_loopback</transport_id>
         <type>UDPv4</type>
@@ -59,6 +67,8 @@
             <leaseAnnouncement><sec>1</sec><nanosec>0</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
+        <userTransports><transport_id>haul_udp</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
     </participant>
 
