@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "drill.h"
@@ -95,13 +96,29 @@ double LastFrameBefore(const std::vector<double>& arrivals, double inject_s) {
   return kNotMeasured;
 }
 
-// First planner tick at or after `from_s` whose commands are STOP for every robot that is still
-// being commanded (any command within 0.2 s after it); robots the planner dropped do not count.
-double CommandedStop(const std::vector<DrillCommandTick>& ticks, double from_s) {
+// The first time at or after `from_s` from which the state holds at every observation before
+// `until_s` (the recovery, or the end): a safe state entered and kept, not a passing moment
+// (a pivoting team has ticks that are all STOP, wheels at zero between moves).
+double HoldsFrom(const std::vector<std::pair<double, bool>>& states, double from_s, double until_s) {
+  double since = kNotMeasured;
+  for (const auto& [t, ok] : states) {
+    if (t >= until_s) break;
+    if (!ok) {
+      since = kNotMeasured;
+    } else if (t >= from_s && !Measured(since)) {
+      since = t;
+    }
+  }
+  return since;
+}
+
+// Per planner tick: STOP for every robot that is still being commanded (any command within
+// 0.2 s after it); robots the planner dropped do not count.
+std::vector<std::pair<double, bool>> StopTicks(const std::vector<DrillCommandTick>& ticks) {
+  std::vector<std::pair<double, bool>> out;
   std::map<uint32_t, bool> latest;
   for (size_t k = 0; k < ticks.size(); ++k) {
     for (const auto& [id, stop] : ticks[k].stop) latest[id] = stop;
-    if (ticks[k].t_s < from_s) continue;
     bool all = !ticks[k].stop.empty();
     for (size_t j = k; j < ticks.size() && all && ticks[j].t_s <= ticks[k].t_s + 0.2; ++j) {
       for (const auto& [id, unused] : ticks[j].stop) {
@@ -109,26 +126,26 @@ double CommandedStop(const std::vector<DrillCommandTick>& ticks, double from_s) 
         if (it == latest.end() || !it->second) all = false;
       }
     }
-    if (all) return ticks[k].t_s;
+    out.emplace_back(ticks[k].t_s, all);
   }
-  return kNotMeasured;
+  return out;
 }
 
-// First setpoint at or after `from_s` after which the latest Set_Input_Vel of every node is 0.
-double SetpointsZero(const std::vector<DrillSetpoint>& setpoints, const std::vector<uint32_t>& nodes,
-                     double from_s) {
+// Per Set_Input_Vel heard: the latest setpoint of every node is 0.
+std::vector<std::pair<double, bool>> ZeroSetpoints(const std::vector<DrillSetpoint>& setpoints,
+                                                   const std::vector<uint32_t>& nodes) {
+  std::vector<std::pair<double, bool>> out;
   std::map<uint32_t, double> latest;
   for (const DrillSetpoint& p : setpoints) {
     latest[p.node] = p.vel_rev_s;
-    if (p.t_s < from_s) continue;
     bool all = true;
     for (uint32_t n : nodes) {
       const auto it = latest.find(n);
       if (it == latest.end() || it->second != 0.0) all = false;
     }
-    if (all) return p.t_s;
+    out.emplace_back(p.t_s, all);
   }
-  return kNotMeasured;
+  return out;
 }
 
 }  // namespace
@@ -153,20 +170,20 @@ DrillMeasures MeasureDrill(const DrillSpec& spec, const DrillRecord& r) {
     nodes.push_back(r.team.robots[i].can.right_node_id);
   }
   const double at_rest = spec.wheel_at_rest_radps.value;
+  const double recover_t =
+      FindMarker(r.events, spec.recover, Measured(detect_t) ? detect_t : m.from_s);
+  m.recover_s = recover_t - m.from_s;
   if (Measured(m.from_s)) {
-    m.commanded_stop_s = CommandedStop(r.commands, m.from_s) - m.from_s;
-    m.setpoints_zero_s = SetpointsZero(r.setpoints, nodes, m.from_s) - m.from_s;
-    for (const TruthSample& s : r.truth) {
-      if (s.t_s >= m.from_s && AtRest(s, safe_robots, at_rest)) {
-        m.wheels_stopped_s = s.t_s - m.from_s;
-        break;
-      }
-    }
+    const double until = Measured(recover_t) ? recover_t : std::numeric_limits<double>::infinity();
+    m.commanded_stop_s = HoldsFrom(StopTicks(r.commands), m.from_s, until) - m.from_s;
+    m.setpoints_zero_s = HoldsFrom(ZeroSetpoints(r.setpoints, nodes), m.from_s, until) - m.from_s;
+    std::vector<std::pair<double, bool>> rest;
+    for (const TruthSample& s : r.truth) rest.emplace_back(s.t_s, AtRest(s, safe_robots, at_rest));
+    m.wheels_stopped_s = HoldsFrom(rest, m.from_s, until) - m.from_s;
   }
   if (spec.safe == "commanded_stop") m.safe_s = m.commanded_stop_s;
   if (spec.safe == "setpoints_zero") m.safe_s = m.setpoints_zero_s;
   if (spec.safe == "wheels_stopped") m.safe_s = m.wheels_stopped_s;
-  m.recover_s = FindMarker(r.events, spec.recover, Measured(detect_t) ? detect_t : m.from_s) - m.from_s;
   if (Measured(m.from_s)) {
     m.notes.push_back("commanded stop " + Seconds(m.commanded_stop_s) + ", setpoints zero " +
                       Seconds(m.setpoints_zero_s) + ", wheels at rest " +

@@ -230,6 +230,7 @@ DrillRecord RobotFailureRecord() {
     const double t = 9.8 + 0.02 * k;
     DrillCommandTick tick{t, {{1, t >= 10.27}}};
     if (t < 10.27) tick.stop[2] = false;  // driving, until the planner drops it
+    if (std::abs(t - 10.1) < 1e-6) tick.stop = {{1, true}, {2, true}};  // a passing all-STOP
     r.commands.push_back(tick);
   }
   for (int k = 0; k <= 600; ++k) {
@@ -254,7 +255,8 @@ TEST(MeasureDrill, TimesCountFromTheFaultAsApplied) {
   const DrillMeasures m = MeasureDrill(spec, record);
   EXPECT_DOUBLE_EQ(m.inject_s, 10.0);  // the earlier of the removal and the kill
   EXPECT_NEAR(m.detect_s, 0.27, 1e-9);
-  // Robot 2 is no longer commanded once dropped: the stop is robot 1's first STOP.
+  // Robot 2 is no longer commanded once dropped: the stop is robot 1's first STOP that lasts
+  // (not the passing all-STOP tick at 10.1 s).
   EXPECT_NEAR(m.commanded_stop_s, 0.28, 1e-9);
   EXPECT_NEAR(m.safe_s, m.commanded_stop_s, 1e-12);
   EXPECT_NEAR(m.recover_s, 0.80, 1e-9);

@@ -9,7 +9,7 @@ team: ../../sim/scenarios/exp3_team.yaml
 scenario: ../../sim/scenarios/exp3_demo.yaml
 timeout_s: 60
 sim_events:
-  - {time_s: 6.0, type: controller_error, robot: 3, side: left, axis_error: 0x40}
+  - {time_s: 8.0, type: controller_error, robot: 3, side: left, axis_error: 0x40}
 measure:
   detect: agent3:fault
   safe: commanded_stop

@@ -13,7 +13,7 @@ team_overrides:
 scenario_overrides:
   motors.heartbeat_period_s: 0.02
 sim_events:
-  - {time_s: 6.0, type: controller_silent, robot: 3, side: left}
+  - {time_s: 8.0, type: controller_silent, robot: 3, side: left}
 measure:
   detect: agent3:fault
   safe: commanded_stop
