@@ -6,10 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <ostream>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "drill.h"
 #include "flags.h"
@@ -49,12 +51,23 @@ class Observer {
       : team_(team),
         participant_(Options(team)),
         plan_(participant_, [this](const msg::PlanStatus& s) { OnPlan(s); }),
-        commands_(participant_, [this](const msg::RobotCommand& c) { OnCommand(c); }),
-        status_(participant_, [this](const msg::RobotStatus& s) { OnStatus(s); }),
+        status_(participant_, RobotIds(team), [this](const msg::RobotStatus& s) { OnStatus(s); }),
         mocap_(participant_, [this](const msg::MocapFrame&) {
           std::lock_guard<std::mutex> lock(mutex_);
           mocap_ns_.push_back(WallNs());
-        }) {}
+        }) {
+    // One command topic per robot (msg::RobotCommandTopic).
+    for (const RobotConfig& r : team.robots) {
+      commands_.push_back(std::make_unique<msg::Subscriber<msg::RobotCommand>>(
+          participant_, [this](const msg::RobotCommand& c) { OnCommand(c); },
+          msg::TopicOptions(msg::RobotCommandTopic(r.id))));
+    }
+  }
+  static std::vector<uint32_t> RobotIds(const TeamConfig& team) {
+    std::vector<uint32_t> ids;
+    for (const RobotConfig& r : team.robots) ids.push_back(r.id);
+    return ids;
+  }
 
   std::vector<WallEvent> events() const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -138,8 +151,8 @@ class Observer {
   std::map<uint32_t, Agent> agents_;
   dds::Participant participant_;
   msg::Subscriber<msg::PlanStatus> plan_;
-  msg::Subscriber<msg::RobotCommand> commands_;
-  msg::Subscriber<msg::RobotStatus> status_;
+  msg::TeamStatusSubscriber status_;
+  std::vector<std::unique_ptr<msg::Subscriber<msg::RobotCommand>>> commands_;
   msg::Subscriber<msg::MocapFrame> mocap_;
 };
 

@@ -76,9 +76,11 @@ int main(int argc, char** argv) {
     po.profiles_file = team.dds.profiles_file;
     po.name = "haul-drill-rogue";
     haul::dds::Participant participant(po);
-    haul::msg::Publisher<haul::msg::RobotCommand> commands(participant);
+    // The robot's own command topic: the only one its agent reads.
+    haul::msg::Publisher<haul::msg::RobotCommand> commands(
+        participant, haul::msg::TopicOptions(haul::msg::RobotCommandTopic(robot->id)));
     const auto wait_until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
-    while (!g_stop && commands.MatchedReaders() < static_cast<int>(team.robots.size()) &&
+    while (!g_stop && commands.MatchedReaders() < 1 &&
            std::chrono::steady_clock::now() < wait_until) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
