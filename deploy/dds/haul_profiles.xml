@@ -30,7 +30,9 @@
     robot_status  : best effort, latest only, deadline 200 ms, MANUAL_BY_TOPIC lease 300 ms:
                     the planner learns that an agent died within the lease.
     mocap_frame   : best effort, latest only, deadline 50 ms, MANUAL_BY_TOPIC lease 250 ms.
-    plan_status   : reliable, latest only, no deadline (informational).
+    plan_status   : best effort, latest only, no deadline (informational, every tick). Not
+                    reliable: a reliable reader that outlived a killed planner did not hear the
+                    restarted one for ~25 s (Fast DDS 2.9.1, tests/drills/planner_crash.yaml).
   A reader's deadline and lease must be >= its writer's, or the two do not match.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -212,7 +214,7 @@
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
     </data_writer>
@@ -221,7 +223,7 @@
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
     </data_reader>

@@ -82,8 +82,15 @@ motors: {watchdog_timeout_s: -1}" >"$work/bad.yaml"
 set -e
 # SIGTERM: exit 0 with the files flushed.
 "$sim_bin" --config "$work/team.yaml" --scenario "$work/scenario.yaml" --bus unixbus:term \
-  --natnet-command-port $command_port --truth "$work/term.csv" >/dev/null 2>&1 &
+  --natnet-command-port $command_port --truth "$work/term.csv" >"$work/term.out" 2>&1 &
 term=$!
+# Running before the signal: under user-mode Linux start-up alone can take longer than a fixed
+# sleep, and a SIGTERM before the handler is installed kills it (exit 143). The plan is printed
+# once the loop is about to start; then half a second of rows, flushed only by the signal.
+for _ in $(seq 1 100); do
+  grep -q "haul-sim: scenario" "$work/term.out" 2>/dev/null && break
+  sleep 0.1
+done
 sleep 0.5
 kill -TERM $term
 wait $term || fail "haul-sim exited $? on SIGTERM"
