@@ -57,6 +57,26 @@ AgentSettings ParseAgent(const YamlNode& n) {
   return a;
 }
 
+// A ROS 2 name of one or more tokens ("tb3_1", "lab/tb3_1"), as rcl accepts inside a topic
+// name: letters, digits and '_', tokens separated by single '/', no token starting with a digit.
+bool IsRosName(const std::string& text) {
+  static const std::regex kName("[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*");
+  return std::regex_match(text, kName);
+}
+
+// A namespace from the file, with one leading '/' dropped (ROS writes "/tb3_1").
+std::string RosNamespace(const YamlNode& n) {
+  std::string text = n.AsString();
+  if (text.size() > 1 && text[0] == '/') text.erase(0, 1);
+  if (!IsRosName(text)) {
+    n.Fail(
+        "expected a ROS 2 namespace (tokens of letters, digits and _ separated by /, none "
+        "starting with a digit, e.g. tb3_1), got " +
+        n.Describe());
+  }
+  return text;
+}
+
 std::optional<Vec2> ParseFormation(const YamlNode& n) {
   if (n.IsScalar() && n.AsString() == "auto") return std::nullopt;
   if (!n.IsMap()) n.Fail("expected 'auto' or {x_m: .., y_m: ..}, got " + n.Describe());
@@ -67,7 +87,8 @@ std::optional<Vec2> ParseFormation(const YamlNode& n) {
 RobotConfig ParseRobot(const YamlNode& n) {
   n.ExpectKeys({"id", "mocap_body", "formation", "can", "wheel_radius_m", "wheel_separation_m",
                 "gear_ratio", "left_direction", "right_direction", "max_wheel_speed_radps",
-                "max_linear_mps", "max_angular_radps", "cmd_timeout_s", "ros_namespace", "agent"});
+                "max_linear_mps", "max_angular_radps", "cmd_timeout_s", "interface",
+                "ros_namespace", "agent"});
   RobotConfig r;
   const YamlNode id = n.Child("id");
   if (id.AsInteger() < 1 || id.AsInteger() > 65535) {
@@ -86,7 +107,14 @@ RobotConfig ParseRobot(const YamlNode& n) {
   r.max_linear_mps = n.PositiveNumberOr("max_linear_mps", r.max_linear_mps);
   r.max_angular_radps = n.PositiveNumberOr("max_angular_radps", r.max_angular_radps);
   r.cmd_timeout_s = n.PositiveNumberOr("cmd_timeout_s", r.cmd_timeout_s);
-  r.ros_namespace = n.StringOr("ros_namespace", "");
+  if (n.Has("interface")) {
+    const YamlNode v = n.Child("interface");
+    if (!FromString(v.AsString(), &r.interface)) {
+      v.Fail("expected haul (a haul-agent) or ros2 (the robot's own ROS 2 base driver), got " +
+             v.Describe());
+    }
+  }
+  if (n.Has("ros_namespace")) r.ros_namespace = RosNamespace(n.Child("ros_namespace"));
   if (n.Has("agent")) r.agent = ParseAgent(n.Child("agent"));
   return r;
 }
@@ -238,7 +266,7 @@ void ParseMocapNetwork(const YamlNode& n, MocapSettings* m) {
 MocapSettings ParseMocap(const YamlNode& n) {
   n.ExpectKeys({"source", "up_axis", "server_address", "local_address", "multicast_group",
                 "command_port", "data_port", "natnet_version", "stream_timeout_s",
-                "keepalive_interval_s"});
+                "keepalive_interval_s", "input", "ros_namespace"});
   MocapSettings m;
   if (n.Has("source")) m.source = MocapSource(n.Child("source"));
   if (n.Has("up_axis")) {
@@ -250,6 +278,14 @@ MocapSettings ParseMocap(const YamlNode& n) {
   if (n.Has("natnet_version")) m.natnet_version = NatNetVersionText(n.Child("natnet_version"));
   m.stream_timeout_s = n.PositiveNumberOr("stream_timeout_s", m.stream_timeout_s);
   m.keepalive_interval_s = n.PositiveNumberOr("keepalive_interval_s", m.keepalive_interval_s);
+  if (n.Has("input")) {
+    const YamlNode v = n.Child("input");
+    if (!FromString(v.AsString(), &m.input)) {
+      v.Fail("expected bridge (haul-mocap-bridge) or ros2 (PoseStamped topics), got " +
+             v.Describe());
+    }
+  }
+  if (n.Has("ros_namespace")) m.ros_namespace = RosNamespace(n.Child("ros_namespace"));
   return m;
 }
 
@@ -305,6 +341,52 @@ void ValidateOnlineLoop(const TeamConfig& c) {
   }
 }
 
+using CanNodes = std::map<std::pair<std::string, uint32_t>, std::string>;
+
+// Node ids are unique per CAN interface.
+void ValidateCanNodes(const TeamConfig& c, const std::string& at, const RobotConfig& r,
+                      CanNodes* nodes) {
+  for (auto [node, side] : {std::pair{r.can.left_node_id, ".can.left_node_id"},
+                            std::pair{r.can.right_node_id, ".can.right_node_id"}}) {
+    const auto key = std::make_pair(r.can.interface, node);
+    if (!nodes->emplace(key, at + side).second) {
+      Fail(c, at + side,
+           "CAN node id " + std::to_string(node) + " on " + r.can.interface +
+               " is already used by " + (*nodes)[key]);
+    }
+  }
+}
+
+// A ROS 2 robot is reached only through its namespace: it must have one of its own.
+void ValidateRos2Robot(const TeamConfig& c, const std::string& at, const RobotConfig& r,
+                       std::map<std::string, std::string>* namespaces) {
+  if (r.interface != RobotInterface::kRos2) return;
+  if (r.ros_namespace.empty()) {
+    Fail(c, at + ".ros_namespace",
+         "required for interface ros2 (the planner publishes rt/<ros_namespace>/cmd_vel and "
+         "reads rt/<ros_namespace>/odom), got none");
+  }
+  if (!namespaces->emplace(r.ros_namespace, at + ".ros_namespace").second) {
+    Fail(c, at + ".ros_namespace",
+         "ROS 2 namespace '" + r.ros_namespace + "' is already used by " +
+             (*namespaces)[r.ros_namespace]);
+  }
+}
+
+// With mocap.input ros2 every body name becomes part of a topic name.
+void ValidateRos2Mocap(const TeamConfig& c, const std::map<std::string, std::string>& bodies) {
+  if (c.mocap.input != PoseSource::kRos2) return;
+  for (const auto& [body, key] : bodies) {
+    if (!IsRosName(body)) {
+      Fail(c, key,
+           "expected a ROS 2 name (letters, digits and _, not starting with a digit) for "
+           "mocap.input ros2, since the pose topic is rt/" +
+               (c.mocap.ros_namespace.empty() ? "" : c.mocap.ros_namespace + "/") +
+               "<body>/pose; got '" + body + "'");
+    }
+  }
+}
+
 }  // namespace
 
 const char* ToString(CanProtocol protocol) {
@@ -341,6 +423,46 @@ bool FromString(const std::string& text, RobotLossPolicy* policy) {
   for (RobotLossPolicy p : {RobotLossPolicy::kStop, RobotLossPolicy::kReplan, RobotLossPolicy::kWait}) {
     if (text == ToString(p)) {
       *policy = p;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* ToString(RobotInterface interface) {
+  switch (interface) {
+    case RobotInterface::kHaul:
+      return "haul";
+    case RobotInterface::kRos2:
+      return "ros2";
+  }
+  return "unknown";
+}
+
+bool FromString(const std::string& text, RobotInterface* interface) {
+  for (RobotInterface i : {RobotInterface::kHaul, RobotInterface::kRos2}) {
+    if (text == ToString(i)) {
+      *interface = i;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* ToString(PoseSource source) {
+  switch (source) {
+    case PoseSource::kBridge:
+      return "bridge";
+    case PoseSource::kRos2:
+      return "ros2";
+  }
+  return "unknown";
+}
+
+bool FromString(const std::string& text, PoseSource* source) {
+  for (PoseSource p : {PoseSource::kBridge, PoseSource::kRos2}) {
+    if (text == ToString(p)) {
+      *source = p;
       return true;
     }
   }
@@ -391,7 +513,8 @@ void Validate(const TeamConfig& c) {
   if (c.robots.empty()) Fail(c, "robots", "expected at least one robot, got none");
   std::map<uint32_t, size_t> ids;
   std::map<std::string, std::string> bodies{{c.payload_mocap_body, "payload.mocap_body"}};
-  std::map<std::pair<std::string, uint32_t>, std::string> nodes;
+  CanNodes nodes;
+  std::map<std::string, std::string> namespaces;
   for (size_t i = 0; i < c.robots.size(); ++i) {
     const RobotConfig& r = c.robots[i];
     const std::string at = "robots[" + std::to_string(i) + "]";
@@ -404,15 +527,10 @@ void Validate(const TeamConfig& c) {
       Fail(c, at + ".mocap_body",
            "mocap body '" + r.mocap_body + "' is already used by " + bodies[r.mocap_body]);
     }
-    for (auto [node, side] : {std::pair{r.can.left_node_id, ".can.left_node_id"},
-                              std::pair{r.can.right_node_id, ".can.right_node_id"}}) {
-      const auto key = std::make_pair(r.can.interface, node);
-      if (!nodes.emplace(key, at + side).second) {
-        Fail(c, at + side,
-             "CAN node id " + std::to_string(node) + " on " + r.can.interface +
-                 " is already used by " + nodes[key]);
-      }
-    }
+    // A ROS 2 robot's motors belong to its own base driver; its can keys, if any, only tell
+    // haul-sim how to simulate them.
+    if (r.interface == RobotInterface::kHaul) ValidateCanNodes(c, at, r, &nodes);
+    ValidateRos2Robot(c, at, r, &namespaces);
     const double top_speed = r.max_wheel_speed_radps * r.wheel_radius_m;
     if (r.max_linear_mps > top_speed + 1e-9) {
       Fail(c, at + ".max_linear_mps",
@@ -433,6 +551,7 @@ void Validate(const TeamConfig& c) {
              std::to_string(c.planner.mocap_timeout_s));
   }
   ValidateOnlineLoop(c);
+  ValidateRos2Mocap(c, bodies);
 }
 
 dds::ParticipantOptions ParticipantOptionsFor(const TeamConfig& team, const std::string& role,

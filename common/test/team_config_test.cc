@@ -315,5 +315,80 @@ TEST(TeamConfig, BadOnlineLoopValuesAreNamed) {
             "team.yaml: planner.start_timeout_s: expected a positive number, got 0");
 }
 
+TEST(TeamConfig, Ros2InterfaceAndPoseSourceParse) {
+  const TeamConfig defaults = ParseTeamConfig(kGood, "team.yaml");
+  EXPECT_EQ(defaults.robots[0].interface, RobotInterface::kHaul);
+  EXPECT_EQ(defaults.mocap.input, PoseSource::kBridge);
+  const TeamConfig c = ParseTeamConfig(
+      Replace(Replace(kGood, "{id: 2,", "{id: 2, interface: ros2, ros_namespace: /tb3_2,"),
+              "{id: 3,", "{id: 3, interface: ros2, ros_namespace: lab/tb3_3,") +
+          "mocap: {input: ros2, ros_namespace: mocap}\n",
+      "team.yaml");
+  EXPECT_EQ(c.robots[1].interface, RobotInterface::kRos2);
+  EXPECT_EQ(c.robots[1].ros_namespace, "tb3_2");  // the leading '/' is dropped
+  EXPECT_EQ(c.robots[2].ros_namespace, "lab/tb3_3");
+  EXPECT_EQ(c.mocap.input, PoseSource::kRos2);
+  EXPECT_EQ(c.mocap.ros_namespace, "mocap");
+}
+
+TEST(TeamConfig, Ros2EnumNamesRoundTrip) {
+  for (RobotInterface i : {RobotInterface::kHaul, RobotInterface::kRos2}) {
+    RobotInterface back = RobotInterface::kHaul;
+    ASSERT_TRUE(FromString(ToString(i), &back));
+    EXPECT_EQ(back, i);
+  }
+  for (PoseSource p : {PoseSource::kBridge, PoseSource::kRos2}) {
+    PoseSource back = PoseSource::kBridge;
+    ASSERT_TRUE(FromString(ToString(p), &back));
+    EXPECT_EQ(back, p);
+  }
+  RobotInterface unused_interface;
+  EXPECT_FALSE(FromString("ros1", &unused_interface));
+  PoseSource unused_source;
+  EXPECT_FALSE(FromString("vicon", &unused_source));
+}
+
+TEST(TeamConfig, BadRos2SettingsAreNamed) {
+  auto robot2 = [](const std::string& keys) {
+    return ErrorOf(Replace(kGood, "{id: 2,", "{id: 2, " + keys + ","));
+  };
+  EXPECT_EQ(robot2("interface: ros1"),
+            "team.yaml: robots[1].interface: expected haul (a haul-agent) or ros2 (the robot's "
+            "own ROS 2 base driver), got ros1");
+  EXPECT_EQ(robot2("interface: ros2"),
+            "team.yaml: robots[1].ros_namespace: required for interface ros2 (the planner "
+            "publishes rt/<ros_namespace>/cmd_vel and reads rt/<ros_namespace>/odom), got none");
+  EXPECT_EQ(robot2("interface: ros2, ros_namespace: tb3-2"),
+            "team.yaml: robots[1].ros_namespace: expected a ROS 2 namespace (tokens of letters, "
+            "digits and _ separated by /, none starting with a digit, e.g. tb3_1), got tb3-2");
+  EXPECT_EQ(robot2("ros_namespace: 2nd"),
+            "team.yaml: robots[1].ros_namespace: expected a ROS 2 namespace (tokens of letters, "
+            "digits and _ separated by /, none starting with a digit, e.g. tb3_1), got 2nd");
+  EXPECT_EQ(
+      ErrorOf(Replace(Replace(kGood, "{id: 2,", "{id: 2, interface: ros2, ros_namespace: tb,"),
+                      "{id: 3,", "{id: 3, interface: ros2, ros_namespace: /tb,")),
+      "team.yaml: robots[2].ros_namespace: ROS 2 namespace 'tb' is already used by "
+      "robots[1].ros_namespace");
+  EXPECT_EQ(ErrorOf(std::string(kGood) + "mocap: {input: vicon}\n"),
+            "team.yaml: mocap.input: expected bridge (haul-mocap-bridge) or ros2 (PoseStamped "
+            "topics), got vicon");
+  EXPECT_EQ(ErrorOf(Replace(kGood, "mocap_body: r3", "mocap_body: robot-3") +
+                    "mocap: {input: ros2, ros_namespace: vrpn}\n"),
+            "team.yaml: robots[2].mocap_body: expected a ROS 2 name (letters, digits and _, not "
+            "starting with a digit) for mocap.input ros2, since the pose topic is "
+            "rt/vrpn/<body>/pose; got 'robot-3'");
+}
+
+TEST(TeamConfig, Ros2RobotsNeedNoCanNodesOfTheirOwn) {
+  // Two ROS 2 robots on the default can section (nodes 0 and 1 on can0) are not a clash: their
+  // own base drivers own their motors.
+  const TeamConfig c = ParseTeamConfig(
+      Replace(Replace(kGood, "can: {left_node_id: 3, right_node_id: 4}",
+                      "interface: ros2, ros_namespace: a"),
+              "can: {left_node_id: 5, right_node_id: 6}", "interface: ros2, ros_namespace: b"),
+      "team.yaml");
+  EXPECT_EQ(c.robots[2].can.left_node_id, c.robots[1].can.left_node_id);
+}
+
 }  // namespace
 }  // namespace haul

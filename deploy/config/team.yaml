@@ -36,6 +36,11 @@ mocap:                          # haul-mocap-bridge: how to reach OptiTrack Moti
                                 #   that hold no SERVERINFO packet
   stream_timeout_s: 0.5         # no frame for this long: warn, and (unicast) connect again
   keepalive_interval_s: 1.0     # unicast: keep-alive to Motive this often
+  input: bridge                 # where haul-planner's poses come from: bridge (MocapFrame from
+                                #   haul-mocap-bridge) | ros2 (a ROS 2 mocap driver's
+                                #   geometry_msgs/PoseStamped, one topic per body:
+                                #   rt/<ros_namespace>/<mocap_body>/pose; README "ROS 2")
+  # ros_namespace: vrpn         # input ros2: the mocap driver's namespace; empty: rt/<body>/pose
 
 robots:                         # one entry per robot; ids unique, >= 1
   - id: 1
@@ -58,6 +63,12 @@ robots:                         # one entry per robot; ids unique, >= 1
     max_linear_mps: 0.26
     max_angular_radps: 1.82
     cmd_timeout_s: 0.25         # agent stops the motors this long after the last fresh command
+    interface: haul             # haul: driven by haul-agent (RobotCommand/RobotStatus) | ros2:
+                                #   the robot runs its own ROS 2 base driver; the planner streams
+                                #   geometry_msgs/Twist to rt/<ros_namespace>/cmd_vel and reads
+                                #   nav_msgs/Odometry from rt/<ros_namespace>/odom (its liveness);
+                                #   can and agent then only matter to haul-sim (README "ROS 2")
+    ros_namespace: tb3_1        # the robot's ROS 2 namespace; required for interface ros2
     agent:                      # haul-agent's loop and watchdog; every key optional (defaults)
       control_rate_hz: 50       # 10..1000; Set_Input_Vel stream and RobotStatus rate
       max_wheel_accel_radps2: 40.0  # wheel acceleration limit while following commands

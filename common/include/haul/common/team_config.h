@@ -17,6 +17,20 @@ enum class CanProtocol : uint32_t { kOdriveCanSimple = 0 };
 const char* ToString(CanProtocol protocol);                       // "odrive_cansimple"
 bool FromString(const std::string& text, CanProtocol* protocol);  // false: no such protocol
 
+// How the planner reaches a robot: through its haul-agent (RobotCommand / RobotStatus), or
+// through the robot's own ROS 2 base driver (geometry_msgs/Twist on rt/<ros_namespace>/cmd_vel,
+// nav_msgs/Odometry from rt/<ros_namespace>/odom). Names in team.yaml through one table.
+enum class RobotInterface : uint32_t { kHaul = 0, kRos2 = 1 };
+const char* ToString(RobotInterface interface);                       // "haul", "ros2"
+bool FromString(const std::string& text, RobotInterface* interface);  // false: no such interface
+
+// Where the planner's poses come from: haul-mocap-bridge's MocapFrame, or one ROS 2
+// geometry_msgs/PoseStamped topic per rigid body, rt/<mocap.ros_namespace>/<body>/pose (as
+// vrpn_mocap, mocap4r2 and mocap_optitrack publish them). Names in team.yaml: "bridge", "ros2".
+enum class PoseSource : uint32_t { kBridge = 0, kRos2 = 1 };
+const char* ToString(PoseSource source);
+bool FromString(const std::string& text, PoseSource* source);
+
 struct CanConfig {
   // CAN bus: "can0" / "socketcan:can0" (SocketCAN, vcan0 in tests) or "unixbus:NAME" (the
   // userspace bus of robot_agent/include/haul/robot_agent/can_bus.h).
@@ -50,7 +64,13 @@ struct RobotConfig {
   double max_linear_mps = 0.26;
   double max_angular_radps = 1.82;
   double cmd_timeout_s = 0.25;  // agent stops the motors when no fresh command arrives
-  std::string ros_namespace;    // optional; for ROS 2 topics
+  // haul: a haul-agent drives the motors (can, agent); ros2: the robot's own ROS 2 base driver
+  // does, and the planner talks to it on the ROS 2 topics under ros_namespace.
+  RobotInterface interface = RobotInterface::kHaul;
+  // ROS 2 namespace of the robot ("tb3_1", or "lab/tb3_1"; a leading '/' is dropped): required
+  // for interface ros2. Tokens of letters, digits and '_' separated by '/', none starting with a
+  // digit.
+  std::string ros_namespace;
   AgentSettings agent;
 };
 
@@ -123,6 +143,11 @@ struct MocapSettings {
   std::string natnet_version = "auto";
   double stream_timeout_s = 0.5;      // no frame for this long: warn, and (unicast) reconnect
   double keepalive_interval_s = 1.0;  // unicast: keep-alive to the server this often
+  // haul-planner: bridge (MocapFrame from haul-mocap-bridge) or ros2 (PoseStamped per body).
+  PoseSource input = PoseSource::kBridge;
+  // For input ros2: the namespace of the mocap driver's topics, rt/<ros_namespace>/<body>/pose;
+  // empty: rt/<body>/pose. Same syntax as RobotConfig::ros_namespace.
+  std::string ros_namespace;
 };
 
 struct TeamConfig {
