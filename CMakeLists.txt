@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(haul VERSION 0.1.0 LANGUAGES CXX)
+project(haul VERSION 0.1.0 LANGUAGES CXX C)  # C: Cyclone DDS's generated types
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -33,6 +33,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
+# Eclipse Cyclone DDS: the second DDS implementation, for the programs that play ROS 2 nodes.
+find_package(CycloneDDS REQUIRED)
+find_program(CYCLONEDDS_IDLC idlc REQUIRED)
 if(HAUL_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

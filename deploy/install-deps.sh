@@ -9,7 +9,8 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libceres-dev libsuitesparse-dev libeigen3-dev
   libyaml-cpp-dev libnlopt-cxx-dev libgtest-dev
-  can-utils iproute2 util-linux procps jq python3
+  can-utils iproute2 util-linux procps jq python3 tmux
+  cyclonedds-dev cyclonedds-tools
   user-mode-linux kmod libsystemd-dev libpcap-dev clang libclang-rt-14-dev
   openssl libssl-dev systemd
 )

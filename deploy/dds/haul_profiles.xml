@@ -32,6 +32,17 @@
     mocap_frame   : best effort, latest only, deadline 50 ms, MANUAL_BY_TOPIC lease 250 ms.
     plan_status   : reliable, latest only, no deadline (informational).
   A reader's deadline and lease must be >= its writer's, or the two do not match.
+
+  ROS 2 topics (rt/<namespace>/cmd_vel, odom, <body>/pose) use ROS 2's own QoS, so that they
+  match ROS 2 nodes on either middleware (README "ROS 2"); no deadline and AUTOMATIC liveliness,
+  as ROS 2's defaults (staleness is judged on arrival age instead):
+    ros2_command  : rmw_qos_profile_default: reliable, keep last 10, volatile. What
+                    rclcpp's create_publisher(topic, 10) and `ros2 topic pub` use, and what base
+                    drivers subscribe cmd_vel with; a reliable writer also matches a best-effort
+                    reader.
+    ros2_sensor   : rmw_qos_profile_sensor_data: best effort, keep last 5, volatile. For
+                    Odometry and PoseStamped readers: best effort matches a writer of either
+                    reliability, and the planner wants the newest sample, not a resent old one.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -222,6 +233,43 @@
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <!-- ROS 2 topics: ROS 2's QoS profiles (see the header). -->
+    <data_writer profile_name="ros2_command_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="ros2_command_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <data_writer profile_name="ros2_sensor_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="ros2_sensor_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
     </data_reader>

@@ -9,8 +9,10 @@
 #include "planPubSubTypes.h"
 #include "robot.h"
 #include "robotPubSubTypes.h"
+#include "topics_impl.h"
 
 namespace haul::msg {
+namespace internal {
 namespace {
 
 namespace w = haul::wire;
@@ -31,10 +33,9 @@ w::Pose2D ToWire(const Pose2& p) {
 
 Pose2 FromWire(const w::Pose2D& p) { return {p.x_m(), p.y_m(), p.yaw_rad()}; }
 
-// One specialisation per message: wire type, PubSubType, default names, conversions.
-template <class Message>
-struct Traits;
+}  // namespace
 
+// One specialisation per message: wire type, PubSubType, default names, conversions.
 template <>
 struct Traits<RobotCommand> {
   using Wire = w::RobotCommand;
@@ -87,7 +88,7 @@ struct Traits<RobotStatus> {
     out.fault_bits(m.fault_bits);
     out.left_wheel_radps(m.left_wheel_radps);
     out.right_wheel_radps(m.right_wheel_radps);
-    out.odom_pose(msg::ToWire(m.odom_pose));
+    out.odom_pose(internal::ToWire(m.odom_pose));
     out.last_command_sequence(m.last_command_sequence);
     out.command_age_ns(m.command_age_ns);
   }
@@ -99,7 +100,7 @@ struct Traits<RobotStatus> {
     m.fault_bits = in.fault_bits();
     m.left_wheel_radps = in.left_wheel_radps();
     m.right_wheel_radps = in.right_wheel_radps();
-    m.odom_pose = msg::FromWire(in.odom_pose());
+    m.odom_pose = internal::FromWire(in.odom_pose());
     m.last_command_sequence = in.last_command_sequence();
     m.command_age_ns = in.command_age_ns();
     return m;
@@ -158,10 +159,10 @@ struct Traits<PlanStatus> {
     out.created_at(ToWireStamp(m.created_at_ns));
     out.step(m.step);
     out.total_steps(m.total_steps);
-    out.measured_pose(msg::ToWire(m.measured_pose));
+    out.measured_pose(internal::ToWire(m.measured_pose));
     std::vector<w::Pose2D> poses;
     poses.reserve(m.horizon_poses.size());
-    for (const Pose2& p : m.horizon_poses) poses.push_back(msg::ToWire(p));
+    for (const Pose2& p : m.horizon_poses) poses.push_back(internal::ToWire(p));
     out.horizon_poses(std::move(poses));
     out.solve_time_ms(m.solve_time_ms);
     out.tick_time_ms(m.tick_time_ms);
@@ -177,8 +178,8 @@ struct Traits<PlanStatus> {
     m.created_at_ns = in.created_at().time_ns();
     m.step = in.step();
     m.total_steps = in.total_steps();
-    m.measured_pose = msg::FromWire(in.measured_pose());
-    for (const w::Pose2D& p : in.horizon_poses()) m.horizon_poses.push_back(msg::FromWire(p));
+    m.measured_pose = internal::FromWire(in.measured_pose());
+    for (const w::Pose2D& p : in.horizon_poses()) m.horizon_poses.push_back(internal::FromWire(p));
     m.solve_time_ms = in.solve_time_ms();
     m.tick_time_ms = in.tick_time_ms();
     m.iterations = in.iterations();
@@ -191,92 +192,7 @@ struct Traits<PlanStatus> {
   }
 };
 
-template <class Message>
-std::string TopicName(const TopicOptions& o, const char* message) {
-  if (!o.topic.empty()) return o.topic;
-  if (Traits<Message>::kPerRobot) {
-    throw dds::DdsError(std::string(message) +
-                        " has one topic per robot: give its topic (haul::msg::" + message +
-                        "Topic(robot_id)) in TopicOptions");
-  }
-  return Traits<Message>::kTopic;
-}
-
-template <class Message>
-std::string ProfileName(const TopicOptions& o, const char* suffix) {
-  return o.qos_profile.empty() ? std::string(Traits<Message>::kProfile) + suffix : o.qos_profile;
-}
-
-}  // namespace
-
-template <class Message>
-struct Publisher<Message>::Impl {
-  std::mutex mutex;
-  typename Traits<Message>::Wire sample;
-  std::unique_ptr<dds::RawWriter> writer;
-};
-
-template <class Message>
-Publisher<Message>::Publisher(dds::Participant& participant, const TopicOptions& options)
-    : impl_(std::make_unique<Impl>()) {
-  impl_->writer = std::make_unique<dds::RawWriter>(
-      participant,
-      dds::WriterOptions{TopicName<Message>(options, Traits<Message>::kName),
-                         ProfileName<Message>(options, "_writer")},
-      std::make_unique<typename Traits<Message>::PubSub>());
-}
-
-template <class Message>
-Publisher<Message>::~Publisher() = default;
-
-template <class Message>
-bool Publisher<Message>::Publish(const Message& message) {
-  std::lock_guard<std::mutex> lock(impl_->mutex);
-  Traits<Message>::ToWire(message, impl_->sample);
-  return impl_->writer->Write(&impl_->sample);
-}
-
-template <class Message>
-int Publisher<Message>::MatchedReaders() const {
-  return impl_->writer->MatchedReaders();
-}
-
-template <class Message>
-bool Publisher<Message>::AssertLiveliness() {
-  return impl_->writer->AssertLiveliness();
-}
-
-template <class Message>
-std::string Publisher<Message>::QosSummary() const {
-  return impl_->writer->QosSummary();
-}
-
-template <class Message>
-Subscriber<Message>::Subscriber(dds::Participant& participant, OnMessage on_message,
-                                const TopicOptions& options, const dds::ReaderEvents& events) {
-  using Wire = typename Traits<Message>::Wire;
-  reader_ = std::make_unique<dds::RawReader>(
-      participant,
-      dds::ReaderOptions{TopicName<Message>(options, Traits<Message>::kName),
-                         ProfileName<Message>(options, "_reader"), events},
-      std::make_unique<typename Traits<Message>::PubSub>(),
-      [on_message = std::move(on_message)](const void* sample) {
-        on_message(Traits<Message>::FromWire(*static_cast<const Wire*>(sample)));
-      });
-}
-
-template <class Message>
-Subscriber<Message>::~Subscriber() = default;
-
-template <class Message>
-int Subscriber<Message>::MatchedWriters() const {
-  return reader_->MatchedWriters();
-}
-
-template <class Message>
-std::string Subscriber<Message>::QosSummary() const {
-  return reader_->QosSummary();
-}
+}  // namespace internal
 
 TeamCommandPublisher::TeamCommandPublisher(dds::Participant& participant,
                                            const std::vector<uint32_t>& robot_ids) {
