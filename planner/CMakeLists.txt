@@ -33,7 +33,7 @@ haul_add_test(planner_formation_test SOURCES test/formation_test.cc LIBS haul::p
 
 # haul::planner_online: haul-planner's receding-horizon loop on measured poses (DDS-free, driven
 # by the clock it is given), and the haul-planner process around it.
-add_library(haul_planner_online src/online.cc src/online_inputs.cc)
+add_library(haul_planner_online src/online.cc src/online_inputs.cc src/ros2_adapters.cc)
 add_library(haul::planner_online ALIAS haul_planner_online)
 target_include_directories(haul_planner_online
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -48,8 +48,10 @@ target_link_libraries(haul_planner_team_world PUBLIC haul::idl haul::common)
 haul_warnings(haul_planner_team_world)
 haul_add_test(planner_online_test SOURCES test/online_test.cc
   LIBS haul::planner_online haul_planner_team_world)
+haul_add_test(planner_ros2_adapters_test SOURCES test/ros2_adapters_test.cc
+  LIBS haul::planner_online haul_planner_team_world)
 
-add_executable(haul_planner_main src/planner_main.cc)
+add_executable(haul_planner_main src/planner_main.cc src/team_io.cc)
 set_target_properties(haul_planner_main PROPERTIES OUTPUT_NAME haul-planner)
 target_link_libraries(haul_planner_main PRIVATE haul::planner_online haul::idl haul::common)
 haul_warnings(haul_planner_main)

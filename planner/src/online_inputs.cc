@@ -1,6 +1,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "haul/idl/ros2_messages.h"
 #include "online_internal.h"
 
 namespace haul::planner::internal {
@@ -77,13 +78,18 @@ std::vector<std::string> MissingBodies(const std::string& payload_body,
 std::string RobotProblem(const RobotConfig& robot, const OnlineInputs& in, int64_t now_ns,
                          const PlannerSettings& settings) {
   const std::string who = "robot " + std::to_string(robot.id);
+  // A ROS 2 robot's status is its base driver's Odometry (ros2_adapters.h).
+  const bool ros2 = robot.interface == RobotInterface::kRos2;
+  const std::string source =
+      ros2 ? "Odometry on " + msg::ros2::OdomTopic(robot.ros_namespace) : "RobotStatus";
   const auto it = in.statuses.find(robot.id);
   if (it == in.statuses.end()) {
-    return who + ": no RobotStatus received (is its haul-agent running?)";
+    return who + ": no " + source + " received (is its " +
+           (ros2 ? "ROS 2 base driver" : "haul-agent") + " running?)";
   }
   const double age_s = static_cast<double>(now_ns - it->second.received_ns) * 1e-9;
   if (age_s > settings.robot_status_timeout_s) {
-    return who + ": no RobotStatus for " + Fixed(age_s, 3) + " s (robot_status_timeout_s " +
+    return who + ": no " + source + " for " + Fixed(age_s, 3) + " s (robot_status_timeout_s " +
            Fixed(settings.robot_status_timeout_s, 3) + ")";
   }
   const msg::RobotStatus& s = it->second.status;

@@ -1,7 +1,8 @@
 // haul-planner: the team's online receding-horizon planner (planner/include/haul/planner/online.h)
 // on DDS. Reads MocapFrame and every RobotStatus, runs OnlineController at planner.control_rate_hz
 // (each tick on a frame that has just arrived, see RunLoop) and publishes one RobotCommand per
-// robot per tick and a PlanStatus.
+// robot per tick and a PlanStatus. Robots with interface ros2 and mocap.input ros2 are reached
+// on ROS 2 topics instead (team_io.h).
 //
 //   haul-planner --config FILE [--max-duration-s S] [--domain ID]
 //
@@ -13,12 +14,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
-#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -29,9 +28,11 @@
 #include "haul/common/yaml_config.h"
 #include "haul/idl/topics.h"
 #include "haul/planner/online.h"
+#include "team_io.h"
 
 namespace {
 
+using haul::planner::InputStore;
 using haul::planner::OnlineController;
 
 volatile std::sig_atomic_t g_stop_signal = 0;
@@ -90,53 +91,6 @@ Args Parse(int argc, char** argv) {
   return a;
 }
 
-// The latest inputs, written by DDS callbacks and copied by the loop once per tick.
-class InputStore {
- public:
-  explicit InputStore(const haul::Clock& mono) : mono_(mono) {}
-  void OnMocap(const haul::msg::MocapFrame& frame) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      inputs_.mocap = {true, frame, mono_.NowNs()};
-    }
-    frame_arrived_.notify_one();
-  }
-  // Returns at the first mocap frame that arrived after `since_ns` (monotonic), once `earliest`
-  // has passed, or at `latest` when none comes.
-  void WaitForFrame(int64_t since_ns, std::chrono::steady_clock::time_point earliest,
-                    std::chrono::steady_clock::time_point latest) const {
-    std::this_thread::sleep_until(earliest);
-    std::unique_lock<std::mutex> lock(mutex_);
-    frame_arrived_.wait_until(lock, latest, [&] {
-      return inputs_.mocap.has_frame && inputs_.mocap.received_ns > since_ns;
-    });
-  }
-  void OnStatus(const haul::msg::RobotStatus& status) {
-    if (!haul::msg::CheckRobotStatus(status).empty()) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      ++rejected_statuses_;  // counted, not used: a bad status ages like a missing one
-      return;
-    }
-    std::lock_guard<std::mutex> lock(mutex_);
-    inputs_.statuses[status.robot_id] = {status, mono_.NowNs()};
-  }
-  haul::planner::OnlineInputs Snapshot() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return inputs_;
-  }
-  uint64_t rejected_statuses() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return rejected_statuses_;
-  }
-
- private:
-  const haul::Clock& mono_;
-  mutable std::mutex mutex_;
-  mutable std::condition_variable frame_arrived_;
-  haul::planner::OnlineInputs inputs_;
-  uint64_t rejected_statuses_ = 0;
-};
-
 double Percentile(std::vector<double> values, double fraction) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
@@ -170,7 +124,7 @@ struct LoopStats {
 };
 
 struct Io {
-  haul::msg::TeamCommandPublisher& commands;
+  haul::planner::TeamLinks& links;  // each robot's commands to its haul-agent or ROS 2 base
   haul::msg::Publisher<haul::msg::PlanStatus>& status;
   const InputStore& inputs;
 };
@@ -220,7 +174,7 @@ LoopStats RunLoop(const Args& args, double rate_hz, OnlineController* controller
     CheckOutsideStops(args, std::chrono::duration<double>(tick_start - start).count(), controller);
     const haul::planner::OnlineOutputs out =
         controller->Tick({last_tick_mono_ns, wall.NowNs()}, io.inputs.Snapshot());
-    for (const haul::msg::RobotCommand& c : out.commands) io.commands.Publish(c);
+    io.links.Send(out.commands);
     if (!controller->done()) io.status.Publish(out.status);
     for (const std::string& e : out.events) std::fprintf(stderr, "haul-planner: %s\n", e.c_str());
     const double tick_ms =
@@ -238,51 +192,44 @@ LoopStats RunLoop(const Args& args, double rate_hz, OnlineController* controller
   return stats;
 }
 
+void PrintRejected(const InputStore::Counts& c, uint64_t misaddressed) {
+  auto say = [](uint64_t n, const char* what) {
+    if (n > 0)
+      std::fprintf(stderr, "haul-planner: %llu %s\n", static_cast<unsigned long long>(n), what);
+  };
+  say(c.bad_statuses, "malformed RobotStatus samples were dropped");
+  say(misaddressed, "RobotStatus samples named another robot than their topic's and were dropped");
+  say(c.foreign_statuses,
+      "RobotStatus samples for ROS 2 robots were ignored (their Odometry counts)");
+  say(c.bad_odometry, "unusable Odometry samples were dropped");
+  say(c.bad_poses, "unusable PoseStamped samples were dropped");
+  if (!c.last_problem.empty()) {
+    std::fprintf(stderr, "haul-planner: last dropped ROS 2 message: %s\n", c.last_problem.c_str());
+  }
+}
+
 int Run(const Args& args, const haul::TeamConfig& config, OnlineController& controller) {
   haul::dds::ParticipantOptions po = haul::ParticipantOptionsFor(
       config, haul::dds::kPlannerRole, "haul-planner " + config.team_name);
   if (args.domain_id >= 0) po.domain_id = static_cast<uint32_t>(args.domain_id);
   haul::dds::Participant participant(po);
   const haul::MonotonicClock mono;
-  InputStore store(mono);
-  std::vector<uint32_t> robot_ids;
-  for (const haul::RobotConfig& r : config.robots) robot_ids.push_back(r.id);
-  haul::msg::TeamCommandPublisher commands(participant, robot_ids);
+  InputStore store(config, mono);
+  haul::planner::TeamLinks links(participant, config, &store);
   haul::msg::Publisher<haul::msg::PlanStatus> status(participant);
-  haul::msg::TeamStatusEvents status_events;
-  status_events.on_liveliness_changed = [](uint32_t id, int alive, int not_alive) {
-    std::fprintf(stderr, "haul-planner: robot %u RobotStatus writers alive %d, not alive %d\n", id,
-                 alive, not_alive);
-  };
-  haul::msg::Subscriber<haul::msg::MocapFrame> mocap(
-      participant, [&store](const haul::msg::MocapFrame& f) { store.OnMocap(f); });
-  haul::msg::TeamStatusSubscriber statuses(
-      participant, robot_ids, [&store](const haul::msg::RobotStatus& s) { store.OnStatus(s); },
-      status_events);
-  std::fprintf(stderr,
-               "haul-planner: team %s, %zu robots, domain %u, profiles %s, %s\n"
-               "haul-planner: command writer QoS: %s\n"
-               "haul-planner: mocap reader QoS: %s\n"
-               "haul-planner: status reader QoS: %s\n",
+  std::fprintf(stderr, "haul-planner: team %s, %zu robots, domain %u, profiles %s, %s\n",
                config.team_name.c_str(), config.robots.size(), po.domain_id,
                participant.profiles_file().empty() ? "(none: Fast DDS defaults)"
                                                    : participant.profiles_file().c_str(),
-               participant.SecuritySummary().c_str(), commands.QosSummary().c_str(),
-               mocap.QosSummary().c_str(), statuses.QosSummary().c_str());
+               participant.SecuritySummary().c_str());
+  for (const std::string& line : links.Describe()) {
+    std::fprintf(stderr, "haul-planner: %s\n", line.c_str());
+  }
   std::fprintf(stderr, "haul-planner: warm-up solves took %.1f ms\n", controller.WarmUp());
   const LoopStats stats =
-      RunLoop(args, config.planner.control_rate_hz, &controller, {commands, status, store});
+      RunLoop(args, config.planner.control_rate_hz, &controller, {links, status, store});
   stats.Print(controller.solves());
-  if (store.rejected_statuses() > 0) {
-    std::fprintf(stderr, "haul-planner: %llu malformed RobotStatus samples were dropped\n",
-                 static_cast<unsigned long long>(store.rejected_statuses()));
-  }
-  if (statuses.MisaddressedSamples() > 0) {
-    std::fprintf(stderr,
-                 "haul-planner: %llu RobotStatus samples named another robot than their topic's "
-                 "and were dropped\n",
-                 static_cast<unsigned long long>(statuses.MisaddressedSamples()));
-  }
+  PrintRejected(store.counts(), links.MisaddressedStatuses());
   std::fprintf(stderr, "haul-planner: exit %d: %s\n", controller.exit_code(),
                controller.exit_message().c_str());
   return controller.exit_code();
