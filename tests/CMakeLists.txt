@@ -28,6 +28,7 @@ add_subdirectory(agent)
 add_subdirectory(mocap)
 add_subdirectory(planner)
 add_subdirectory(sim)
+add_subdirectory(ros2)
 add_subdirectory(e2e)
 add_subdirectory(security)
 

@@ -226,7 +226,7 @@ void OnlineController::Impl::TickWait(const OnlineInputs& in) {
   const std::string stale =
       internal::MocapStale(in.mocap, now.mono_ns, config.planner.mocap_timeout_s);
   if (!stale.empty()) {
-    why += "; " + stale + " (is haul-mocap-bridge running?)";
+    why += "; " + stale + " (is " + internal::PoseSourceHint(config) + " running?)";
   } else if (!bodies.empty()) {
     why += "; mocap bodies not tracked: " + internal::Join(bodies, ", ");
   }

@@ -61,6 +61,12 @@ std::string MocapStale(const MocapInput& mocap, int64_t now_ns, double timeout_s
          Fixed(age_s, 3) + " s old (mocap_timeout_s " + Fixed(timeout_s, 3) + ")";
 }
 
+std::string PoseSourceHint(const TeamConfig& config) {
+  if (config.mocap.input == PoseSource::kBridge) return "haul-mocap-bridge";
+  return "the ROS 2 mocap driver (" + msg::ros2::PoseTopic(config.mocap.ros_namespace, "<body>") +
+         ")";
+}
+
 std::vector<std::string> MissingBodies(const std::string& payload_body,
                                        const std::vector<const RobotConfig*>& robots,
                                        const MocapInput& mocap, int64_t now_ns, double timeout_s) {

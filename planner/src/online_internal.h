@@ -31,6 +31,10 @@ Measurement Measure(const std::string& payload_body, const std::vector<const Rob
 // Empty when the latest frame arrived within timeout_s of now; else why not.
 std::string MocapStale(const MocapInput& mocap, int64_t now_ns, double timeout_s);
 
+// What should be sending the poses: "haul-mocap-bridge", or for mocap.input ros2 "the ROS 2
+// mocap driver (rt/vrpn/<body>/pose)".
+std::string PoseSourceHint(const TeamConfig& config);
+
 // Names of the bodies (payload and robots) that are not tracked in a fresh frame; every body
 // when there is no fresh frame.
 std::vector<std::string> MissingBodies(const std::string& payload_body,
