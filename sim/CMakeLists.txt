@@ -42,3 +42,19 @@ haul_warnings(haul_sim_main)
 
 haul_add_test(sim_plant_scenario_test SOURCES test/plant_scenario_test.cc LIBS haul::plant)
 haul_add_test(sim_plant_test SOURCES test/plant_test.cc LIBS haul::plant haul::robot_agent)
+
+# haul::ros2_base (issue 10): a TurtleBot-like ROS 2 base driver for the simulated robots with
+# interface ros2 (Twist in, the robot's ODrives on CAN through haul::agent::Agent, Odometry
+# out), and haul-ros2-base, the process that plays it on Eclipse Cyclone DDS for haul-launch.
+add_library(haul_ros2_base src/ros2_base.cc)
+add_library(haul::ros2_base ALIAS haul_ros2_base)
+target_include_directories(haul_ros2_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(haul_ros2_base PUBLIC haul::robot_agent haul::can haul::idl haul::common)
+haul_warnings(haul_ros2_base)
+
+add_executable(haul_ros2_base_main src/ros2_base_main.cc)
+set_target_properties(haul_ros2_base_main PROPERTIES OUTPUT_NAME haul-ros2-base)
+target_link_libraries(haul_ros2_base_main PRIVATE haul::ros2_base haul::ros2_cyclone Threads::Threads)
+haul_warnings(haul_ros2_base_main)
+
+haul_add_test(sim_ros2_base_test SOURCES test/ros2_base_test.cc LIBS haul::ros2_base)

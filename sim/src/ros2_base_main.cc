@@ -1,0 +1,213 @@
+// haul-ros2-base: plays the ROS 2 base driver of one simulated robot with interface ros2, on
+// Eclipse Cyclone DDS (a DDS implementation haul's own processes do not use, as a ROS 2 robot
+// on rmw_cyclonedds would): geometry_msgs/Twist from rt/<ns>/cmd_vel drives the robot's two
+// motor controllers on its CAN bus (haul-sim's virtual ODrives), nav_msgs/Odometry goes to
+// rt/<ns>/odom at the robot's agent.control_rate_hz once the controllers are enabled. See
+// sim/include/haul/sim/ros2_base.h for what it does with a twist.
+//
+//   haul-ros2-base --config TEAM.yaml --robot ID [--can SPEC] [--domain ID]
+//
+// Exit status: 0 stopped by SIGINT/SIGTERM, 1 runtime failure (DDS, CAN, controllers not
+// enabled within agent.start_timeout_s), 2 bad arguments or team file.
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "haul/common/clock.h"
+#include "haul/common/team_config.h"
+#include "haul/common/yaml_config.h"
+#include "haul/idl/cyclone_ros2.h"
+#include "haul/idl/ros2_messages.h"
+#include "haul/robot_agent/can_bus.h"
+#include "haul/sim/ros2_base.h"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void OnSignal(int) { g_stop = 1; }
+
+constexpr const char* kUsage =
+    "usage: haul-ros2-base --config TEAM.yaml --robot ID [--can SPEC] [--domain ID]\n"
+    "  --config FILE  team file; the robot must have interface ros2 and a ros_namespace\n"
+    "  --robot ID     which robot of the team file to play\n"
+    "  --can SPEC     its CAN bus (default: its can.interface): socketcan:IFACE, unixbus:NAME\n"
+    "  --domain ID    DDS domain = ROS_DOMAIN_ID (default: dds.domain_id of the team file)\n";
+
+struct Args {
+  std::string config;
+  uint32_t robot_id = 0;
+  std::string can;
+  int domain_id = -1;
+};
+
+[[noreturn]] void Usage(const std::string& error) {
+  std::fprintf(stderr, "haul-ros2-base: %s\n%s", error.c_str(), kUsage);
+  std::exit(2);
+}
+
+long Integer(const std::string& flag, const std::string& text, long lo, long hi) {
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || v < lo || v > hi) {
+    Usage(flag + ": expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) +
+          ", got '" + text + "'");
+  }
+  return v;
+}
+
+Args Parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") {
+      std::fputs(kUsage, stdout);
+      std::exit(0);
+    }
+    if (i + 1 >= argc) Usage(flag + ": missing value");
+    const std::string value = argv[++i];
+    if (flag == "--config") {
+      a.config = value;
+    } else if (flag == "--robot") {
+      a.robot_id = static_cast<uint32_t>(Integer(flag, value, 1, 65535));
+    } else if (flag == "--can") {
+      a.can = value;
+    } else if (flag == "--domain") {
+      a.domain_id = static_cast<int>(Integer(flag, value, 0, 232));
+    } else {
+      Usage("unknown flag '" + flag + "'");
+    }
+  }
+  if (a.config.empty()) Usage("--config FILE is required");
+  if (a.robot_id == 0) Usage("--robot ID is required");
+  return a;
+}
+
+void Say(uint32_t id, const std::string& line) {
+  std::printf("haul-ros2-base[%u]: %s\n", id, line.c_str());
+  std::fflush(stdout);
+}
+
+class Process {
+ public:
+  Process(const haul::TeamConfig& team, const haul::RobotConfig& robot, const Args& args)
+      : team_(team), robot_(robot), args_(args) {}
+
+  int Run() {
+    const std::string bus_spec = args_.can.empty() ? robot_.can.interface : args_.can;
+    haul::can::CanBusOptions bus_options;
+    bus_options.filters = haul::sim::Ros2Base::ReceiveFilters(robot_);
+    bus_options.receive_buffer_bytes = 64 * 1024;
+    bus_ = haul::can::OpenCanBus(bus_spec, bus_options);
+    base_ = std::make_unique<haul::sim::Ros2Base>(robot_, *bus_, wall_);
+    const uint32_t domain =
+        args_.domain_id >= 0 ? static_cast<uint32_t>(args_.domain_id) : team_.dds.domain_id;
+    haul::cyclone::Participant participant(domain);
+    const std::string cmd_topic = haul::msg::ros2::CmdVelTopic(robot_.ros_namespace);
+    const std::string odom_topic = haul::msg::ros2::OdomTopic(robot_.ros_namespace);
+    haul::cyclone::Reader<haul::msg::ros2::Twist> cmd_vel(participant, cmd_topic,
+                                                          haul::cyclone::Ros2Qos::kDefault);
+    haul::cyclone::Writer<haul::msg::ros2::Odometry> odom(participant, odom_topic,
+                                                          haul::cyclone::Ros2Qos::kDefault);
+    Say(robot_.id, "Cyclone DDS domain " + std::to_string(domain) + ": " + cmd_topic + " in, " +
+                       odom_topic + " out (" + ToString(haul::cyclone::Ros2Qos::kDefault) +
+                       "); CAN " + bus_spec + ", nodes " + std::to_string(robot_.can.left_node_id) +
+                       " (left) / " + std::to_string(robot_.can.right_node_id) + " (right)");
+    std::thread reader([this] { ReadBus(); });
+    const int code = Loop(cmd_vel, odom);
+    reading_ = false;
+    reader.join();
+    const haul::sim::Ros2BaseCounters c = base_->counters();
+    Say(robot_.id, "cmd_vel: " + std::to_string(c.twists) + " used, " + std::to_string(c.clamped) +
+                       " clamped, " + std::to_string(c.rejected) + " dropped");
+    return code;
+  }
+
+ private:
+  int Loop(haul::cyclone::Reader<haul::msg::ros2::Twist>& cmd_vel,
+           haul::cyclone::Writer<haul::msg::ros2::Odometry>& odom) {
+    const auto period =
+        std::chrono::nanoseconds(static_cast<int64_t>(1e9 / robot_.agent.control_rate_hz));
+    base_->Start(mono_.NowNs());
+    bool announced = false;
+    int code = 0;
+    auto next = std::chrono::steady_clock::now();
+    while (g_stop == 0) {
+      const int64_t now = mono_.NowNs();
+      for (const haul::msg::ros2::Twist& t : cmd_vel.TakeAll()) base_->OnTwist(t, now);
+      base_->Step(now);
+      if (base_->ready()) {
+        odom.Write(base_->Odometry(now));
+        if (!announced) Say(robot_.id, "both controllers in closed-loop control: publishing odom");
+        announced = true;
+      }
+      for (const std::string& line : base_->TakeLog()) Say(robot_.id, line);
+      if (!base_->start_error().empty()) {
+        Say(robot_.id, "start failed: " + base_->start_error());
+        code = 1;
+        break;
+      }
+      next += period;
+      std::this_thread::sleep_until(next);
+    }
+    base_->Stop(mono_.NowNs());
+    for (const std::string& line : base_->TakeLog()) Say(robot_.id, line);
+    return code;
+  }
+
+  void ReadBus() {
+    haul::can::CanFrame frame;
+    while (reading_) {
+      const haul::can::ReceiveResult r = bus_->Receive(&frame, 20);
+      if (r == haul::can::ReceiveResult::kFrame) {
+        base_->OnFrame(frame, mono_.NowNs());
+      } else if (r == haul::can::ReceiveResult::kError) {
+        Say(robot_.id, "CAN receive: " + bus_->last_error());
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    }
+  }
+
+  const haul::TeamConfig& team_;
+  const haul::RobotConfig& robot_;
+  const Args& args_;
+  haul::MonotonicClock mono_;
+  haul::WallClock wall_;
+  std::unique_ptr<haul::can::CanBus> bus_;
+  std::unique_ptr<haul::sim::Ros2Base> base_;
+  std::atomic<bool> reading_{true};
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = Parse(argc, argv);
+  haul::TeamConfig team;
+  try {
+    team = haul::LoadTeamConfig(args.config);
+  } catch (const haul::ConfigError& e) {
+    std::fprintf(stderr, "haul-ros2-base: %s\n", e.what());
+    return 2;
+  }
+  const haul::RobotConfig* robot = team.FindRobot(args.robot_id);
+  if (robot == nullptr)
+    Usage("--robot " + std::to_string(args.robot_id) + ": not in " + args.config);
+  if (robot->interface != haul::RobotInterface::kRos2) {
+    Usage("--robot " + std::to_string(args.robot_id) + ": has interface haul in " + args.config +
+          " (haul-agent drives it), expected ros2");
+  }
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  try {
+    Process process(team, *robot, args);
+    return process.Run();
+  } catch (const std::exception& e) {  // CanError, CycloneError, a bad node id
+    std::fprintf(stderr, "haul-ros2-base: %s\n", e.what());
+    return 1;
+  }
+}
