@@ -569,6 +569,8 @@ std::string LaunchUsage() {
 Runs the simulated team through the real processes (haul-sim, one haul-agent per robot,
 haul-mocap-bridge, haul-planner), waits for the planner to end the mission, stops everything
 and writes DIR/metrics.json, DIR/paths.svg and DIR/logs/. The last line is "report: DIR".
+A robot with interface ros2 gets haul-ros2-base (its ROS 2 base driver, on Cyclone DDS)
+instead of a haul-agent.
 
   --config FILE      team file (robots, CAN node ids, goal, obstacles, DDS domain)
   --scenario FILE    haul-sim scenario (start poses, noise, events; sim/scenarios/README.md)
@@ -589,6 +591,7 @@ namespace {
 
 struct Binaries {
   std::string sim, agent, bridge, planner;
+  std::string ros2_base;  // only when a robot has interface ros2
 };
 
 int64_t WallNs() {
@@ -603,9 +606,26 @@ struct Timeline {
   void Add(const std::string& what) { entries.push_back({WallNs(), what}); }
 };
 
+// What drives a robot's motors in the run: its haul-agent, or, for interface ros2, the ROS 2
+// base driver haul-ros2-base plays in its place.
+bool IsRos2(const RobotConfig& r) { return r.interface == RobotInterface::kRos2; }
+std::string RobotProcessName(const RobotConfig& r) {
+  return (IsRos2(r) ? "haul-ros2-base-" : "haul-agent-") + std::to_string(r.id);
+}
+std::vector<std::string> RobotProcessArgs(const Options& o, const RobotConfig& r,
+                                          const Binaries& bin, const std::string& bus,
+                                          const std::string& logs) {
+  const std::string id = std::to_string(r.id);
+  if (IsRos2(r)) return {bin.ros2_base, "--config", o.team_file, "--robot", id, "--can", bus};
+  return {bin.agent, "--config", o.team_file,
+          "--robot", id,         "--can",
+          bus,       "--trace",  logs + "/agent_" + id + "_trace.csv"};
+}
+
+// The processes that drive the robots' motors, in team order.
 std::vector<std::string> AgentNames(const TeamConfig& team) {
   std::vector<std::string> names;
-  for (const RobotConfig& r : team.robots) names.push_back("haul-agent-" + std::to_string(r.id));
+  for (const RobotConfig& r : team.robots) names.push_back(RobotProcessName(r));
   return names;
 }
 
@@ -622,12 +642,9 @@ std::vector<std::string> StartTeam(const Options& o, const TeamConfig& team, con
   timeline->Add("start haul-sim");
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // axes and NatNet server up
   for (const RobotConfig& r : team.robots) {
-    const std::string id = std::to_string(r.id);
-    procs->Start("haul-agent-" + id,
-                 {bin.agent, "--config", o.team_file, "--robot", id, "--can", bus, "--trace",
-                  logs + "/agent_" + id + "_trace.csv"},
-                 logs + "/haul-agent-" + id + ".log");
-    timeline->Add("start haul-agent-" + id);
+    procs->Start(RobotProcessName(r), RobotProcessArgs(o, r, bin, bus, logs),
+                 logs + "/" + RobotProcessName(r) + ".log");
+    timeline->Add("start " + RobotProcessName(r));
   }
   procs->Start("haul-mocap-bridge",
                {bin.bridge, "--config", o.team_file, "--source", "natnet:unicast:127.0.0.1"},
@@ -651,10 +668,9 @@ class Schedule {
     extras_ = o.extras;
     extras_.push_back({"haul-planner", std::move(planner_argv)});
     actions_.push_back({ScheduledAction::Kind::kStart, o.planner_start_s, "haul-planner"});
-    std::stable_sort(actions_.begin(), actions_.end(),
-                     [](const ScheduledAction& a, const ScheduledAction& b) {
-                       return a.at_s < b.at_s;
-                     });
+    std::stable_sort(
+        actions_.begin(), actions_.end(),
+        [](const ScheduledAction& a, const ScheduledAction& b) { return a.at_s < b.at_s; });
   }
 
   void PlayDue(double launcher_s, ProcessGroup* procs, Timeline* timeline, std::ostream& err) {
@@ -788,9 +804,18 @@ TeamRunResult RunTeam(const TeamRun& o, std::ostream& err) {
   }
   const std::string logs = o.out_dir + "/logs";
   MakeDirs(logs);
-  const Binaries bin{FindBinary(o, "haul-sim", "sim"), FindBinary(o, "haul-agent", "robot_agent"),
-                     FindBinary(o, "haul-mocap-bridge", "mocap_bridge"),
-                     FindBinary(o, "haul-planner", "planner")};
+  if (team.mocap.input != PoseSource::kBridge) {
+    throw UsageError(o.team_file +
+                     ": mocap.input: haul-sim streams NatNet for haul-mocap-bridge; a run "
+                     "needs mocap.input bridge, got " +
+                     ToString(team.mocap.input));
+  }
+  Binaries bin{FindBinary(o, "haul-sim", "sim"), FindBinary(o, "haul-agent", "robot_agent"),
+               FindBinary(o, "haul-mocap-bridge", "mocap_bridge"),
+               FindBinary(o, "haul-planner", "planner"), ""};
+  for (const RobotConfig& rc : team.robots) {
+    if (IsRos2(rc)) bin.ros2_base = FindBinary(o, "haul-ros2-base", "sim");
+  }
   RunOutcome r;
   r.scenario = Stem(o.scenario_file);
   r.bus = ChooseBus(o.bus);
@@ -834,7 +859,7 @@ TeamRunResult RunTeam(const TeamRun& o, std::ostream& err) {
   }
   std::vector<std::string> traces;
   for (const RobotConfig& rc : team.robots) {
-    traces.push_back(logs + "/agent_" + std::to_string(rc.id) + "_trace.csv");
+    if (!IsRos2(rc)) traces.push_back(logs + "/agent_" + std::to_string(rc.id) + "_trace.csv");
   }
   r.e2e_ms = EndToEndLatenciesMs(logs + "/mocap_trace.csv", traces);
   WriteTextFile("--out", o.out_dir + "/metrics.json", MetricsJson(team, r));
@@ -846,7 +871,8 @@ TeamRunResult RunTeam(const TeamRun& o, std::ostream& err) {
   result.planner_exit = r.planner_exit;
   result.any_crashed = r.any_crashed;
   for (const Child& c : r.processes) {
-    result.processes.push_back({c.name, c.instance, c.Describe(), c.Crashed(), c.killed_by_schedule});
+    result.processes.push_back(
+        {c.name, c.instance, c.Describe(), c.Crashed(), c.killed_by_schedule});
   }
   result.timeline = timeline.entries;
   result.e2e_ms = r.e2e_ms;

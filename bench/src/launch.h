@@ -5,7 +5,8 @@
 //               [--timeout-s S] [--bin-dir DIR] [--planner-arg ARG]...
 //
 // Starts haul-sim (the plant: virtual ODrive axes on the CAN bus, NatNet mocap over UDP), one
-// haul-agent per robot of the team file, haul-mocap-bridge and haul-planner; waits until the
+// haul-agent per robot of the team file (haul-ros2-base, the simulated ROS 2 base driver, for a
+// robot with interface ros2), haul-mocap-bridge and haul-planner; waits until the
 // planner ends the mission (or the timeout); stops every process (agents first, so their stop
 // frames still reach the controllers; SIGTERM, then SIGKILL after a grace period; each in its
 // own process group and tied to the launcher's life, so nothing is left running); then writes
