@@ -10,14 +10,13 @@
 // Exit status: 0 stopped by SIGINT/SIGTERM, 1 runtime failure (DDS, CAN, controllers not
 // enabled within agent.start_timeout_s), 2 bad arguments or team file.
 
-#include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <string>
-#include <thread>
 
 #include "haul/common/clock.h"
 #include "haul/common/team_config.h"
@@ -118,10 +117,7 @@ class Process {
                        odom_topic + " out (" + ToString(haul::cyclone::Ros2Qos::kDefault) +
                        "); CAN " + bus_spec + ", nodes " + std::to_string(robot_.can.left_node_id) +
                        " (left) / " + std::to_string(robot_.can.right_node_id) + " (right)");
-    std::thread reader([this] { ReadBus(); });
     const int code = Loop(cmd_vel, odom);
-    reading_ = false;
-    reader.join();
     const haul::sim::Ros2BaseCounters c = base_->counters();
     Say(robot_.id, "cmd_vel: " + std::to_string(c.twists) + " used, " + std::to_string(c.clamped) +
                        " clamped, " + std::to_string(c.rejected) + " dropped");
@@ -129,18 +125,28 @@ class Process {
   }
 
  private:
+  // One thread. A twist is acted on as soon as it arrives (as haul-agent acts on a command);
+  // the periodic step and the odometry run at the control rate. The bus is read in the same
+  // thread, every few ms and always just before a step, so a base that the host did not
+  // schedule for a while reads the heartbeats that queued meanwhile before it judges a
+  // controller silent.
   int Loop(haul::cyclone::Reader<haul::msg::ros2::Twist>& cmd_vel,
            haul::cyclone::Writer<haul::msg::ros2::Odometry>& odom) {
-    const auto period =
-        std::chrono::nanoseconds(static_cast<int64_t>(1e9 / robot_.agent.control_rate_hz));
+    constexpr int64_t kBusPollNs = 5000000;
+    const int64_t period_ns = static_cast<int64_t>(1e9 / robot_.agent.control_rate_hz);
     base_->Start(mono_.NowNs());
     bool announced = false;
-    int code = 0;
-    auto next = std::chrono::steady_clock::now();
+    int64_t due_ns = mono_.NowNs();
     while (g_stop == 0) {
+      const bool data = cmd_vel.WaitForData(std::min(due_ns - mono_.NowNs(), kBusPollNs));
+      ReadBus();
       const int64_t now = mono_.NowNs();
       for (const haul::msg::ros2::Twist& t : cmd_vel.TakeAll()) base_->OnTwist(t, now);
-      base_->Step(now);
+      const bool due = now >= due_ns;
+      if (data || due) base_->Step(now);
+      if (!due) continue;
+      due_ns += period_ns;
+      if (due_ns <= now) due_ns = now + period_ns;  // late: no burst to catch up
       if (base_->ready()) {
         odom.Write(base_->Odometry(now));
         if (!announced) Say(robot_.id, "both controllers in closed-loop control: publishing odom");
@@ -149,27 +155,30 @@ class Process {
       for (const std::string& line : base_->TakeLog()) Say(robot_.id, line);
       if (!base_->start_error().empty()) {
         Say(robot_.id, "start failed: " + base_->start_error());
-        code = 1;
-        break;
+        base_->Stop(mono_.NowNs());
+        return 1;
       }
-      next += period;
-      std::this_thread::sleep_until(next);
     }
     base_->Stop(mono_.NowNs());
     for (const std::string& line : base_->TakeLog()) Say(robot_.id, line);
-    return code;
+    return 0;
   }
 
+  // Every frame queued on the bus, without waiting.
   void ReadBus() {
     haul::can::CanFrame frame;
-    while (reading_) {
-      const haul::can::ReceiveResult r = bus_->Receive(&frame, 20);
+    for (;;) {
+      const haul::can::ReceiveResult r = bus_->Receive(&frame, 0);
       if (r == haul::can::ReceiveResult::kFrame) {
         base_->OnFrame(frame, mono_.NowNs());
-      } else if (r == haul::can::ReceiveResult::kError) {
-        Say(robot_.id, "CAN receive: " + bus_->last_error());
-        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        continue;
       }
+      if (r == haul::can::ReceiveResult::kError &&
+          mono_.NowNs() - last_bus_error_ns_ > 1000000000) {
+        Say(robot_.id, "CAN receive: " + bus_->last_error());  // at most once a second
+        last_bus_error_ns_ = mono_.NowNs();
+      }
+      return;
     }
   }
 
@@ -180,7 +189,7 @@ class Process {
   haul::WallClock wall_;
   std::unique_ptr<haul::can::CanBus> bus_;
   std::unique_ptr<haul::sim::Ros2Base> base_;
-  std::atomic<bool> reading_{true};
+  int64_t last_bus_error_ns_ = -2000000000;
 };
 
 }  // namespace

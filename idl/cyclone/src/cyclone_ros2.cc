@@ -155,7 +155,7 @@ Participant::~Participant() { dds_delete(handle_); }
 
 template <class Message>
 Writer<Message>::Writer(Participant& participant, const std::string& topic, Ros2Qos qos,
-                         TypeNaming naming)
+                        TypeNaming naming)
     : topic_(MakeTopic<Message>(participant, topic, naming)) {
   dds_qos_t* q = MakeQos(qos);
   writer_ = dds_create_writer(participant.handle(), topic_, q, nullptr);
@@ -185,18 +185,30 @@ int Writer<Message>::MatchedReaders() const {
 
 template <class Message>
 Reader<Message>::Reader(Participant& participant, const std::string& topic, Ros2Qos qos,
-                         TypeNaming naming)
+                        TypeNaming naming)
     : topic_(MakeTopic<Message>(participant, topic, naming)) {
   dds_qos_t* q = MakeQos(qos);
   reader_ = dds_create_reader(participant.handle(), topic_, q, nullptr);
   dds_delete_qos(q);
   if (reader_ < 0) Fail("create reader", topic, reader_);
+  waitset_ = dds_create_waitset(participant.handle());
+  if (waitset_ < 0) Fail("create waitset", topic, waitset_);
+  const dds_entity_t unread = dds_create_readcondition(reader_, DDS_NOT_READ_SAMPLE_STATE);
+  if (unread < 0) Fail("create read condition", topic, unread);
+  const dds_return_t rc = dds_waitset_attach(waitset_, unread, 0);
+  if (rc != DDS_RETCODE_OK) Fail("attach read condition", topic, rc);
 }
 
 template <class Message>
 Reader<Message>::~Reader() {
-  dds_delete(reader_);
+  dds_delete(waitset_);
+  dds_delete(reader_);  // and its read condition
   dds_delete(topic_);
+}
+
+template <class Message>
+bool Reader<Message>::WaitForData(int64_t timeout_ns) {
+  return dds_waitset_wait(waitset_, nullptr, 0, timeout_ns > 0 ? timeout_ns : 0) > 0;
 }
 
 template <class Message>

@@ -83,11 +83,14 @@ class Reader {
   Reader& operator=(const Reader&) = delete;
   // Every valid sample received since the last call, oldest first.
   std::vector<Message> TakeAll();
+  // Waits up to `timeout_ns` for a sample to take; true when there is one.
+  bool WaitForData(int64_t timeout_ns);
   int MatchedWriters() const;
 
  private:
   int32_t topic_;
   int32_t reader_;
+  int32_t waitset_;
 };
 
 }  // namespace haul::cyclone
