@@ -114,6 +114,11 @@ std::string StartProblem(const RobotConfig& robot, const OnlineInputs& in, int64
   const std::string problem = RobotProblem(robot, in, now_ns, settings);
   if (!problem.empty()) return problem;
   const msg::RobotStatus& s = in.statuses.at(robot.id).status;
+  if (robot.interface == RobotInterface::kRos2 && s.state == msg::AgentState::kStarting) {
+    return "robot " + std::to_string(robot.id) + ": nothing subscribes " +
+           msg::ros2::CmdVelTopic(robot.ros_namespace) +
+           " yet (is its ROS 2 base driver running? discovery can take seconds)";
+  }
   if (s.state != msg::AgentState::kIdle && s.state != msg::AgentState::kActive) {
     return "robot " + std::to_string(robot.id) + ": agent not ready (" + FaultText(s) + ")";
   }

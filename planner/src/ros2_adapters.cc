@@ -40,6 +40,12 @@ std::string StatusFromOdometry(const RobotConfig& robot, const msg::ros2::Odomet
   return "";
 }
 
+std::vector<std::string> PoseBodies(const TeamConfig& config) {
+  std::vector<std::string> bodies{config.payload_mocap_body};
+  for (const RobotConfig& r : config.robots) bodies.push_back(r.mocap_body);
+  return bodies;
+}
+
 PoseAssembler::PoseAssembler(std::vector<std::string> bodies)
     : bodies_(std::move(bodies)), latest_(bodies_.size()) {}
 

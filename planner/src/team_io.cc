@@ -19,12 +19,6 @@ std::string Joined(const std::vector<std::string>& topics) {
 
 }  // namespace
 
-std::vector<std::string> PoseBodies(const TeamConfig& config) {
-  std::vector<std::string> bodies{config.payload_mocap_body};
-  for (const RobotConfig& r : config.robots) bodies.push_back(r.mocap_body);
-  return bodies;
-}
-
 InputStore::InputStore(const TeamConfig& config, const Clock& mono)
     : config_(config), mono_(mono), poses_(PoseBodies(config)) {}
 
@@ -86,11 +80,25 @@ void InputStore::WaitForFrame(int64_t since_ns, std::chrono::steady_clock::time_
   frame_arrived_.wait_until(lock, latest, [&] { return last_frame_ns_ > since_ns; });
 }
 
+void InputStore::SetCommandHeard(std::function<bool(uint32_t robot_id)> heard) {
+  command_heard_ = std::move(heard);
+}
+
 OnlineInputs InputStore::Snapshot() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  OnlineInputs in = inputs_;
-  if (config_.mocap.input == PoseSource::kRos2) {
-    in.mocap = poses_.Snapshot(mono_.NowNs(), config_.planner.mocap_timeout_s);
+  OnlineInputs in;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    in = inputs_;
+    if (config_.mocap.input == PoseSource::kRos2) {
+      in.mocap = poses_.Snapshot(mono_.NowNs(), config_.planner.mocap_timeout_s);
+    }
+  }
+  if (!command_heard_) return in;
+  for (auto& [id, status] : in.statuses) {  // outside the lock: asks DDS
+    const RobotConfig* robot = config_.FindRobot(id);
+    if (robot != nullptr && IsRos2(*robot) && !command_heard_(id)) {
+      status.status.state = msg::AgentState::kStarting;
+    }
   }
   return in;
 }
@@ -122,6 +130,12 @@ class TeamLinks::Impl {
       odometry_topics_.push_back(odom.topic);
     }
     if (!haul_ids.empty()) MakeHaulRobotLinks(participant, haul_ids, store);
+    if (!twists_.empty()) {
+      store->SetCommandHeard([this](uint32_t id) {
+        const auto it = twists_.find(id);
+        return it != twists_.end() && it->second->MatchedReaders() > 0;
+      });
+    }
     if (config.mocap.input == PoseSource::kBridge) {
       mocap_ = std::make_unique<msg::Subscriber<msg::MocapFrame>>(
           participant, [store](const msg::MocapFrame& f) { store->OnMocap(f); });

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -39,6 +40,10 @@ class InputStore {
   void OnOdometry(const RobotConfig& robot, const msg::ros2::Odometry& odometry);
   // PoseStamped of the body with this index in PoseBodies(config).
   void OnPose(size_t body, const msg::ros2::PoseStamped& pose);
+  // Whether something subscribes a ROS 2 robot's cmd_vel (TeamLinks sets it). Until then the
+  // robot's status is kStarting, so the mission cannot start while a robot cannot hear the
+  // planner (Fast DDS and another vendor can take seconds to discover each other).
+  void SetCommandHeard(std::function<bool(uint32_t robot_id)> heard);
 
   OnlineInputs Snapshot() const;
   // Returns at the first mocap frame (for mocap.input ros2: the first pose of any body) that
@@ -65,10 +70,8 @@ class InputStore {
   OnlineInputs inputs_;
   PoseAssembler poses_;
   Counts counts_;
+  std::function<bool(uint32_t)> command_heard_;  // set once, before the loop starts
 };
-
-// The mocap bodies read from PoseStamped topics, in topic order: the payload, then the robots.
-std::vector<std::string> PoseBodies(const TeamConfig& config);
 
 // Every DDS endpoint of the planner for the team. Made before the loop starts; Send is called
 // from the loop's thread only.

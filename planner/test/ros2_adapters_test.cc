@@ -168,6 +168,7 @@ class Ros2Loop {
       if (silent.count(r.id)) continue;  // its last status stays, ageing
       msg::RobotStatus s;
       EXPECT_EQ(StatusFromOdometry(r, OdometryOf(r, world_.Status(r.id, wall_.NowNs())), &s), "");
+      if (unheard.count(r.id)) s.state = msg::AgentState::kStarting;  // as haul-planner marks it
       in_.statuses[r.id] = {s, mono};
     }
     const OnlineOutputs out = controller_.Tick({mono, wall_.NowNs()}, in_);
@@ -191,7 +192,8 @@ class Ros2Loop {
 
   OnlineController& controller() { return controller_; }
   testing::TeamWorld& world() { return world_; }
-  std::set<uint32_t> silent;
+  std::set<uint32_t> silent;   // no more Odometry
+  std::set<uint32_t> unheard;  // nothing subscribes its cmd_vel
 
  private:
   TeamConfig config_;
@@ -226,6 +228,24 @@ TEST(Ros2Team, ReachesTheGoalOnTwistsAndStreamsZeroTwistsForTheHoldTime) {
   EXPECT_LT(Distance(Position(loop.world().payload_W()), {1.0, 0.0}), 0.03);
   EXPECT_GE(zero_streak, static_cast<int>(0.2 / kTickS) - 1);  // goal_hold_s of zero twists
   EXPECT_TRUE(loop.Tick().empty());                            // then silence
+}
+
+TEST(Ros2Team, DoesNotStartWhileARobotCannotHearItsCmdVel) {
+  Ros2Loop loop;
+  loop.unheard.insert(2);
+  for (int i = 0; i < 200 && !loop.controller().done(); ++i) {
+    for (const msg::ros2::Twist& t : loop.Tick()) {
+      EXPECT_EQ(t.linear.x, 0.0);
+      EXPECT_EQ(t.angular.z, 0.0);
+    }
+  }
+  ASSERT_TRUE(loop.controller().done());  // start_timeout_s 2
+  EXPECT_EQ(loop.controller().exit_code(), kExitFault);
+  EXPECT_NE(loop.controller().exit_message().find(
+                "robot 2: nothing subscribes rt/tb3_2/cmd_vel yet (is its ROS 2 base driver "
+                "running?"),
+            std::string::npos)
+      << loop.controller().exit_message();
 }
 
 TEST(Ros2Team, SilentOdometryStopsTheTeamNamingTheTopic) {

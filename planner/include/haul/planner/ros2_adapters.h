@@ -8,7 +8,9 @@
 //     and for goal_hold_s after the goal or a fault), then silence: the base's own cmd_vel
 //     timeout stops it if the planner dies;
 //   - a ROS 2 robot's liveness is the age of its Odometry (robot_status_timeout_s), as a haul
-//     robot's is the age of its RobotStatus; a base driver reports no faults on odom.
+//     robot's is the age of its RobotStatus; a base driver reports no faults on odom;
+//   - a ROS 2 robot is ready to start when its Odometry is fresh and something subscribes its
+//     cmd_vel (haul-planner marks it kStarting until then).
 //
 //   haul::planner::PoseAssembler poses({"payload", "robot1", "robot2"});
 //   poses.Add(1, pose_stamped, mono_ns, &why);           // from each body's topic
@@ -36,6 +38,9 @@ msg::ros2::Twist TwistForCommand(const msg::RobotCommand& command);
 // else what is wrong with the message (CheckOdometry), and *status is left alone.
 std::string StatusFromOdometry(const RobotConfig& robot, const msg::ros2::Odometry& odometry,
                                msg::RobotStatus* status);
+
+// The bodies of mocap.input ros2, in topic order: the payload, then each robot (team order).
+std::vector<std::string> PoseBodies(const TeamConfig& config);
 
 // The payload's and robots' poses, one PoseStamped topic per body, as the MocapFrame that
 // haul-mocap-bridge would have sent. Poses are taken as they come (x, y in the mocap world
