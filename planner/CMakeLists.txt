@@ -56,6 +56,18 @@ set_target_properties(haul_planner_main PROPERTIES OUTPUT_NAME haul-planner)
 target_link_libraries(haul_planner_main PRIVATE haul::planner_online haul::idl haul::common)
 haul_warnings(haul_planner_main)
 
+# haul-monitor: the operator's terminal view of the live team (the model and screen are
+# DDS-free in haul_team_monitor; the process adds the readers and the terminal).
+add_library(haul_team_monitor STATIC src/team_monitor.cc)
+target_include_directories(haul_team_monitor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(haul_team_monitor PUBLIC haul::planner_online haul::idl haul::common)
+haul_warnings(haul_team_monitor)
+add_executable(haul_monitor src/monitor_main.cc)
+set_target_properties(haul_monitor PROPERTIES OUTPUT_NAME haul-monitor)
+target_link_libraries(haul_monitor PRIVATE haul_team_monitor haul::idl haul::common)
+haul_warnings(haul_monitor)
+haul_add_test(planner_team_monitor_test SOURCES test/team_monitor_test.cc LIBS haul_team_monitor)
+
 # haul-planner-online-bench: OnlineController's tick time in process for 4 and 16 robots.
 add_executable(haul_planner_online_bench test/online_bench.cc)
 set_target_properties(haul_planner_online_bench PROPERTIES OUTPUT_NAME haul-planner-online-bench)

@@ -23,3 +23,14 @@ if(HAUL_BUILD_TESTS)
             ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml 5 4 16)
   set_tests_properties(planner_bench PROPERTIES TIMEOUT 90 LABELS "bench;dds")
 endif()
+
+if(HAUL_BUILD_TESTS)
+  # haul-monitor in tmux during a short real mission: the screen shows the plan, the payload
+  # and every robot, it changes as the team drives, and q quits it cleanly.
+  add_test(NAME monitor_tmux_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/monitor_tmux_test.sh
+            $<TARGET_FILE:haul_planner_main> $<TARGET_FILE:haul_fake_team>
+            $<TARGET_FILE:haul_monitor> ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml)
+  set_tests_properties(monitor_tmux_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 90
+                       LABELS "integration;dds;monitor")
+endif()
