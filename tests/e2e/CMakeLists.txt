@@ -17,3 +17,14 @@ add_test(NAME e2e_team_run_userspace_test
           ${PROJECT_SOURCE_DIR}/sim/scenarios/exp3_demo.yaml)
 set_tests_properties(e2e_team_run_userspace_test PROPERTIES
   TIMEOUT 300 RUN_SERIAL TRUE LABELS "integration;e2e")
+
+# The same run with a mixed team (robots 3 and 4 on the ROS 2 cmd_vel path, their base drivers
+# played by haul-ros2-base on Cyclone DDS) and haul-monitor watching it in tmux: the same
+# criteria, and the monitor shows the plan, the payload and all four robots.
+add_test(NAME e2e_team_run_ros2_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/team_run_ros2_test.sh
+          $<TARGET_FILE:haul_launch_cli> $<TARGET_FILE:haul_monitor>
+          ${CMAKE_CURRENT_SOURCE_DIR}/exp3_team_ros2.yaml
+          ${PROJECT_SOURCE_DIR}/sim/scenarios/exp3_demo.yaml)
+set_tests_properties(e2e_team_run_ros2_test PROPERTIES
+  TIMEOUT 300 RUN_SERIAL TRUE LABELS "integration;e2e;ros2;monitor")

@@ -18,6 +18,10 @@ profiles=$(realpath "$3")
 
 source "$(dirname "$0")/../lib/private_netns.sh"
 haul_private_netns ros2_interop_test "$@"
+# Cyclone DDS discovers over multicast, as on any robot LAN; a namespace's loopback has the
+# MULTICAST flag off, and then a Cyclone participant that starts first is found only at its
+# next unicast announcement, seconds later. Namespace-only: the host's lo is left alone.
+if haul_in_private_netns; then ip link set lo multicast on; fi
 
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
