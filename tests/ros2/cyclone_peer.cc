@@ -2,9 +2,9 @@
 // of haul-planner (which speaks Fast DDS). For a team file whose robots have interface ros2 and
 // whose mocap.input is ros2, it is
 //   - each robot's base driver: subscribes geometry_msgs/Twist on rt/<ns>/cmd_vel (reliable,
-//     keep last 10, as a TurtleBot3's turtlebot3_node), drives a kinematic robot with it (a
-//     twist older than the robot's cmd_timeout_s is zero, as a base's own timeout), publishes
-//     nav_msgs/Odometry on rt/<ns>/odom at 50 Hz (reliable, keep last 10);
+//     keep last 10: rclcpp's default for a subscription of depth 10), drives a kinematic robot
+//     with it (a twist older than the robot's cmd_timeout_s is zero, as a base's own timeout),
+//     publishes nav_msgs/Odometry on rt/<ns>/odom at 50 Hz (reliable, keep last 10);
 //   - the mocap driver: geometry_msgs/PoseStamped of the payload and every robot on
 //     rt/<mocap ns>/<body>/pose at 100 Hz (best effort, keep last 5, as sensor data).
 // The payload moves with the robots (planner/test/team_world.h), so the planner can only reach

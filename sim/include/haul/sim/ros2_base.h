@@ -13,8 +13,8 @@
 //   odom_writer.Write(base.Odometry(now)); // once ready()
 //
 // Like a real base:
-// - a twist is clamped to max_linear_mps / max_angular_radps (turtlebot3_node constrains
-//   cmd_vel the same way); a non-finite twist is dropped (counted, logged);
+// - a twist is clamped to max_linear_mps / max_angular_radps (as base firmware constrains its
+//   goal velocity); a non-finite twist is dropped (counted, logged);
 // - a twist drives the wheels until the next one, for at most cmd_timeout_s: then the wheels
 //   ramp to zero within agent.stop_ramp_s (its own cmd_vel timeout; the planner is not needed
 //   to stop it);
