@@ -802,14 +802,14 @@ TeamRunResult RunTeam(const TeamRun& o, std::ostream& err) {
   } catch (const ConfigError& e) {
     throw UsageError(e.what());
   }
-  const std::string logs = o.out_dir + "/logs";
-  MakeDirs(logs);
   if (team.mocap.input != PoseSource::kBridge) {
     throw UsageError(o.team_file +
                      ": mocap.input: haul-sim streams NatNet for haul-mocap-bridge; a run "
                      "needs mocap.input bridge, got " +
                      ToString(team.mocap.input));
   }
+  const std::string logs = o.out_dir + "/logs";
+  MakeDirs(logs);
   Binaries bin{FindBinary(o, "haul-sim", "sim"), FindBinary(o, "haul-agent", "robot_agent"),
                FindBinary(o, "haul-mocap-bridge", "mocap_bridge"),
                FindBinary(o, "haul-planner", "planner"), ""};

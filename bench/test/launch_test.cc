@@ -108,6 +108,24 @@ TEST(LaunchCli, MissingFlagsAndUnknownFlagsExitWithTwo) {
   EXPECT_NE(err3.str().find("/nonexistent/team.yaml: cannot open file"), std::string::npos);
 }
 
+TEST(LaunchCli, RefusesRos2PosesItCannotSimulate) {
+  const std::string team = WriteTemp("ros2_mocap_team.yaml", R"(
+payload: {mocap_body: payload}
+mocap: {input: ros2}
+robots:
+  - {id: 1, mocap_body: r1, formation: auto, interface: ros2, ros_namespace: tb3_1}
+planner: {goal: [2, 0, 0]}
+)");
+  std::ostringstream out, err;
+  EXPECT_EQ(
+      Launch({"--config", team, "--scenario", "s", "--out", ::testing::TempDir() + "/x"}, out, err),
+      2);
+  EXPECT_NE(err.str().find(team + ": mocap.input: haul-sim streams NatNet for haul-mocap-bridge; "
+                                  "a run needs mocap.input bridge, got ros2"),
+            std::string::npos)
+      << err.str();
+}
+
 TEST(MapSvg, DrawsEveryPathCircleAndMarker) {
   MapSpec spec;
   spec.title = "t";

@@ -49,6 +49,12 @@ bool Load(const CliOptions& o, Loaded* loaded, std::ostream& err) {
         << " (ids: " << ids << ")\n";
     return false;
   }
+  if (robot->interface == RobotInterface::kRos2) {
+    err << "haul-agent: --robot " << o.robot_id << ": robot " << o.robot_id
+        << " has interface ros2 in " << o.config_file
+        << " (its own ROS 2 base driver drives it, not haul-agent)\n";
+    return false;
+  }
   loaded->robot = *robot;
   loaded->trace_file = o.trace_file;
   loaded->bus = o.can_bus.empty() ? robot->can.interface : o.can_bus;

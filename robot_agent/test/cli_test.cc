@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <sstream>
 #include <thread>
@@ -92,6 +93,21 @@ TEST(AgentDryRun, RejectsATwistTheAgentWouldRejectAndAnUnknownRobot) {
   EXPECT_EQ(RunDryRun(DryRun("0,0", 9), out2, err2), 2);
   EXPECT_EQ(err2.str(), std::string("haul-agent: --robot 9: no such robot in ") + HAUL_TEAM_FILE +
                             " (ids: 1, 2, 3, 4)\n");
+}
+
+TEST(AgentDryRun, RefusesARobotThatHasItsOwnRos2Driver) {
+  const std::string team = ::testing::TempDir() + "/ros2_robot_team.yaml";
+  std::ofstream(team) << "payload: {mocap_body: payload}\n"
+                         "robots:\n"
+                         "  - {id: 3, mocap_body: r3, formation: auto, interface: ros2,\n"
+                         "     ros_namespace: tb3_3}\n"
+                         "planner: {goal: [1, 0, 0]}\n";
+  CliOptions o;
+  ASSERT_EQ(ParseCli({"--config", team, "--robot", "3", "--dry-run", "--twist", "0,0"}, &o), "");
+  std::ostringstream out, err;
+  EXPECT_EQ(RunDryRun(o, out, err), 2);
+  EXPECT_EQ(err.str(), "haul-agent: --robot 3: robot 3 has interface ros2 in " + team +
+                           " (its own ROS 2 base driver drives it, not haul-agent)\n");
 }
 
 TEST(AgentDryRun, UnknownBusTransportIsNamedWithTheFlag) {
