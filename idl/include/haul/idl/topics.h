@@ -10,7 +10,10 @@
 // RobotStatus have one topic per robot (RobotCommandTopic(id), RobotStatusTopic(id)), which
 // must be given: a Publisher or Subscriber of them without a topic throws dds::DdsError. The
 // planner's side of those, one writer or reader per robot of the team, is TeamCommandPublisher
-// and TeamStatusSubscriber below.
+// and TeamStatusSubscriber below. The ROS 2 messages of haul/idl/ros2_messages.h
+// (ros2::Twist, ros2::PoseStamped, ros2::Odometry) are served too; they have no default topic
+// either ("rt/tb3_1/cmd_vel" must be given), and their default profiles are ros2_command_*
+// (Twist) and ros2_sensor_* (PoseStamped, Odometry).
 
 #include <cstdint>
 #include <functional>
