@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "haul/idl/ros2_messages.h"
+
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
@@ -232,6 +234,68 @@ TEST(Participant, UnknownQosProfileIsNamed) {
     EXPECT_NE(std::string(e.what()).find("from profile 'no_such_profile'"), std::string::npos)
         << e.what();
   }
+}
+
+TEST(Ros2Topics, NeedATopicNameAndUseRos2Qos) {
+  dds::Participant participant(Options());
+  try {
+    Publisher<ros2::Twist> unnamed(participant);
+    FAIL() << "a ROS 2 publisher without a topic name was made";
+  } catch (const dds::DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("a ROS 2 topic needs a name"), std::string::npos)
+        << e.what();
+  }
+  TopicOptions cmd_vel;
+  cmd_vel.topic = ros2::CmdVelTopic("tb3_1");
+  Publisher<ros2::Twist> twists(participant, cmd_vel);
+  EXPECT_EQ(twists.QosSummary().rfind("reliable, keep_last 10, deadline infinite", 0), 0u)
+      << twists.QosSummary();
+  TopicOptions odom;
+  odom.topic = ros2::OdomTopic("tb3_1");
+  Subscriber<ros2::Odometry> odometry(
+      participant, [](const ros2::Odometry&) {}, odom);
+  EXPECT_EQ(odometry.QosSummary().rfind("best_effort, keep_last 5", 0), 0u)
+      << odometry.QosSummary();
+}
+
+TEST(Ros2Topics, OdometryArrivesFieldForField) {
+  dds::Participant a(Options()), b(Options());
+  TopicOptions topic;
+  topic.topic = "rt/tb3_9/odom";
+  Inbox<ros2::Odometry> inbox;
+  Subscriber<ros2::Odometry> sub(
+      b, [&](const ros2::Odometry& o) { inbox.Put(o); }, topic);
+  topic.qos_profile = "ros2_command_writer";  // reliable, as a base driver's odom
+  Publisher<ros2::Odometry> pub(a, topic);
+  ASSERT_TRUE(WaitForMatch(pub, sub));
+  ros2::Odometry o;
+  o.header.stamp = {1700000000, 123};
+  o.header.frame_id = "odom";
+  o.child_frame_id = "base_footprint";
+  o.pose.pose.position = {1.5, -2.25, 0.125};
+  o.pose.pose.orientation = {0.0, 0.0, 0.6, 0.8};
+  o.twist.twist.linear = {0.2, 0.0, 0.0};
+  o.twist.twist.angular = {0.0, 0.0, -0.5};
+  for (size_t i = 0; i < 36; ++i) {
+    o.pose.covariance[i] = static_cast<double>(i);
+    o.twist.covariance[i] = -static_cast<double>(i);
+  }
+  for (int i = 0; i < 50 && inbox.WaitFor(1, std::chrono::milliseconds(20)).empty(); ++i) {
+    pub.Publish(o);
+  }
+  const std::vector<ros2::Odometry> got = inbox.WaitFor(1, std::chrono::milliseconds(100));
+  ASSERT_FALSE(got.empty());
+  const ros2::Odometry& r = got.front();
+  EXPECT_EQ(r.header.stamp.sec, 1700000000);
+  EXPECT_EQ(r.header.stamp.nanosec, 123u);
+  EXPECT_EQ(r.header.frame_id, "odom");
+  EXPECT_EQ(r.child_frame_id, "base_footprint");
+  EXPECT_EQ(r.pose.pose.position.y, -2.25);
+  EXPECT_EQ(r.pose.pose.orientation.w, 0.8);
+  EXPECT_EQ(r.twist.twist.linear.x, 0.2);
+  EXPECT_EQ(r.twist.twist.angular.z, -0.5);
+  EXPECT_EQ(r.pose.covariance, o.pose.covariance);
+  EXPECT_EQ(r.twist.covariance, o.twist.covariance);
 }
 
 }  // namespace
