@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "haul/idl/ros2_messages.h"
+#include "haul/planner/ros2_adapters.h"
 #include "online_internal.h"
 
 namespace haul::planner::internal {
@@ -103,6 +104,11 @@ std::string RobotProblem(const RobotConfig& robot, const OnlineInputs& in, int64
   // (stale) or counts and ignores the command (bad: malformed, out of range, expired, another
   // writer's). Every other bit is the robot's own fault.
   constexpr uint32_t kNotRobotFaults = msg::kFaultCommandStale | msg::kFaultBadCommand;
+  if (ros2 && s.state == msg::AgentState::kFault) {  // FollowCheck (ros2_adapters.h)
+    return who + ": its ROS 2 base does not follow " + msg::ros2::CmdVelTopic(robot.ros_namespace) +
+           " (its odometry has not moved as " + "commanded for " +
+           Fixed(FollowCheck::kFollowWindowS, 1) + " s)";
+  }
   if (s.state == msg::AgentState::kFault || (s.fault_bits & ~kNotRobotFaults) != 0) {
     return who + ": agent reports a fault (" + FaultText(s) + ")";
   }

@@ -1,6 +1,7 @@
 #include "haul/planner/ros2_adapters.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <utility>
 
@@ -38,6 +39,34 @@ std::string StatusFromOdometry(const RobotConfig& robot, const msg::ros2::Odomet
   s.command_age_ns = -1;  // the base does not say
   *status = s;
   return "";
+}
+
+void FollowCheck::OnCommand(const Twist2& commanded, int64_t mono_ns) {
+  const bool asks = std::abs(commanded.linear_mps) >= kMinLinearMps ||
+                    std::abs(commanded.angular_radps) >= kMinAngularRadps;
+  commanded_ = commanded;
+  if (!asks) {
+    unfollowed_since_ns_ = -1;
+  } else if (unfollowed_since_ns_ < 0) {
+    unfollowed_since_ns_ = mono_ns;  // until the odometry shows it moving
+  }
+}
+
+void FollowCheck::OnOdometry(const Twist2& measured, int64_t mono_ns) {
+  if (unfollowed_since_ns_ < 0 || unfollowed_since_ns_ > mono_ns) return;
+  auto follows = [](double commanded, double measured, double min) {
+    return std::abs(commanded) >= min && measured * commanded > 0.0 &&
+           std::abs(measured) >= kFollowFraction * std::abs(commanded);
+  };
+  if (follows(commanded_.linear_mps, measured.linear_mps, kMinLinearMps) ||
+      follows(commanded_.angular_radps, measured.angular_radps, kMinAngularRadps)) {
+    unfollowed_since_ns_ = -1;
+  }
+}
+
+bool FollowCheck::NotFollowing(int64_t now_ns) const {
+  return unfollowed_since_ns_ >= 0 &&
+         static_cast<double>(now_ns - unfollowed_since_ns_) * 1e-9 >= kFollowWindowS;
 }
 
 std::vector<std::string> PoseBodies(const TeamConfig& config) {

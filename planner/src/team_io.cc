@@ -55,7 +55,16 @@ void InputStore::OnOdometry(const RobotConfig& robot, const msg::ros2::Odometry&
                            msg::ros2::OdomTopic(robot.ros_namespace) + ": " + problem;
     return;
   }
-  inputs_.statuses[robot.id] = {status, mono_.NowNs()};
+  const int64_t now = mono_.NowNs();
+  inputs_.statuses[robot.id] = {status, now};
+  follow_[robot.id].OnOdometry({odometry.twist.twist.linear.x, odometry.twist.twist.angular.z},
+                               now);
+}
+
+void InputStore::OnCommandSent(const msg::RobotCommand& command) {
+  const msg::ros2::Twist t = TwistForCommand(command);
+  std::lock_guard<std::mutex> lock(mutex_);
+  follow_[command.robot_id].OnCommand({t.linear.x, t.angular.z}, mono_.NowNs());
 }
 
 void InputStore::OnPose(size_t body, const msg::ros2::PoseStamped& pose) {
@@ -89,8 +98,15 @@ OnlineInputs InputStore::Snapshot() const {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     in = inputs_;
+    const int64_t now = mono_.NowNs();
     if (config_.mocap.input == PoseSource::kRos2) {
-      in.mocap = poses_.Snapshot(mono_.NowNs(), config_.planner.mocap_timeout_s);
+      in.mocap = poses_.Snapshot(now, config_.planner.mocap_timeout_s);
+    }
+    for (const auto& [id, check] : follow_) {
+      const auto it = in.statuses.find(id);
+      if (it != in.statuses.end() && check.NotFollowing(now)) {
+        it->second.status.state = msg::AgentState::kFault;
+      }
     }
   }
   if (!command_heard_) return in;
@@ -110,7 +126,7 @@ InputStore::Counts InputStore::counts() const {
 
 class TeamLinks::Impl {
  public:
-  Impl(dds::Participant& participant, const TeamConfig& config, InputStore* store) {
+  Impl(dds::Participant& participant, const TeamConfig& config, InputStore* store) : store_(store) {
     std::vector<uint32_t> haul_ids;
     for (const RobotConfig& r : config.robots) {
       if (!IsRos2(r)) {
@@ -149,6 +165,7 @@ class TeamLinks::Impl {
       const auto it = twists_.find(c.robot_id);
       if (it != twists_.end()) {
         it->second->Publish(TwistForCommand(c));
+        store_->OnCommandSent(c);
       } else if (commands_ != nullptr) {
         commands_->Publish(c);
       }
@@ -200,6 +217,7 @@ class TeamLinks::Impl {
     }
   }
 
+  InputStore* store_;
   std::unique_ptr<msg::TeamCommandPublisher> commands_;
   std::unique_ptr<msg::TeamStatusSubscriber> statuses_;
   std::unique_ptr<msg::Subscriber<msg::MocapFrame>> mocap_;

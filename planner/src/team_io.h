@@ -44,6 +44,9 @@ class InputStore {
   // robot's status is kStarting, so the mission cannot start while a robot cannot hear the
   // planner (Fast DDS and another vendor can take seconds to discover each other).
   void SetCommandHeard(std::function<bool(uint32_t robot_id)> heard);
+  // A command sent to a ROS 2 robot, for its FollowCheck: a base that does not move as told
+  // for FollowCheck::kFollowWindowS gets state kFault.
+  void OnCommandSent(const msg::RobotCommand& command);
 
   OnlineInputs Snapshot() const;
   // Returns at the first mocap frame (for mocap.input ros2: the first pose of any body) that
@@ -69,6 +72,7 @@ class InputStore {
   int64_t last_frame_ns_ = -1;  // monotonic arrival of the newest frame or pose
   OnlineInputs inputs_;
   PoseAssembler poses_;
+  std::map<uint32_t, FollowCheck> follow_;  // per ROS 2 robot
   Counts counts_;
   std::function<bool(uint32_t)> command_heard_;  // set once, before the loop starts
 };

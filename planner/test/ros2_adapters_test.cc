@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
 
 #include "haul/common/clock.h"
@@ -96,6 +97,39 @@ TEST(StatusFromOdometry, GivesWheelSpeedsAndYawAndRejectsBadMessages) {
   EXPECT_EQ(untouched.robot_id, 99u);
 }
 
+TEST(FollowCheck, TripsOnlyWhenABaseIgnoresItsCommandsForTheWindow) {
+  constexpr int64_t kMsNs = 1000000;
+  FollowCheck check;
+  int64_t t = 0;
+  // Following: odometry moves with the commands (even lagging, at a fifth of the speed).
+  for (; t < 3000 * kMsNs; t += 20 * kMsNs) {
+    check.OnCommand({0.2, 0.0}, t);
+    check.OnOdometry({0.05, 0.0}, t + 10 * kMsNs);
+  }
+  EXPECT_FALSE(check.NotFollowing(t));
+  // A pivot followed on the angular axis alone.
+  for (int i = 0; i < 150; ++i, t += 20 * kMsNs) {
+    check.OnCommand({0.0, 0.8}, t);
+    check.OnOdometry({0.0, 0.5}, t);
+  }
+  EXPECT_FALSE(check.NotFollowing(t));
+  // Stuck: commanded, not moving (or turning the wrong way). Not yet at 1.9 s, at 2 s.
+  const int64_t stuck_at = t;
+  for (; t - stuck_at < 1900 * kMsNs; t += 20 * kMsNs) {
+    check.OnCommand({0.0, 0.8}, t);
+    check.OnOdometry({0.0, -0.3}, t);
+  }
+  EXPECT_FALSE(check.NotFollowing(t));
+  for (; t - stuck_at <= 2000 * kMsNs; t += 20 * kMsNs) check.OnCommand({0.0, 0.8}, t);
+  EXPECT_TRUE(check.NotFollowing(t));
+  // STOP asks nothing: no longer a problem; nor once it follows again.
+  check.OnCommand({0.0, 0.0}, t);
+  EXPECT_FALSE(check.NotFollowing(t + 5000 * kMsNs));
+  check.OnCommand({0.1, 0.0}, t);
+  check.OnOdometry({0.1, 0.0}, t);
+  EXPECT_FALSE(check.NotFollowing(t + 5000 * kMsNs));
+}
+
 TEST(PoseAssembler, BuildsAFrameAndAgesEachBodyOnItsOwn) {
   PoseAssembler poses({"payload", "r1", "r2"});
   EXPECT_FALSE(poses.Snapshot(0, 0.1).has_frame);
@@ -168,7 +202,10 @@ class Ros2Loop {
       if (silent.count(r.id)) continue;  // its last status stays, ageing
       msg::RobotStatus s;
       EXPECT_EQ(StatusFromOdometry(r, OdometryOf(r, world_.Status(r.id, wall_.NowNs())), &s), "");
-      if (unheard.count(r.id)) s.state = msg::AgentState::kStarting;  // as haul-planner marks it
+      // As haul-planner marks them (team_io.cc).
+      if (unheard.count(r.id)) s.state = msg::AgentState::kStarting;
+      follow_[r.id].OnOdometry(stuck.count(r.id) ? Twist2{} : driving_[r.id], mono);
+      if (follow_[r.id].NotFollowing(mono)) s.state = msg::AgentState::kFault;
       in_.statuses[r.id] = {s, mono};
     }
     const OnlineOutputs out = controller_.Tick({mono, wall_.NowNs()}, in_);
@@ -182,6 +219,9 @@ class Ros2Loop {
       base.expires_ns = wall_.NowNs() + 250000000;
       base.mode = msg::RobotMode::kDrive;
       base.twist = {twists.back().linear.x, twists.back().angular.z};
+      follow_[c.robot_id].OnCommand(base.twist, mono);
+      driving_[c.robot_id] = base.twist;
+      if (stuck.count(c.robot_id)) world_.Freeze(c.robot_id);
       world_.Apply(base, wall_.NowNs());
     }
     mono_.AdvanceNs(kTickNs);
@@ -194,6 +234,7 @@ class Ros2Loop {
   testing::TeamWorld& world() { return world_; }
   std::set<uint32_t> silent;   // no more Odometry
   std::set<uint32_t> unheard;  // nothing subscribes its cmd_vel
+  std::set<uint32_t> stuck;    // its base stopped driving, its Odometry goes on
 
  private:
   TeamConfig config_;
@@ -201,6 +242,8 @@ class Ros2Loop {
   testing::TeamWorld world_;
   PoseAssembler poses_;
   OnlineInputs in_;
+  std::map<uint32_t, FollowCheck> follow_;
+  std::map<uint32_t, Twist2> driving_;  // what each (kinematic, instant) base drives
   ManualClock mono_{1000000000};
   ManualClock wall_{1700000000000000000};
   uint64_t sequence_ = 0;
@@ -246,6 +289,26 @@ TEST(Ros2Team, DoesNotStartWhileARobotCannotHearItsCmdVel) {
                 "running?"),
             std::string::npos)
       << loop.controller().exit_message();
+}
+
+TEST(Ros2Team, ABaseThatStopsFollowingItsCmdVelStopsTheTeam) {
+  Ros2Loop loop;
+  for (int i = 0; i < 100; ++i) loop.Tick();  // 2 s: running
+  ASSERT_EQ(loop.controller().state(), OnlineState::kRunning);
+  loop.stuck.insert(1);
+  int ticks = 0;
+  while (!loop.controller().done() && ticks < 500) {
+    loop.Tick();
+    ++ticks;
+  }
+  ASSERT_TRUE(loop.controller().done());
+  EXPECT_EQ(loop.controller().exit_code(), kExitFault);
+  EXPECT_EQ(loop.controller().exit_message(),
+            "robot lost: robot 1: its ROS 2 base does not follow rt/tb3_1/cmd_vel (its odometry "
+            "has not moved as commanded for 2.0 s)");
+  // About the window after it stuck, plus goal_hold_s of zero twists.
+  EXPECT_GE(ticks * kTickS, FollowCheck::kFollowWindowS);
+  EXPECT_LE(ticks * kTickS, FollowCheck::kFollowWindowS + 0.2 + 0.5);
 }
 
 TEST(Ros2Team, SilentOdometryStopsTheTeamNamingTheTopic) {

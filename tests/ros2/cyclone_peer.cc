@@ -11,9 +11,11 @@
 // its goal if both directions of the exchange work.
 //
 //   haul-cyclone-peer --config FILE --domain ID [--duration-s S]
-//                     [--silence-odom ID --silence-at-s S] [--idlc-type-names]
+//                     [--silence-odom ID | --stuck ID] [--silence-at-s S] [--idlc-type-names]
 //
 // --silence-odom: robot ID's odometry stops S s after the first twist (its driver died).
+// --stuck: robot ID stops moving S s after the first twist (a motor fault, a blocked wheel)
+// while its odometry goes on, saying it stands still.
 // --idlc-type-names: register the types under idlc's own names instead of ROS 2's, which no ROS
 // 2 node (and not haul-planner) matches.
 // Prints, at exit, per robot: "cyclone-peer: robot N rt/..: R twists, M moving, max |v| V m/s,
@@ -54,6 +56,7 @@ struct Args {
   int domain_id = 0;
   double duration_s = 60.0;
   uint32_t silence_id = 0;
+  uint32_t stuck_id = 0;
   double silence_at_s = 0.0;
   haul::cyclone::TypeNaming naming = haul::cyclone::TypeNaming::kRos2;
 };
@@ -62,7 +65,7 @@ struct Args {
   std::fprintf(stderr,
                "haul-cyclone-peer: %s\n"
                "usage: haul-cyclone-peer --config FILE --domain ID [--duration-s S]\n"
-               "       [--silence-odom ID --silence-at-s S] [--idlc-type-names]\n",
+               "       [--silence-odom ID | --stuck ID] [--silence-at-s S] [--idlc-type-names]\n",
                error.c_str());
   std::exit(2);
 }
@@ -94,6 +97,8 @@ Args Parse(int argc, char** argv) {
       a.duration_s = Number(flag, value);
     } else if (flag == "--silence-odom") {
       a.silence_id = static_cast<uint32_t>(Number(flag, value));
+    } else if (flag == "--stuck") {
+      a.stuck_id = static_cast<uint32_t>(Number(flag, value));
     } else if (flag == "--silence-at-s") {
       a.silence_at_s = Number(flag, value);
     } else {
@@ -168,10 +173,11 @@ class Peer {
 
  private:
   double Now() const { return static_cast<double>(mono_.NowNs() - start_ns_) * 1e-9; }
-  bool Silenced(uint32_t id) const {
-    return id == args_.silence_id && first_twist_s_ >= 0 &&
-           Now() - first_twist_s_ >= args_.silence_at_s;
+  bool AfterSilenceStarts() const {
+    return first_twist_s_ >= 0 && Now() - first_twist_s_ >= args_.silence_at_s;
   }
+  bool Silenced(uint32_t id) const { return id == args_.silence_id && AfterSilenceStarts(); }
+  bool Stuck(uint32_t id) const { return id == args_.stuck_id && AfterSilenceStarts(); }
 
   // Each twist drives its robot until the next one or the base's cmd_vel timeout.
   void TakeTwists() {
@@ -186,8 +192,9 @@ class Peer {
         c.expires_ns = c.created_at_ns + static_cast<int64_t>(b.robot->cmd_timeout_s * 1e9);
         c.mode = haul::msg::RobotMode::kDrive;
         c.twist = {t.linear.x, t.angular.z};
+        if (Stuck(b.robot->id)) world_.Freeze(b.robot->id);
         world_.Apply(c, wall_.NowNs());
-        b.last = t;
+        b.last = Stuck(b.robot->id) ? r2::Twist{} : t;
       }
     }
   }
@@ -200,7 +207,7 @@ class Peer {
     log->last_zero = zero;
     log->max_linear = std::max(log->max_linear, std::abs(t.linear.x));
     log->max_angular = std::max(log->max_angular, std::abs(t.angular.z));
-    if (args_.silence_id != 0 && Silenced(args_.silence_id)) {
+    if ((args_.silence_id != 0 || args_.stuck_id != 0) && AfterSilenceStarts()) {
       ++log->after_silence;
       if (zero) ++log->zero_after_silence;
     }

@@ -8,6 +8,8 @@
 #             base got the planner's twists, moving ones and zero ones at the end
 #   silence   robot 2's odometry stops mid-mission: the planner stops the team (exit 3 naming
 #             rt/tb3_2/odom) and streams zero twists for goal_hold_s; the last twist is zero
+#   stuck     robot 1 stops moving mid-mission but its odometry goes on: after the follow window
+#             the planner stops the team (exit 3: it does not follow rt/tb3_1/cmd_vel)
 #   names     the peer registers idlc's own type names ("geometry_msgs::msg::Twist"): nothing
 #             matches, the planner hears no pose (exit 3) and the bases get no twist
 #   usage: ros2_interop_test.sh HAUL_PLANNER HAUL_CYCLONE_PEER PROFILES_XML
@@ -108,6 +110,14 @@ for id in 1 2; do
   # goal_hold_s 0.3 s of zero twists at 50 Hz is 15; allow for a loaded host.
   [[ -n $zeros && $zeros -ge 10 ]] ||
     fail "silence: robot $id got '$zeros' zero twists after the loss, expected >= 10"
+done
+
+run stuck --stuck 1 --silence-at-s 2.0
+[[ $rc -eq 3 ]] || fail "stuck: planner exited $rc, expected 3"
+grep -q "haul-planner: exit 3: robot lost: robot 1: its ROS 2 base does not follow rt/tb3_1/cmd_vel" \
+  "$work/stuck.planner.log" || fail "stuck: the exit line does not say robot 1 does not follow"
+for id in 1 2; do
+  robot_line stuck $id | grep -q "last twist zero" || fail "stuck: robot $id's last twist was not zero"
 done
 
 run names --idlc-type-names

@@ -10,7 +10,10 @@
 //   - a ROS 2 robot's liveness is the age of its Odometry (robot_status_timeout_s), as a haul
 //     robot's is the age of its RobotStatus; a base driver reports no faults on odom;
 //   - a ROS 2 robot is ready to start when its Odometry is fresh and something subscribes its
-//     cmd_vel (haul-planner marks it kStarting until then).
+//     cmd_vel (haul-planner marks it kStarting until then);
+//   - a base reports no faults, so one that stops driving (a motor fault, an e-stop, a wheel
+//     blocked) shows only as a robot that does not move when told to: FollowCheck turns that
+//     into a fault (kFault) after kFollowWindowS, and the team is stopped as for a faulty agent.
 //
 //   haul::planner::PoseAssembler poses({"payload", "robot1", "robot2"});
 //   poses.Add(1, pose_stamped, mono_ns, &why);           // from each body's topic
@@ -38,6 +41,28 @@ msg::ros2::Twist TwistForCommand(const msg::RobotCommand& command);
 // else what is wrong with the message (CheckOdometry), and *status is left alone.
 std::string StatusFromOdometry(const RobotConfig& robot, const msg::ros2::Odometry& odometry,
                                msg::RobotStatus* status);
+
+// Whether a ROS 2 base does what its cmd_vel says, judged from its Odometry twist. A command
+// counts when it asks for at least kMinLinearMps or kMinAngularRadps; the base follows it when
+// its measured speed on such an axis is at least kFollowFraction of the commanded one, with the
+// same sign. A base that has not followed the commands it got for kFollowWindowS is not
+// following. Not thread-safe.
+class FollowCheck {
+ public:
+  static constexpr double kMinLinearMps = 0.03;
+  static constexpr double kMinAngularRadps = 0.15;
+  static constexpr double kFollowFraction = 0.2;
+  static constexpr double kFollowWindowS = 2.0;
+
+  void OnCommand(const Twist2& commanded, int64_t mono_ns);
+  void OnOdometry(const Twist2& measured, int64_t mono_ns);
+  // True once the base has ignored its commands for kFollowWindowS; false again when it follows.
+  bool NotFollowing(int64_t now_ns) const;
+
+ private:
+  Twist2 commanded_;
+  int64_t unfollowed_since_ns_ = -1;  // -1: following, or nothing asked of it
+};
 
 // The bodies of mocap.input ros2, in topic order: the payload, then each robot (team order).
 std::vector<std::string> PoseBodies(const TeamConfig& config);
