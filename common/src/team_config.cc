@@ -361,6 +361,12 @@ void ValidateCanNodes(const TeamConfig& c, const std::string& at, const RobotCon
 void ValidateRos2Robot(const TeamConfig& c, const std::string& at, const RobotConfig& r,
                        std::map<std::string, std::string>* namespaces) {
   if (r.interface != RobotInterface::kRos2) return;
+  if (c.dds.security.enabled) {
+    Fail(c, at + ".interface",
+         "ros2 cannot be used with dds.security.enabled: a ROS 2 robot's own nodes hold no "
+         "identity in haul's security folder (deploy/security/README.md), so they cannot join "
+         "the secured domain");
+  }
   if (r.ros_namespace.empty()) {
     Fail(c, at + ".ros_namespace",
          "required for interface ros2 (the planner publishes rt/<ros_namespace>/cmd_vel and "
@@ -376,6 +382,11 @@ void ValidateRos2Robot(const TeamConfig& c, const std::string& at, const RobotCo
 // With mocap.input ros2 every body name becomes part of a topic name.
 void ValidateRos2Mocap(const TeamConfig& c, const std::map<std::string, std::string>& bodies) {
   if (c.mocap.input != PoseSource::kRos2) return;
+  if (c.dds.security.enabled) {
+    Fail(c, "mocap.input",
+         "ros2 cannot be used with dds.security.enabled: a ROS 2 mocap driver holds no identity "
+         "in haul's security folder (deploy/security/README.md); use haul-mocap-bridge");
+  }
   for (const auto& [body, key] : bodies) {
     if (!IsRosName(body)) {
       Fail(c, key,
@@ -420,7 +431,8 @@ const char* ToString(RobotLossPolicy policy) {
 }
 
 bool FromString(const std::string& text, RobotLossPolicy* policy) {
-  for (RobotLossPolicy p : {RobotLossPolicy::kStop, RobotLossPolicy::kReplan, RobotLossPolicy::kWait}) {
+  for (RobotLossPolicy p :
+       {RobotLossPolicy::kStop, RobotLossPolicy::kReplan, RobotLossPolicy::kWait}) {
     if (text == ToString(p)) {
       *policy = p;
       return true;

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 
+#include "haul/common/dds_security.h"
 #include "haul/common/yaml_config.h"
 
 namespace haul {
@@ -388,6 +390,24 @@ TEST(TeamConfig, Ros2RobotsNeedNoCanNodesOfTheirOwn) {
               "can: {left_node_id: 5, right_node_id: 6}", "interface: ros2, ros_namespace: b"),
       "team.yaml");
   EXPECT_EQ(c.robots[2].can.left_node_id, c.robots[1].can.left_node_id);
+}
+
+TEST(TeamConfig, Ros2RobotsAndPosesAreRefusedWithSecurityOn) {
+  // Only the shared files' presence is checked at load; dummies will do.
+  const std::string dir = ::testing::TempDir() + "/ros2_security";
+  ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
+  for (const std::string& f : dds::SharedSecurityFiles(dir)) std::ofstream(f) << "x";
+  const std::string secured =
+      Replace(kGood, "payload:", "dds: {security: {enabled: true, dir: " + dir + "}}\npayload:");
+  EXPECT_EQ(ErrorOf(Replace(secured, "{id: 2,", "{id: 2, interface: ros2, ros_namespace: tb,")),
+            "team.yaml: robots[1].interface: ros2 cannot be used with dds.security.enabled: a "
+            "ROS 2 robot's own nodes hold no identity in haul's security folder "
+            "(deploy/security/README.md), so they cannot join the secured domain");
+  EXPECT_EQ(ErrorOf(secured + "mocap: {input: ros2}\n"),
+            "team.yaml: mocap.input: ros2 cannot be used with dds.security.enabled: a ROS 2 mocap "
+            "driver holds no identity in haul's security folder (deploy/security/README.md); use "
+            "haul-mocap-bridge");
+  EXPECT_EQ(ErrorOf(secured), "(no error)");
 }
 
 }  // namespace
