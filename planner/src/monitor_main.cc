@@ -1,8 +1,10 @@
 // haul-monitor: a terminal view of the live team (team_monitor.h says what it shows), a few
-// times a second, over the team's DDS profiles: the same participant profile as every haul
-// process (and so whatever security that profile turns on). It only reads: RobotStatus,
-// RobotCommand, PlanStatus, MocapFrame, and for the ROS 2 parts of the team the robots'
-// cmd_vel and odom and the mocap driver's poses, all with best-effort or haul's reader QoS.
+// times a second, over the team's DDS profiles and participant profile, and with DDS Security
+// when the team file turns it on (as the read-only monitor role). It only reads: each robot's
+// RobotStatus and RobotCommand, PlanStatus, MocapFrame, and for the ROS 2 parts of the team the
+// robots' cmd_vel and odom and the mocap driver's poses, with haul's reader QoS or best effort.
+// With security on, the monitor role may not read commands (deploy/security/README.md): the
+// command column then shows only the command age the agents report.
 //
 //   haul-monitor --config FILE [--domain ID] [--rate-hz R] [--frames N | --once] [--plain]
 //
@@ -175,10 +177,10 @@ class MonitorLinks {
   MonitorLinks(haul::dds::Participant& p, const haul::TeamConfig& config,
                haul::planner::TeamMonitor* monitor, const haul::Clock& mono)
       : plan_(p, [monitor, &mono](const msg::PlanStatus& s) { monitor->OnPlan(s, mono.NowNs()); }) {
-    bool any_haul = false;
+    std::vector<uint32_t> haul_ids;
     for (const haul::RobotConfig& r : config.robots) {
       if (r.interface == haul::RobotInterface::kHaul) {
-        any_haul = true;
+        haul_ids.push_back(r.id);
         continue;
       }
       const uint32_t id = r.id;
@@ -195,11 +197,16 @@ class MonitorLinks {
           },
           Sensor(msg::ros2::OdomTopic(r.ros_namespace))));
     }
-    if (any_haul) {
-      statuses_ = std::make_unique<msg::Subscriber<msg::RobotStatus>>(
-          p, [monitor, &mono](const msg::RobotStatus& s) { monitor->OnStatus(s, mono.NowNs()); });
-      commands_ = std::make_unique<msg::Subscriber<msg::RobotCommand>>(
-          p, [monitor, &mono](const msg::RobotCommand& c) { monitor->OnCommand(c, mono.NowNs()); });
+    if (!haul_ids.empty()) {
+      statuses_ = std::make_unique<msg::TeamStatusSubscriber>(
+          p, haul_ids,
+          [monitor, &mono](const msg::RobotStatus& s) { monitor->OnStatus(s, mono.NowNs()); });
+    }
+    for (uint32_t id : haul_ids) {
+      if (p.security().enabled) break;  // the monitor role may not read commands
+      commands_.push_back(std::make_unique<msg::Subscriber<msg::RobotCommand>>(
+          p, [monitor, &mono](const msg::RobotCommand& c) { monitor->OnCommand(c, mono.NowNs()); },
+          msg::TopicOptions{msg::RobotCommandTopic(id)}));
     }
     if (config.mocap.input == haul::PoseSource::kBridge) {
       mocap_ = std::make_unique<msg::Subscriber<msg::MocapFrame>>(
@@ -227,8 +234,8 @@ class MonitorLinks {
   }
 
   msg::Subscriber<msg::PlanStatus> plan_;
-  std::unique_ptr<msg::Subscriber<msg::RobotStatus>> statuses_;
-  std::unique_ptr<msg::Subscriber<msg::RobotCommand>> commands_;
+  std::unique_ptr<msg::TeamStatusSubscriber> statuses_;
+  std::vector<std::unique_ptr<msg::Subscriber<msg::RobotCommand>>> commands_;
   std::unique_ptr<msg::Subscriber<msg::MocapFrame>> mocap_;
   std::vector<std::unique_ptr<msg::Subscriber<msg::ros2::Twist>>> twists_;
   std::vector<std::unique_ptr<msg::Subscriber<msg::ros2::Odometry>>> odometry_;
@@ -236,14 +243,13 @@ class MonitorLinks {
 };
 
 int Run(const Args& args, const haul::TeamConfig& config) {
-  haul::dds::ParticipantOptions po;
-  po.domain_id = args.domain_id >= 0 ? static_cast<uint32_t>(args.domain_id) : config.dds.domain_id;
-  po.profiles_file = config.dds.profiles_file;
-  po.name = "haul-monitor " + config.team_name;
+  haul::dds::ParticipantOptions po = haul::ParticipantOptionsFor(
+      config, haul::dds::kMonitorRole, "haul-monitor " + config.team_name);
+  if (args.domain_id >= 0) po.domain_id = static_cast<uint32_t>(args.domain_id);
   haul::dds::Participant participant(po);
   const haul::MonotonicClock mono;
   const haul::WallClock wall;
-  haul::planner::TeamMonitor monitor(config, po.domain_id);
+  haul::planner::TeamMonitor monitor(config, po.domain_id, participant.SecuritySummary());
   MonitorLinks links(participant, config, &monitor, mono);
   if (args.once) std::this_thread::sleep_for(std::chrono::seconds(1));
   const bool ansi = !args.plain && isatty(STDOUT_FILENO);

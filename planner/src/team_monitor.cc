@@ -4,6 +4,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <ctime>
+#include <utility>
 
 #include "haul/common/diff_drive.h"
 #include "haul/planner/ros2_adapters.h"
@@ -63,8 +64,8 @@ std::string FaultNames(uint32_t bits) {
   return text.empty() ? "-" : text;
 }
 
-TeamMonitor::TeamMonitor(const TeamConfig& config, uint32_t domain_id)
-    : config_(config), domain_id_(domain_id) {
+TeamMonitor::TeamMonitor(const TeamConfig& config, uint32_t domain_id, std::string security)
+    : config_(config), domain_id_(domain_id), security_(std::move(security)) {
   for (const RobotConfig& r : config_.robots) {
     Robot robot;
     robot.config = &r;
@@ -238,7 +239,7 @@ std::vector<std::string> TeamMonitor::Render(int64_t now_ns, int64_t wall_ns) co
   lines.push_back(Format("haul-monitor: team %s, %zu robots, DDS domain %u, %s   (q: quit)",
                          config_.team_name.c_str(), config_.robots.size(), domain_id_,
                          ClockText(wall_ns).c_str()));
-  lines.push_back("");
+  lines.push_back(security_);
   lines.push_back(PlanLine(now_ns));
   if (has_plan_) {
     const size_t colon = plan_.detail.find(": ");

@@ -2,12 +2,12 @@
 // What haul-monitor shows of a live team, free of DDS, terminals and real time: messages go in
 // with the monotonic time they arrived, and Render() gives the lines of one screen.
 //
-//   haul::planner::TeamMonitor monitor(config, domain_id);
+//   haul::planner::TeamMonitor monitor(config, domain_id, participant.SecuritySummary());
 //   monitor.OnStatus(status, mono_ns);     // from each DDS reader
 //   for (const std::string& line : monitor.Render(now_mono_ns, now_wall_ns)) print(line);
 //
 // The screen (no escape codes; every line at most kMonitorWidth columns):
-//   a title: team, robots, clock;
+//   a title: team, robots, DDS domain, clock; whether DDS Security is on;
 //   PLAN: the planner's state and reason, step k/N, distance to goal, solve and tick time of the
 //     last PlanStatus, iterations, termination, and how old that status is;
 //   PAYLOAD: the measured payload pose the last plan started from, and its mocap frame;
@@ -38,8 +38,9 @@ inline constexpr size_t kMonitorWidth = 120;
 
 class TeamMonitor {
  public:
-  // `domain_id`: the DDS domain being watched, for the title.
-  TeamMonitor(const TeamConfig& config, uint32_t domain_id);
+  // `domain_id`: the DDS domain being watched, for the title; `security`: a line saying whether
+  // DDS Security is on and as whom (dds::Participant::SecuritySummary), shown under it.
+  TeamMonitor(const TeamConfig& config, uint32_t domain_id, std::string security = "");
 
   void OnStatus(const msg::RobotStatus& status, int64_t mono_ns);
   void OnCommand(const msg::RobotCommand& command, int64_t mono_ns);
@@ -80,6 +81,7 @@ class TeamMonitor {
 
   const TeamConfig config_;
   const uint32_t domain_id_;
+  const std::string security_;
   mutable std::mutex mutex_;
   std::vector<Robot> robots_;  // team order
   bool has_plan_ = false;

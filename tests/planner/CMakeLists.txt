@@ -34,3 +34,16 @@ if(HAUL_BUILD_TESTS)
   set_tests_properties(monitor_tmux_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 90
                        LABELS "integration;dds;monitor")
 endif()
+
+if(HAUL_BUILD_TESTS)
+  # haul-monitor with DDS Security on, as the monitor role: it sees a secured planner and agent;
+  # without the team's certificate it sees nothing.
+  add_test(NAME monitor_secure_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/monitor_secure_test.sh
+            $<TARGET_FILE:haul_planner_main> $<TARGET_FILE:haul_agent>
+            $<TARGET_FILE:haul_odrive_peer> $<TARGET_FILE:haul_monitor>
+            ${PROJECT_SOURCE_DIR}/deploy/security/haul-security
+            ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml)
+  set_tests_properties(monitor_secure_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 90
+                       LABELS "integration;dds;monitor;security")
+endif()
