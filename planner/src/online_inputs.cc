@@ -1,6 +1,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "haul/idl/ros2_messages.h"
+#include "haul/planner/ros2_adapters.h"
 #include "online_internal.h"
 
 namespace haul::planner::internal {
@@ -60,6 +62,12 @@ std::string MocapStale(const MocapInput& mocap, int64_t now_ns, double timeout_s
          Fixed(age_s, 3) + " s old (mocap_timeout_s " + Fixed(timeout_s, 3) + ")";
 }
 
+std::string PoseSourceHint(const TeamConfig& config) {
+  if (config.mocap.input == PoseSource::kBridge) return "haul-mocap-bridge";
+  return "the ROS 2 mocap driver (" + msg::ros2::PoseTopic(config.mocap.ros_namespace, "<body>") +
+         ")";
+}
+
 std::vector<std::string> MissingBodies(const std::string& payload_body,
                                        const std::vector<const RobotConfig*>& robots,
                                        const MocapInput& mocap, int64_t now_ns, double timeout_s) {
@@ -77,13 +85,18 @@ std::vector<std::string> MissingBodies(const std::string& payload_body,
 std::string RobotProblem(const RobotConfig& robot, const OnlineInputs& in, int64_t now_ns,
                          const PlannerSettings& settings) {
   const std::string who = "robot " + std::to_string(robot.id);
+  // A ROS 2 robot's status is its base driver's Odometry (ros2_adapters.h).
+  const bool ros2 = robot.interface == RobotInterface::kRos2;
+  const std::string source =
+      ros2 ? "Odometry on " + msg::ros2::OdomTopic(robot.ros_namespace) : "RobotStatus";
   const auto it = in.statuses.find(robot.id);
   if (it == in.statuses.end()) {
-    return who + ": no RobotStatus received (is its haul-agent running?)";
+    return who + ": no " + source + " received (is its " +
+           (ros2 ? "ROS 2 base driver" : "haul-agent") + " running?)";
   }
   const double age_s = static_cast<double>(now_ns - it->second.received_ns) * 1e-9;
   if (age_s > settings.robot_status_timeout_s) {
-    return who + ": no RobotStatus for " + Fixed(age_s, 3) + " s (robot_status_timeout_s " +
+    return who + ": no " + source + " for " + Fixed(age_s, 3) + " s (robot_status_timeout_s " +
            Fixed(settings.robot_status_timeout_s, 3) + ")";
   }
   const msg::RobotStatus& s = it->second.status;
@@ -91,6 +104,11 @@ std::string RobotProblem(const RobotConfig& robot, const OnlineInputs& in, int64
   // (stale) or counts and ignores the command (bad: malformed, out of range, expired, another
   // writer's). Every other bit is the robot's own fault.
   constexpr uint32_t kNotRobotFaults = msg::kFaultCommandStale | msg::kFaultBadCommand;
+  if (ros2 && s.state == msg::AgentState::kFault) {  // FollowCheck (ros2_adapters.h)
+    return who + ": its ROS 2 base does not follow " + msg::ros2::CmdVelTopic(robot.ros_namespace) +
+           " (its odometry has not moved as " + "commanded for " +
+           Fixed(FollowCheck::kFollowWindowS, 1) + " s)";
+  }
   if (s.state == msg::AgentState::kFault || (s.fault_bits & ~kNotRobotFaults) != 0) {
     return who + ": agent reports a fault (" + FaultText(s) + ")";
   }
@@ -102,6 +120,11 @@ std::string StartProblem(const RobotConfig& robot, const OnlineInputs& in, int64
   const std::string problem = RobotProblem(robot, in, now_ns, settings);
   if (!problem.empty()) return problem;
   const msg::RobotStatus& s = in.statuses.at(robot.id).status;
+  if (robot.interface == RobotInterface::kRos2 && s.state == msg::AgentState::kStarting) {
+    return "robot " + std::to_string(robot.id) + ": nothing subscribes " +
+           msg::ros2::CmdVelTopic(robot.ros_namespace) +
+           " yet (is its ROS 2 base driver running? discovery can take seconds)";
+  }
   if (s.state != msg::AgentState::kIdle && s.state != msg::AgentState::kActive) {
     return "robot " + std::to_string(robot.id) + ": agent not ready (" + FaultText(s) + ")";
   }
