@@ -13,3 +13,12 @@ add_test(NAME e2e_team_run_userspace_test
           ${PROJECT_SOURCE_DIR}/sim/scenarios/exp3_demo.yaml)
 set_tests_properties(e2e_team_run_userspace_test PROPERTIES
   TIMEOUT 300 RUN_SERIAL TRUE LABELS "integration;e2e")
+
+# The same mission without and with DDS Security (dds.security on, every process with its own
+# identity), both checked as above; the end-to-end latency ratio is printed. Alone: real time.
+add_test(NAME e2e_security_cost_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security_cost_test.sh
+          $<TARGET_FILE:haul_launch_cli> ${PROJECT_SOURCE_DIR}/sim/scenarios/exp3_team.yaml
+          ${PROJECT_SOURCE_DIR}/sim/scenarios/exp3_demo.yaml)
+set_tests_properties(e2e_security_cost_test PROPERTIES
+  TIMEOUT 400 RUN_SERIAL TRUE LABELS "integration;e2e;security")
