@@ -50,6 +50,9 @@ for _ in $(seq 50); do grep -q "^peer: 2 axes" "$work/peer.log" && break; sleep 
 monitor_start "$work" "$monitor" --config "$work/team.yaml"
 for _ in $(seq 100); do grep -q "closed-loop control after" "$work/agent.log" && break; sleep 0.1; done
 grep -q "closed-loop control after" "$work/agent.log" || fail "the secure agent did not start"
+# The planner prints its security line once its participant exists (a secured one takes longer
+# to make than the agent takes to arm its axes on a loaded host).
+for _ in $(seq 100); do grep -q "DDS Security on" "$work/planner.log" && break; sleep 0.1; done
 grep -q "DDS Security on" "$work/planner.log" || fail "the planner did not run secured"
 
 # Until the monitor shows the planner and the agent (bounded).
