@@ -29,12 +29,16 @@ profiles=$(sed -n 's/^  profiles_file: *//p' "$team")
 profiles=$(cd "$team_dir" && realpath "$profiles")
 robots=$(sed -n 's/^  - id: *//p' "$team" | paste -sd,)
 [[ -n $robots && -f $profiles ]] || fail "cannot read dds.profiles_file and the robot ids from $team"
+! grep -q "^  start_timeout_s:" "$team" || fail "$team sets planner.start_timeout_s already"
 # A domain of its own: Fast DDS's shared memory (/dev/shm) crosses network namespaces, so a
 # concurrent run on the team file's domain would otherwise be heard.
 domain=$((RANDOM % 200 + 1))
+# Both wait up to 30 s for the team (planner.start_timeout_s, 10 s by default): on a loaded
+# 2-core host the authentication handshakes of eight participants have taken over 10 s. The
+# wait is not part of the latency measured.
 plain() {
   sed -e "s|^  profiles_file: .*|  profiles_file: $profiles|" -e "s|^  domain_id: .*|  domain_id: $domain|" \
-    "$team"
+    -e "s|^planner:$|planner:\n  start_timeout_s: 30.0|" "$team"
 }
 plain >"$work/team_plain.yaml"
 plain | sed "s|^  profiles_file: .*|&\n  security: {enabled: true, dir: $work/security}|" \
