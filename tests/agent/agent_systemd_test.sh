@@ -37,14 +37,20 @@ fail() {
 }
 now_ns() { date +%s%N; }
 
-"$peer" --bus unixbus:axes --nodes 1,2 --seconds 60 >"$work/peer.log" 2>&1 &
-for _ in $(seq 50); do grep -q "^peer: 2 axes" "$work/peer.log" && break; sleep 0.1; done
+# start_peer NAME: two fresh ODrive axes on unixbus:NAME (a run that ends in a fault leaves
+# its axes estopped, as real ones would be); sets $bus and $peer_pid.
+start_peer() {
+  bus=unixbus:$1
+  "$peer" --bus "$bus" --nodes 1,2 --seconds 60 >"$work/peer.log" 2>&1 &
+  peer_pid=$!
+  for _ in $(seq 50); do grep -q "^peer: 2 axes" "$work/peer.log" && break; sleep 0.1; done
+}
 
 # start_agent LOG [ENV...]: the agent of robot 1 on the peer's bus; sets $agent_pid.
 start_agent() {
   local log=$1
   shift
-  env "$@" "$agent" --config "$work/team.yaml" --robot 1 --can unixbus:axes >"$log" 2>&1 &
+  env "$@" "$agent" --config "$work/team.yaml" --robot 1 --can "$bus" >"$log" 2>&1 &
   agent_pid=$!
 }
 
@@ -54,6 +60,7 @@ run_watchdog() {
   python3 "$here/fake_notify_socket.py" listen "$sock" "$log" 30 &
   local listener=$!
   for _ in $(seq 50); do [[ -S $sock ]] && break; sleep 0.1; done
+  start_peer "axes-$usec"
   start_agent "$work/agent.log" NOTIFY_SOCKET="$sock" WATCHDOG_USEC="$usec"
   for _ in $(seq 100); do grep -q "READY=1" "$log" 2>/dev/null && break; sleep 0.1; done
   grep -q "READY=1" "$log" || fail "no READY=1 within 10 s (WATCHDOG_USEC $usec)"
@@ -72,7 +79,8 @@ run_watchdog() {
   kill -TERM "$agent_pid"
   wait "$agent_pid" || fail "the agent did not exit 0 on SIGTERM"
   sleep 0.2
-  kill "$listener" 2>/dev/null || true
+  kill "$peer_pid" "$listener" 2>/dev/null || true
+  wait "$peer_pid" 2>/dev/null || true
   wait "$listener" 2>/dev/null || true
   echo "--- WATCHDOG_USEC=$usec"
   python3 "$here/fake_notify_socket.py" check "$log" "$usec" "${args[@]}" ||
@@ -86,6 +94,7 @@ case $mode in
     run_watchdog 400000 no    # another WatchdogSec: the ping interval follows it
     ;;
   stop-after-crash)
+    start_peer axes
     start_agent "$work/agent.log"
     for _ in $(seq 100); do grep -q "closed-loop control after" "$work/agent.log" && break; sleep 0.1; done
     "$probe" send --config "$work/team.yaml" --role planner --topic command:1 --seconds 30 \
@@ -107,7 +116,7 @@ case $mode in
     [[ $(awk -v v="$last_vel" 'BEGIN {print (v + 0 > 0.01)}') == 1 ]] ||
       fail "node 1 was not left turning by the crash (last setpoint $last_vel)"
     stop_status=0
-    "$agent" --config "$work/team.yaml" --robot 1 --can unixbus:axes --stop-motors \
+    "$agent" --config "$work/team.yaml" --robot 1 --can "$bus" --stop-motors \
       >"$work/stop.log" 2>&1 || stop_status=$?
     sleep 0.3
     cat "$work/stop.log"
