@@ -46,13 +46,24 @@ plain | sed "s|^  profiles_file: .*|&\n  security: {enabled: true, dir: $work/se
 bash "$root/deploy/security/haul-security" team "$work/security" --domain "$domain" \
   --robots "$robots" --team e2e >/dev/null
 
-run() {  # run NAME: one mission; its report in $work/NAME
+mission() {  # mission NAME: one mission, its report in $work/NAME; false when it failed
   echo "--- $1"
+  rm -rf "${work:?}/$1"
   fastdds shm clean >/dev/null 2>&1 || true
   "$launch" --config "$work/team_$1.yaml" --scenario "$scenario" --out "$work/$1" \
     --bus "unixbus:cost-$1-$$" --timeout-s 120 | tee "$work/$1.txt" | tail -n 12 || true
   [[ $(tail -n 1 "$work/$1.txt") == "report: $work/$1" ]] || fail "$1: haul-launch did not finish"
-  bash "$here/check_report.sh" "$work/$1" 0.02 0.02 || fail "$1: the mission failed"
+  bash "$here/check_report.sh" "$work/$1" 0.02 0.02
+}
+# A mission gets a second go, said aloud: on a loaded host the plain one sometimes loses a
+# robot to an expired command, and Fast DDS 2.9.1 sometimes leaves one pair of secure
+# participants unauthenticated (deploy/security/README.md, "Known limits"). Two failures fail.
+run() {
+  mission "$1" && return 0
+  echo "security_cost_test: the $1 mission failed ($(grep -h -m1 -o 'stopped: .*' \
+    "$work/$1/logs/haul-planner.log" | cut -c1-160)); once more"
+  mv "$work/$1" "$work/$1-failed"
+  mission "$1" || fail "$1: the mission failed twice"
 }
 run plain
 run secure
