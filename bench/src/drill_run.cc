@@ -115,8 +115,7 @@ class Observer {
   void OnStatus(const msg::RobotStatus& s) {
     if (!msg::CheckRobotStatus(s).empty()) return;
     const int64_t now = WallNs();
-    constexpr uint32_t kNotRobot = msg::kFaultCommandStale | msg::kFaultBadCommand;
-    const bool flags[3] = {s.state == msg::AgentState::kFault || (s.fault_bits & ~kNotRobot) != 0,
+    const bool flags[3] = {msg::ReportsRobotFault(s),
                            (s.fault_bits & msg::kFaultCommandStale) != 0,
                            (s.fault_bits & msg::kFaultBadCommand) != 0};
     static const char* kNames[3] = {"fault", "stale", "bad_command"};

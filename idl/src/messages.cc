@@ -82,6 +82,11 @@ std::string CheckRobotCommand(const RobotCommand& c) {
   return "";
 }
 
+bool ReportsRobotFault(const RobotStatus& status) {
+  constexpr uint32_t kNotRobotFaults = kFaultCommandStale | kFaultBadCommand;
+  return status.state == AgentState::kFault || (status.fault_bits & ~kNotRobotFaults) != 0;
+}
+
 std::string CheckRobotStatus(const RobotStatus& s) {
   if (!Known(s.state))
     return "state " + std::to_string(static_cast<uint32_t>(s.state)) + " is unknown";

@@ -166,6 +166,7 @@ struct OnlineController::Impl {
   void DriveMotions();
   void Pivot(size_t i, double heading_W, double error_rad);
   std::vector<const RobotConfig*> Members() const;
+  Task MissionTask(const Pose2& start_W) const;
 };
 
 OnlineController::Impl::Impl(const TeamConfig& c, const ExecutionOptions& e)
@@ -178,6 +179,18 @@ OnlineController::Impl::Impl(const TeamConfig& c, const ExecutionOptions& e)
   }
   planner_options = PlannerOptionsFromConfig(config, specs);
   planner = std::make_unique<FactorGraphPlanner>(planner_options);
+}
+
+// The configured mission (goal, steps, obstacles) from `start_W`.
+Task OnlineController::Impl::MissionTask(const Pose2& start_W) const {
+  Task task;
+  task.start_W = start_W;
+  task.goal_W = config.planner.goal;
+  task.steps = config.planner.steps;
+  for (const haul::Obstacle& o : config.obstacles) {
+    task.obstacles.push_back({{o.x_m, o.y_m}, o.radius_m});
+  }
+  return task;
 }
 
 std::vector<const RobotConfig*> OnlineController::Impl::Members() const {
@@ -262,14 +275,7 @@ bool OnlineController::Impl::StartMission(const Measurement& m, bool check_forma
     }
     team[i].spec.offset_P = measured;
   }
-  Task task;
-  task.start_W = m.X_WP;
-  task.goal_W = config.planner.goal;
-  task.steps = config.planner.steps;
-  for (const haul::Obstacle& o : config.obstacles) {
-    task.obstacles.push_back({{o.x_m, o.y_m}, o.radius_m});
-  }
-  planner->Reset(task);  // validated config: cannot throw for a finite measured start
+  planner->Reset(MissionTask(m.X_WP));  // validated config: cannot throw for a finite measured start
   model_time_s = 0.0;
   phase = Phase::kAlign;
   has_prediction = false;
@@ -621,14 +627,8 @@ OnlineOutputs OnlineController::Tick(const OnlineTime& now, const OnlineInputs& 
 double OnlineController::WarmUp() {
   const auto t0 = std::chrono::steady_clock::now();
   FactorGraphPlanner scratch(impl_->planner_options);
-  Task task;
   const Pose2& goal = impl_->config.planner.goal;
-  task.start_W = {goal.x_m - 1.0, goal.y_m, goal.yaw_rad};
-  task.goal_W = goal;
-  task.steps = impl_->config.planner.steps;
-  for (const haul::Obstacle& o : impl_->config.obstacles) {
-    task.obstacles.push_back({{o.x_m, o.y_m}, o.radius_m});
-  }
+  const Task task = impl_->MissionTask({goal.x_m - 1.0, goal.y_m, goal.yaw_rad});
   scratch.Reset(task);
   for (int i = 0; i < 3; ++i) scratch.Plan({task.start_W, 0, 0.0});
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -100,16 +100,12 @@ std::string RobotProblem(const RobotConfig& robot, const OnlineInputs& in, int64
            Fixed(settings.robot_status_timeout_s, 3) + ")";
   }
   const msg::RobotStatus& s = it->second.status;
-  // A stale or rejected command says nothing about the robot: the agent holds its wheels at zero
-  // (stale) or counts and ignores the command (bad: malformed, out of range, expired, another
-  // writer's). Every other bit is the robot's own fault.
-  constexpr uint32_t kNotRobotFaults = msg::kFaultCommandStale | msg::kFaultBadCommand;
   if (ros2 && s.state == msg::AgentState::kFault) {  // FollowCheck (ros2_adapters.h)
     return who + ": its ROS 2 base does not follow " + msg::ros2::CmdVelTopic(robot.ros_namespace) +
            " (its odometry has not moved as " + "commanded for " +
            Fixed(FollowCheck::kFollowWindowS, 1) + " s)";
   }
-  if (s.state == msg::AgentState::kFault || (s.fault_bits & ~kNotRobotFaults) != 0) {
+  if (msg::ReportsRobotFault(s)) {
     return who + ": agent reports a fault (" + FaultText(s) + ")";
   }
   return "";

@@ -42,7 +42,7 @@ std::vector<std::string> MissingBodies(const std::string& payload_body,
                                        const MocapInput& mocap, int64_t now_ns, double timeout_s);
 
 // Empty when the robot's agent is alive (status within robot_status_timeout_s) and reports no
-// fault (state kFault or a fault bit other than kFaultCommandStale); else why.
+// fault (msg::ReportsRobotFault); else why.
 std::string RobotProblem(const RobotConfig& robot, const OnlineInputs& in, int64_t now_ns,
                          const PlannerSettings& settings);
 // RobotProblem, and the agent must have left kStarting.

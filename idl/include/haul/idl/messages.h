@@ -119,4 +119,10 @@ bool FromString(const std::string& text, PlanTermination* termination);
 std::string CheckRobotCommand(const RobotCommand& command);
 std::string CheckRobotStatus(const RobotStatus& status);
 
+// True when the status says the robot itself failed: state kFault, or any fault bit but
+// kFaultCommandStale and kFaultBadCommand. A stale or rejected command says nothing about the
+// robot: the agent holds its wheels at zero (stale) or counts and ignores the command (bad:
+// malformed, out of range, expired, another writer's).
+bool ReportsRobotFault(const RobotStatus& status);
+
 }  // namespace haul::msg
