@@ -5,6 +5,12 @@ set_target_properties(haul_dds_smoke PROPERTIES OUTPUT_NAME haul-dds-smoke)
 target_link_libraries(haul_dds_smoke PRIVATE haul::idl haul::common)
 haul_warnings(haul_dds_smoke)
 
+# Long-lived participants hearing a restarted one (tests/dds_rematch/main.cc).
+add_executable(haul_dds_rematch dds_rematch/main.cc)
+set_target_properties(haul_dds_rematch PROPERTIES OUTPUT_NAME haul-dds-rematch)
+target_link_libraries(haul_dds_rematch PRIVATE haul::idl haul::common)
+haul_warnings(haul_dds_rematch)
+
 if(HAUL_BUILD_TESTS)
   # Two processes exchange RobotCommand and RobotStatus on loopback with the XML profile
   # loaded, inside a private network namespace when the test may make one.
@@ -21,6 +27,13 @@ if(HAUL_BUILD_TESTS)
             ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml
             ${CMAKE_CURRENT_SOURCE_DIR}/agent/team_agent_test.yaml)
   set_tests_properties(dds_profiles_test PROPERTIES TIMEOUT 90 LABELS "integration;dds")
+
+  # A SIGKILLed and restarted participant is re-matched by every other within 1 s, 20 times of
+  # 20, on the default and the loopback participant profile.
+  add_test(NAME dds_rematch_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds_rematch_test.sh
+            $<TARGET_FILE:haul_dds_rematch> ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml)
+  set_tests_properties(dds_rematch_test PROPERTIES TIMEOUT 240 LABELS "integration;dds;timing")
 endif()
 
 # Each module's cross-process tests live in a folder of their own.

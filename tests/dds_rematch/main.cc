@@ -1,0 +1,473 @@
+// haul-dds-rematch: how long long-lived DDS participants take to hear a restarted one.
+//
+//   haul-dds-rematch --profiles FILE [--participant-profile NAME] [--domain ID] [--peers N]
+//                    [--restarts R] [--victim K] [--restart-delay-s S] [--max-s S]
+//                    [--limit-s S]
+//   haul-dds-rematch --peer NAME --incarnation K --profiles FILE ...   (started by the above)
+//
+// The driver starts N peer processes. Every peer is a writer and a reader on four topics, one
+// per QoS profile of haul's traffic (robot_command, robot_status, mocap_frame, plan_status, at
+// 50, 50, 120 and 50 Hz), so each plays a planner, an agent or a bridge as far as discovery and
+// matching go. Once every peer hears every other on every topic, the driver R times SIGKILLs
+// peer K (as a crash), waits --restart-delay-s (systemd's RestartSec=1) and starts it again as a
+// new incarnation. It times, from the new process's start, (a) when every other peer has heard
+// the new incarnation on all four topics and (b) when the new one has heard every other peer.
+// A restart passes when both are within --max-s (1 s); after --limit-s (10 s) it is a miss.
+//
+// Peers write one line per event on stdout, tab-separated (the driver reads them as data):
+//   ready - <peer> <incarnation> <monotonic ns>    (its participant and endpoints exist)
+//   heard <kind> <from-peer> <incarnation> <monotonic ns>
+// Output of the driver: one line per restart, then a table; exit 0 when every restart passed,
+// 1 otherwise, 2 on bad arguments.
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "haul/common/clock.h"
+#include "haul/idl/topics.h"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void OnSignal(int) { g_stop = 1; }
+
+struct Kind {
+  const char* name;  // the QoS profile's stem: <name>_writer, <name>_reader
+  double rate_hz;
+};
+constexpr std::array<Kind, 4> kKinds = {{{"robot_command", 50.0},
+                                         {"robot_status", 50.0},
+                                         {"mocap_frame", 120.0},
+                                         {"plan_status", 50.0}}};
+
+struct Args {
+  std::string peer;  // empty: the driver
+  int incarnation = 0;
+  std::string profiles;
+  std::string participant_profile = "haul_participant";
+  uint32_t domain_id = 0;
+  int peers = 8;
+  int restarts = 20;
+  int victim = 0;
+  double restart_delay_s = 1.0;
+  double max_s = 1.0;
+  double limit_s = 10.0;
+};
+
+[[noreturn]] void Usage(const std::string& error) {
+  std::fprintf(
+      stderr,
+      "haul-dds-rematch: %s\n"
+      "usage: haul-dds-rematch --profiles FILE [--participant-profile NAME] [--domain ID]\n"
+      "         [--peers N (8)] [--restarts R (20)] [--victim K (0)]\n"
+      "         [--restart-delay-s S (1)] [--max-s S (1)] [--limit-s S (10)]\n",
+      error.c_str());
+  std::exit(2);
+}
+
+double ParseNumber(const std::string& flag, const std::string& text, double lo, double hi) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(v >= lo && v <= hi)) {
+    std::ostringstream range;
+    range << lo << ".." << hi;
+    Usage(flag + ": expected a number in " + range.str() + ", got '" + text + "'");
+  }
+  return v;
+}
+
+int ParseInt(const std::string& flag, const std::string& text, int lo, int hi) {
+  const double v = ParseNumber(flag, text, lo, hi);
+  if (v != static_cast<int>(v)) Usage(flag + ": expected an integer, got '" + text + "'");
+  return static_cast<int>(v);
+}
+
+Args Parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") Usage("help");
+    if (i + 1 >= argc) Usage(flag + ": missing value");
+    const std::string v = argv[++i];
+    if (flag == "--peer")
+      a.peer = v;
+    else if (flag == "--incarnation")
+      a.incarnation = ParseInt(flag, v, 0, 1000000);
+    else if (flag == "--profiles")
+      a.profiles = v;
+    else if (flag == "--participant-profile")
+      a.participant_profile = v;
+    else if (flag == "--domain")
+      a.domain_id = static_cast<uint32_t>(ParseInt(flag, v, 0, 232));
+    else if (flag == "--peers")
+      a.peers = ParseInt(flag, v, 2, 32);
+    else if (flag == "--restarts")
+      a.restarts = ParseInt(flag, v, 1, 1000);
+    else if (flag == "--victim")
+      a.victim = ParseInt(flag, v, 0, 31);
+    else if (flag == "--restart-delay-s")
+      a.restart_delay_s = ParseNumber(flag, v, 0.0, 60.0);
+    else if (flag == "--max-s")
+      a.max_s = ParseNumber(flag, v, 0.01, 60.0);
+    else if (flag == "--limit-s")
+      a.limit_s = ParseNumber(flag, v, 0.1, 600.0);
+    else
+      Usage("unknown flag " + flag);
+  }
+  if (a.profiles.empty()) Usage("--profiles is required");
+  if (a.victim >= a.peers) Usage("--victim must be below --peers");
+  if (a.limit_s < a.max_s) Usage("--limit-s must be at least --max-s");
+  return a;
+}
+
+// ---- peer -------------------------------------------------------------------------------------
+
+// Writes "NAME INCARNATION" on every topic at its rate and reports the first sample of every
+// (kind, sender, incarnation) it hears. Runs until SIGTERM or SIGKILL.
+int RunPeer(const Args& args) {
+  haul::dds::ParticipantOptions options;
+  options.domain_id = args.domain_id;
+  options.profiles_file = args.profiles;
+  options.participant_profile = args.participant_profile;
+  options.name = "rematch-" + args.peer;
+  haul::dds::Participant participant(options);
+  haul::MonotonicClock mono;
+  const std::string me = args.peer + " " + std::to_string(args.incarnation);
+  std::mutex mutex;
+  std::set<std::string> heard;
+  using Pub = haul::msg::Publisher<haul::msg::PlanStatus>;
+  using Sub = haul::msg::Subscriber<haul::msg::PlanStatus>;
+  std::vector<std::unique_ptr<Pub>> writers;
+  std::vector<std::unique_ptr<Sub>> readers;
+  for (const Kind& kind : kKinds) {
+    const std::string topic = std::string("haul_rematch/") + kind.name;
+    const std::string stem = kind.name;
+    writers.push_back(
+        std::make_unique<Pub>(participant, haul::msg::TopicOptions(topic, stem + "_writer")));
+    readers.push_back(std::make_unique<Sub>(
+        participant,
+        [&, stem](const haul::msg::PlanStatus& s) {
+          if (s.detail == me) return;
+          std::lock_guard<std::mutex> lock(mutex);
+          if (!heard.insert(stem + " " + s.detail).second) return;
+          std::istringstream words(s.detail);
+          std::string from, incarnation;
+          words >> from >> incarnation;
+          std::printf("heard\t%s\t%s\t%s\t%lld\n", stem.c_str(), from.c_str(), incarnation.c_str(),
+                      static_cast<long long>(mono.NowNs()));
+          std::fflush(stdout);
+        },
+        haul::msg::TopicOptions(topic, stem + "_reader")));
+  }
+  std::printf("ready\t-\t%s\t%d\t%lld\n", args.peer.c_str(), args.incarnation,
+              static_cast<long long>(mono.NowNs()));
+  std::fflush(stdout);
+  haul::msg::PlanStatus sample;
+  sample.detail = me;
+  std::array<int64_t, kKinds.size()> next{};
+  while (!g_stop) {
+    const int64_t now = mono.NowNs();
+    for (size_t k = 0; k < kKinds.size(); ++k) {
+      if (now < next[k]) continue;
+      writers[k]->Publish(sample);
+      next[k] = now + static_cast<int64_t>(1e9 / kKinds[k].rate_hz);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return 0;
+}
+
+// ---- driver -----------------------------------------------------------------------------------
+
+struct Child {
+  pid_t pid = -1;
+  int out_fd = -1;
+  std::string buffer;
+};
+
+// Starts `self --peer peer-<index> --incarnation K ...` with its stdout on a pipe.
+Child StartPeer(const std::string& self, const Args& args, int index, int incarnation) {
+  int fds[2];
+  if (pipe(fds) != 0) {
+    std::perror("haul-dds-rematch: pipe");
+    std::exit(1);
+  }
+  const std::vector<std::string> argv_s = {self,
+                                           "--peer",
+                                           "peer-" + std::to_string(index),
+                                           "--incarnation",
+                                           std::to_string(incarnation),
+                                           "--profiles",
+                                           args.profiles,
+                                           "--participant-profile",
+                                           args.participant_profile,
+                                           "--domain",
+                                           std::to_string(args.domain_id)};
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(fds[1], STDOUT_FILENO);
+    close(fds[0]);
+    close(fds[1]);
+    std::vector<char*> argv;
+    for (const std::string& s : argv_s) argv.push_back(const_cast<char*>(s.c_str()));
+    argv.push_back(nullptr);
+    execv(self.c_str(), argv.data());
+    std::perror("haul-dds-rematch: exec");
+    _exit(127);
+  }
+  close(fds[1]);
+  return {pid, fds[0], ""};
+}
+
+void StopChild(Child* c, int sig) {
+  if (c->pid <= 0) return;
+  kill(c->pid, sig);
+  waitpid(c->pid, nullptr, 0);
+  close(c->out_fd);
+  c->pid = -1;
+}
+
+struct Heard {
+  int listener;  // peer index that heard
+  std::string kind, from;
+  int incarnation;
+  int64_t mono_ns;
+};
+
+// Reads whatever the peers wrote within `timeout_ms`; appends complete lines as events.
+void Drain(std::vector<Child>* peers, int timeout_ms, std::vector<Heard>* out) {
+  std::vector<pollfd> fds;
+  for (const Child& c : *peers) fds.push_back({c.out_fd, POLLIN, 0});
+  if (poll(fds.data(), fds.size(), timeout_ms) <= 0) return;
+  for (size_t i = 0; i < fds.size(); ++i) {
+    if ((fds[i].revents & (POLLIN | POLLHUP)) == 0) continue;
+    char chunk[4096];
+    const ssize_t n = read(fds[i].fd, chunk, sizeof(chunk));
+    if (n <= 0) continue;
+    Child& c = (*peers)[i];
+    c.buffer.append(chunk, static_cast<size_t>(n));
+    for (size_t eol; (eol = c.buffer.find('\n')) != std::string::npos;) {
+      std::istringstream line(c.buffer.substr(0, eol));
+      c.buffer.erase(0, eol + 1);
+      std::string tag;
+      Heard h{static_cast<int>(i), "", "", 0, 0};
+      long long ns = 0;
+      if (line >> tag >> h.kind >> h.from >> h.incarnation >> ns &&
+          (tag == "heard" || tag == "ready")) {
+        h.mono_ns = ns;
+        if (tag == "ready") h.kind = "ready";
+        out->push_back(h);
+      }
+    }
+  }
+}
+
+// The latest time by which every (listener, sender) pair asked for was heard on every kind,
+// or -1 while one is missing. `pairs` holds (listener index, sender name, sender incarnation).
+struct Pair {
+  int listener;
+  std::string from;
+  int incarnation;
+};
+int64_t AllHeardAt(const std::vector<Heard>& heard, const std::vector<Pair>& pairs) {
+  int64_t latest = 0;
+  for (const Pair& p : pairs) {
+    for (const Kind& kind : kKinds) {
+      int64_t at = -1;
+      for (const Heard& h : heard) {
+        if (h.listener == p.listener && h.from == p.from && h.incarnation == p.incarnation &&
+            h.kind == kind.name) {
+          at = h.mono_ns;
+          break;
+        }
+      }
+      if (at < 0) return -1;
+      latest = std::max(latest, at);
+    }
+  }
+  return latest;
+}
+
+// Who has not heard whom yet, for the report of a miss.
+std::string Missing(const std::vector<Heard>& heard, const std::vector<Pair>& pairs) {
+  std::string out;
+  for (const Pair& p : pairs) {
+    for (const Kind& kind : kKinds) {
+      const bool got = std::any_of(heard.begin(), heard.end(), [&](const Heard& h) {
+        return h.listener == p.listener && h.from == p.from && h.incarnation == p.incarnation &&
+               h.kind == kind.name;
+      });
+      if (!got) {
+        out += (out.empty() ? "" : ", ") + std::string("peer-") + std::to_string(p.listener) +
+               " <- " + p.from + " " + kind.name;
+      }
+    }
+  }
+  return out;
+}
+
+// Waits until every pair is heard or `limit_s` has passed; seconds since `start_ns`, or -1.
+double WaitHeard(std::vector<Child>* peers, std::vector<Heard>* heard,
+                 const std::vector<Pair>& pairs, int64_t start_ns, double limit_s) {
+  haul::MonotonicClock mono;
+  const int64_t deadline = start_ns + static_cast<int64_t>(limit_s * 1e9);
+  while (!g_stop && mono.NowNs() < deadline) {
+    Drain(peers, 20, heard);
+    const int64_t at = AllHeardAt(*heard, pairs);
+    if (at >= 0) return static_cast<double>(at - start_ns) * 1e-9;
+  }
+  return -1.0;
+}
+
+struct RestartResult {
+  double ready_s;         // the new process has its participant and endpoints
+  double peers_heard_s;   // every other peer heard the new incarnation (max over peers)
+  double victim_heard_s;  // the new incarnation heard every other peer
+};
+
+// Seconds from `start_ns` until peer `index` said it was ready as `incarnation`, or -1.
+double ReadyAfter(const std::vector<Heard>& heard, int index, int incarnation, int64_t start_ns) {
+  for (const Heard& h : heard) {
+    if (h.kind == "ready" && h.listener == index && h.incarnation == incarnation) {
+      return static_cast<double>(h.mono_ns - start_ns) * 1e-9;
+    }
+  }
+  return -1.0;
+}
+
+// The pairs a restart of `victim` as `incarnation` must re-establish, in both directions.
+void RestartPairs(const Args& args, int incarnation, std::vector<Pair>* to_others,
+                  std::vector<Pair>* to_victim) {
+  const std::string victim = "peer-" + std::to_string(args.victim);
+  for (int i = 0; i < args.peers; ++i) {
+    if (i == args.victim) continue;
+    to_others->push_back({i, victim, incarnation});
+    to_victim->push_back({args.victim, "peer-" + std::to_string(i), 0});
+  }
+}
+
+RestartResult RestartVictim(const std::string& self, const Args& args, int incarnation,
+                            std::vector<Child>* peers, std::vector<Heard>* heard) {
+  haul::MonotonicClock mono;
+  StopChild(&(*peers)[args.victim], SIGKILL);
+  std::this_thread::sleep_for(std::chrono::duration<double>(args.restart_delay_s));
+  // Events of the dead incarnation's listener no longer count for the new one.
+  heard->erase(std::remove_if(heard->begin(), heard->end(),
+                              [&](const Heard& h) { return h.listener == args.victim; }),
+               heard->end());
+  const int64_t start = mono.NowNs();
+  (*peers)[args.victim] = StartPeer(self, args, args.victim, incarnation);
+  std::vector<Pair> to_others, to_victim;
+  RestartPairs(args, incarnation, &to_others, &to_victim);
+  const double others = WaitHeard(peers, heard, to_others, start, args.limit_s);
+  const double victim = WaitHeard(peers, heard, to_victim, start, args.limit_s);
+  if (others < 0) std::printf("  not heard: %s\n", Missing(*heard, to_others).c_str());
+  if (victim < 0) std::printf("  not heard: %s\n", Missing(*heard, to_victim).c_str());
+  return {ReadyAfter(*heard, args.victim, incarnation, start), others, victim};
+}
+
+std::string Cell(double s) {
+  if (s < 0) return "miss";
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.3f", s);
+  return text;
+}
+
+double Quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+// Prints the summary table; true when every restart passed.
+bool Summarize(const Args& args, const std::vector<RestartResult>& results) {
+  std::vector<double> ready, others, victim;
+  int passed = 0;
+  for (const RestartResult& r : results) {
+    ready.push_back(r.ready_s < 0 ? args.limit_s : r.ready_s);
+    others.push_back(r.peers_heard_s < 0 ? args.limit_s : r.peers_heard_s);
+    victim.push_back(r.victim_heard_s < 0 ? args.limit_s : r.victim_heard_s);
+    passed += r.peers_heard_s >= 0 && r.peers_heard_s <= args.max_s && r.victim_heard_s >= 0 &&
+              r.victim_heard_s <= args.max_s;
+  }
+  std::printf("\n%-28s %8s %8s %8s\n", "re-match after restart (s)", "median", "p90", "max");
+  std::printf("%-28s %8.3f %8.3f %8s\n", "restarted is ready", Quantile(ready, 0.5),
+              Quantile(ready, 0.9), Cell(*std::max_element(ready.begin(), ready.end())).c_str());
+  std::printf("%-28s %8.3f %8.3f %8s\n", "others hear restarted", Quantile(others, 0.5),
+              Quantile(others, 0.9), Cell(*std::max_element(others.begin(), others.end())).c_str());
+  std::printf("%-28s %8.3f %8.3f %8s\n", "restarted hears others", Quantile(victim, 0.5),
+              Quantile(victim, 0.9), Cell(*std::max_element(victim.begin(), victim.end())).c_str());
+  std::printf("profile %s, %d peers, victim peer-%d: %d of %zu restarts re-matched within %.3f s\n",
+              args.participant_profile.c_str(), args.peers, args.victim, passed, results.size(),
+              args.max_s);
+  return passed == static_cast<int>(results.size());
+}
+
+int RunDriver(const std::string& self, const Args& args) {
+  haul::MonotonicClock mono;
+  std::vector<Child> peers;
+  std::vector<Heard> heard;
+  const int64_t start = mono.NowNs();
+  for (int i = 0; i < args.peers; ++i) peers.push_back(StartPeer(self, args, i, 0));
+  std::vector<Pair> all;
+  for (int i = 0; i < args.peers; ++i) {
+    for (int j = 0; j < args.peers; ++j) {
+      if (i != j) all.push_back({i, "peer-" + std::to_string(j), 0});
+    }
+  }
+  const double first = WaitHeard(&peers, &heard, all, start, args.limit_s * 3);
+  std::printf("initial discovery: every peer heard every other in %s s\n", Cell(first).c_str());
+  std::vector<RestartResult> results;
+  for (int k = 1; first >= 0 && k <= args.restarts && !g_stop; ++k) {
+    results.push_back(RestartVictim(self, args, k, &peers, &heard));
+    const RestartResult& r = results.back();
+    std::printf(
+        "restart %2d: peer-%d ready in %s s; others heard it in %s s, it heard them in %s s\n", k,
+        args.victim, Cell(r.ready_s).c_str(), Cell(r.peers_heard_s).c_str(),
+        Cell(r.victim_heard_s).c_str());
+    std::fflush(stdout);
+  }
+  for (Child& c : peers) StopChild(&c, SIGTERM);
+  if (first < 0) {
+    std::printf("FAILED: initial discovery incomplete: %s\n", Missing(heard, all).c_str());
+    return 1;
+  }
+  return Summarize(args, results) ? 0 : 1;
+}
+
+std::string SelfPath(const char* argv0) {
+  char path[4096];
+  const ssize_t n = readlink("/proc/self/exe", path, sizeof(path) - 1);
+  if (n <= 0) return argv0;
+  return std::string(path, static_cast<size_t>(n));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = Parse(argc, argv);
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  try {
+    return args.peer.empty() ? RunDriver(SelfPath(argv[0]), args) : RunPeer(args);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "haul-dds-rematch: %s\n", e.what());
+    return 1;
+  }
+}
