@@ -7,8 +7,10 @@
 
   Participants (the team file's dds.participant_profile picks one; deploy/README.md):
     haul_participant                  the default, for a LAN: simple discovery (multicast), UDPv4
-                                      and shared memory. Participant lease 3 s, announced every
-                                      1 s: a robot that dies (power, kernel) is dropped within 3 s.
+                                      only (no shared memory: below). Participant lease 3 s,
+                                      announced every 0.25 s: a robot that dies (power, kernel)
+                                      is dropped within 3 s, a restarted process is heard again
+                                      within 1 s.
     haul_participant_loopback         tests and single-host runs: UDPv4 on 127.0.0.1 only (unicast
                                       discovery to the local ports, no multicast), shared memory.
     haul_participant_discovery_client large teams or networks that drop multicast: discovery
@@ -16,6 +18,17 @@
                                       `fastdds discovery -i 0 -l ADDRESS -p 11811`, or
                                       deploy/systemd/haul-discovery-server.service); set its
                                       ADDRESS below. Data still flows directly between processes.
+  Announcements every 0.25 s, not Fast DDS's 3 s or our former 1 s: a restarted participant
+  (a planner, agent or bridge restarted by systemd) sometimes misses the first reply of a peer
+  that has just discovered it. Fast DDS 2.9.1 drops a DATA(p) that reaches the new participant
+  within a millisecond of its first announcement (seen with tshark: the peer's reply arrives,
+  no ICMP, but the new participant never matches it), and the peer, which already knows the new
+  participant, does not reply again. The new participant then learns of that peer only at the
+  peer's next periodic announcement, so re-matching took up to one announcement period (0.8-1.2 s
+  in 2 of 10 restarts at 1 s). At 0.25 s every restart is re-matched within ~0.5 s, also beside
+  stress-ng (tests/dds_rematch_test.sh). The cost: one DATA(p) of ~0.5 kB per participant per
+  0.25 s to the multicast group and to each known peer.
+
   Shared memory: Fast DDS's shared-memory transport works only between processes of one Unix
   user (its /dev/shm segments are private to their owner), and a reader that cannot open a
   writer's segment hears nothing, without an error. Run every haul process of a host as one
@@ -77,7 +90,7 @@
         <builtin>
           <discovery_config>
             <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec><nanosec>0</nanosec></leaseAnnouncement>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
         <userTransports><transport_id>haul_udp</transport_id></userTransports>
@@ -91,7 +104,7 @@
         <builtin>
           <discovery_config>
             <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec><nanosec>0</nanosec></leaseAnnouncement>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
           </discovery_config>
           <!-- No multicast: discovery goes to the participant ports of 127.0.0.1. -->
           <metatrafficUnicastLocatorList>
@@ -127,7 +140,7 @@
               </RemoteServer>
             </discoveryServersList>
             <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec><nanosec>0</nanosec></leaseAnnouncement>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
       </rtps>
