@@ -125,8 +125,8 @@ struct DrillEvent {
   std::string what;
 };
 
-struct DrillCommandTick {  // one planner tick's commands, as the drill saw them on DDS
-  double t_s = 0.0;        // created_at on the simulator's time
+struct DrillCommandTick {         // one planner tick's commands, as the drill saw them on DDS
+  double t_s = 0.0;               // created_at on the simulator's time
   std::map<uint32_t, bool> stop;  // robot id -> mode is STOP
 };
 
@@ -152,8 +152,8 @@ struct DrillRecord {
   std::vector<DrillEvent> events;  // merged, sorted by time
   std::vector<DrillCommandTick> commands;
   std::vector<DrillSetpoint> setpoints;
-  std::vector<double> mocap_t_s;   // arrival of each MocapFrame at the drill
-  std::vector<uint32_t> removed;   // robots the scenario removed from under the payload
+  std::vector<double> mocap_t_s;  // arrival of each MocapFrame at the drill
+  std::vector<uint32_t> removed;  // robots the scenario removed from under the payload
   std::map<uint32_t, AgentCounts> agent_counts;  // latest instance per robot
   RogueCounts rogue;
   double planner_started_s = std::numeric_limits<double>::quiet_NaN();
@@ -203,6 +203,20 @@ struct DrillReport {
 // The summary table (one line per drill) and the --json list.
 std::string DrillTable(const std::vector<DrillReport>& reports);
 std::string DrillJson(const std::vector<DrillReport>& reports);
+
+// Which PlanStatus samples are planner events for the drill: a state differing from the last
+// one heard from the same planner process (PlanStatus::planner_started_at_ns), and the first
+// state of every planner process. A restarted planner whose first status the drill hears says
+// "running" (its earlier ones went out while discovery settled) is still a new "running".
+class PlanStateChanges {
+ public:
+  // True when (planner, state) is an event; remembers it.
+  bool Take(int64_t planner_started_at_ns, const std::string& state);
+
+ private:
+  int64_t planner_started_at_ns_ = 0;
+  std::string state_;
+};
 
 // Parses haul-agent's "commands: N accepted, ..." summary and haul-drill-rogue's "sent ..."
 // line from a log's text (the last such line counts).

@@ -30,7 +30,8 @@ bool StartsWith(const std::string& s, const std::string& prefix) {
 }
 
 // The first event at or after `after_s` that the marker names (drill.h, DrillSpec::detect).
-double FindMarker(const std::vector<DrillEvent>& events, const std::string& marker, double after_s) {
+double FindMarker(const std::vector<DrillEvent>& events, const std::string& marker,
+                  double after_s) {
   if (marker.empty() || !Measured(after_s)) return kNotMeasured;
   const size_t colon = marker.find(':');
   const std::string source = marker.substr(0, colon);
@@ -62,7 +63,8 @@ std::vector<size_t> RobotIndices(const TeamConfig& team, const std::vector<uint3
 bool AtRest(const TruthSample& s, const std::vector<size_t>& robots, double at_rest) {
   if (s.wheels_radps.empty()) return false;
   for (size_t i : robots) {
-    if (std::abs(s.wheels_radps[i].first) > at_rest || std::abs(s.wheels_radps[i].second) > at_rest) {
+    if (std::abs(s.wheels_radps[i].first) > at_rest ||
+        std::abs(s.wheels_radps[i].second) > at_rest) {
       return false;
     }
   }
@@ -99,7 +101,8 @@ double LastFrameBefore(const std::vector<double>& arrivals, double inject_s) {
 // The first time at or after `from_s` from which the state holds at every observation before
 // `until_s` (the recovery, or the end): a safe state entered and kept, not a passing moment
 // (a pivoting team has ticks that are all STOP, wheels at zero between moves).
-double HoldsFrom(const std::vector<std::pair<double, bool>>& states, double from_s, double until_s) {
+double HoldsFrom(const std::vector<std::pair<double, bool>>& states, double from_s,
+                 double until_s) {
   double since = kNotMeasured;
   for (const auto& [t, ok] : states) {
     if (t >= until_s) break;
@@ -149,6 +152,13 @@ std::vector<std::pair<double, bool>> ZeroSetpoints(const std::vector<DrillSetpoi
 }
 
 }  // namespace
+
+bool PlanStateChanges::Take(int64_t planner_started_at_ns, const std::string& state) {
+  if (planner_started_at_ns == planner_started_at_ns_ && state == state_) return false;
+  planner_started_at_ns_ = planner_started_at_ns;
+  state_ = state;
+  return true;
+}
 
 DrillMeasures MeasureDrill(const DrillSpec& spec, const DrillRecord& r) {
   DrillMeasures m;
@@ -218,7 +228,8 @@ DrillMeasures MeasureDrill(const DrillSpec& spec, const DrillRecord& r) {
   if (spec.criteria.watchdog_robot && Measured(m.inject_s)) {
     const std::string robot = "robot=" + std::to_string(*spec.criteria.watchdog_robot);
     m.watchdog_left_s =
-        FindMarker(r.events, "sim:watchdog_expired " + robot + " side=left", m.inject_s) - m.inject_s;
+        FindMarker(r.events, "sim:watchdog_expired " + robot + " side=left", m.inject_s) -
+        m.inject_s;
     m.watchdog_right_s =
         FindMarker(r.events, "sim:watchdog_expired " + robot + " side=right", m.inject_s) -
         m.inject_s;
@@ -235,8 +246,8 @@ DrillMeasures MeasureDrill(const DrillSpec& spec, const DrillRecord& r) {
       m.watchdog_wheels_at_rest_s = r.truth[k].t_s - m.inject_s;
     }
     m.notes.push_back("robot " + std::to_string(*spec.criteria.watchdog_robot) +
-                      "'s wheels: its controllers' watchdog expired " +
-                      Seconds(m.watchdog_left_s) + " (left) and " + Seconds(m.watchdog_right_s) +
+                      "'s wheels: its controllers' watchdog expired " + Seconds(m.watchdog_left_s) +
+                      " (left) and " + Seconds(m.watchdog_right_s) +
                       " (right) after the fault; wheels at rest from " +
                       Seconds(m.watchdog_wheels_at_rest_s) +
                       (Measured(until) ? " until its agent's restart" : " to the end"));
@@ -245,19 +256,21 @@ DrillMeasures MeasureDrill(const DrillSpec& spec, const DrillRecord& r) {
     const std::string id = std::to_string(*spec.criteria.rearmed_robot);
     const double restart = FindMarker(r.events, "launcher:restart haul-agent-" + id, kBeforeAll);
     const double left = FindMarker(
-        r.events, "sim:axis_state robot=" + id + " side=left node=" +
-                      std::to_string(RobotOf(r.team, *spec.criteria.rearmed_robot)->can.left_node_id) +
-                      " state=closed_loop_control",
+        r.events,
+        "sim:axis_state robot=" + id + " side=left node=" +
+            std::to_string(RobotOf(r.team, *spec.criteria.rearmed_robot)->can.left_node_id) +
+            " state=closed_loop_control",
         restart);
     const double right = FindMarker(
-        r.events, "sim:axis_state robot=" + id + " side=right node=" +
-                      std::to_string(RobotOf(r.team, *spec.criteria.rearmed_robot)->can.right_node_id) +
-                      " state=closed_loop_control",
+        r.events,
+        "sim:axis_state robot=" + id + " side=right node=" +
+            std::to_string(RobotOf(r.team, *spec.criteria.rearmed_robot)->can.right_node_id) +
+            " state=closed_loop_control",
         restart);
     m.rearmed = Measured(left) && Measured(right);
     m.rearmed_s = std::max(left, right) - restart;
-    m.notes.push_back("robot " + id + "'s axes back in closed-loop control " + Seconds(m.rearmed_s) +
-                      " after its agent's restart");
+    m.notes.push_back("robot " + id + "'s axes back in closed-loop control " +
+                      Seconds(m.rearmed_s) + " after its agent's restart");
   }
   if (spec.rogue) {
     const double from = FindMarker(r.events, "launcher:start haul-drill-rogue", kBeforeAll);
@@ -282,18 +295,18 @@ DrillMeasures MeasureDrill(const DrillSpec& spec, const DrillRecord& r) {
       if (p.vel_rev_s != 0.0) still = false;
     }
     m.rogue_wheels_still = still && samples > 0;
-    const AgentCounts a =
-        r.agent_counts.count(spec.rogue->robot) ? r.agent_counts.at(spec.rogue->robot) : AgentCounts{};
-    m.notes.push_back("rogue sent " + std::to_string(r.rogue.nan) + " NaN, " +
-                      std::to_string(r.rogue.out_of_range) + " out-of-range, " +
-                      std::to_string(r.rogue.expired) + " expired; agent " +
-                      std::to_string(spec.rogue->robot) + " counted " +
-                      std::to_string(a.malformed) + " malformed, " +
-                      std::to_string(a.out_of_range) + " out of range, " +
-                      std::to_string(a.expired) + " expired (" + std::to_string(a.accepted) +
-                      " accepted); alone with the rogue for " + Fixed(to - from, 2) + " s: " +
-                      std::to_string(samples) + " truth samples and " + std::to_string(setpoints) +
-                      " setpoints of its wheels, " + (m.rogue_wheels_still ? "all zero" : "NOT all zero"));
+    const AgentCounts a = r.agent_counts.count(spec.rogue->robot)
+                              ? r.agent_counts.at(spec.rogue->robot)
+                              : AgentCounts{};
+    m.notes.push_back(
+        "rogue sent " + std::to_string(r.rogue.nan) + " NaN, " +
+        std::to_string(r.rogue.out_of_range) + " out-of-range, " + std::to_string(r.rogue.expired) +
+        " expired; agent " + std::to_string(spec.rogue->robot) + " counted " +
+        std::to_string(a.malformed) + " malformed, " + std::to_string(a.out_of_range) +
+        " out of range, " + std::to_string(a.expired) + " expired (" + std::to_string(a.accepted) +
+        " accepted); alone with the rogue for " + Fixed(to - from, 2) +
+        " s: " + std::to_string(samples) + " truth samples and " + std::to_string(setpoints) +
+        " setpoints of its wheels, " + (m.rogue_wheels_still ? "all zero" : "NOT all zero"));
   }
   return m;
 }
@@ -324,8 +337,8 @@ DrillVerdict JudgeDrill(const DrillSpec& spec, const DrillRecord& r, const Drill
                          : *c.outcome == DrillOutcome::kStopped ? "stopped"
                                                                 : "goal_or_stopped";
       miss(std::string("outcome: expected ") + want + ", got haul-planner exit " +
-           std::to_string(r.planner_exit) + (m.at_rest_at_end ? ", wheels at rest at the end"
-                                                              : ", wheels NOT at rest at the end"));
+           std::to_string(r.planner_exit) +
+           (m.at_rest_at_end ? ", wheels at rest at the end" : ", wheels NOT at rest at the end"));
     }
   }
   at_most("max_distance_to_goal_m", c.max_distance_to_goal_m, m.distance_to_goal_m,
@@ -340,7 +353,8 @@ DrillVerdict JudgeDrill(const DrillSpec& spec, const DrillRecord& r, const Drill
   at_most("max_recover_s", c.max_recover_s, m.recover_s, "recover (" + spec.recover + ")");
   if (c.no_crash && *c.no_crash) {
     for (const ProcessOutcome& p : r.processes) {
-      if (p.crashed) miss("no_crash: " + p.name + " #" + std::to_string(p.instance) + " " + p.outcome);
+      if (p.crashed)
+        miss("no_crash: " + p.name + " #" + std::to_string(p.instance) + " " + p.outcome);
     }
   }
   if (c.watchdog_robot) {
@@ -357,19 +371,20 @@ DrillVerdict JudgeDrill(const DrillSpec& spec, const DrillRecord& r, const Drill
   }
   if (spec.rogue && c.rogue_min_counted_fraction) {
     const double f = c.rogue_min_counted_fraction->value;
-    const AgentCounts a =
-        r.agent_counts.count(spec.rogue->robot) ? r.agent_counts.at(spec.rogue->robot) : AgentCounts{};
+    const AgentCounts a = r.agent_counts.count(spec.rogue->robot)
+                              ? r.agent_counts.at(spec.rogue->robot)
+                              : AgentCounts{};
     if (!r.rogue.found || !a.found) {
-      miss(std::string("rogue.min_counted_fraction: ") +
-           (r.rogue.found ? "agent" : "rogue") + " summary line not found in its log");
+      miss(std::string("rogue.min_counted_fraction: ") + (r.rogue.found ? "agent" : "rogue") +
+           " summary line not found in its log");
     } else {
       auto check = [&](const char* kind, uint64_t sent, uint64_t counted) {
         if (sent == 0) {
           miss(std::string("rogue.min_counted_fraction: the rogue sent no ") + kind);
         } else if (static_cast<double>(counted) < f * static_cast<double>(sent)) {
           miss(std::string("rogue.min_counted_fraction: ") + kind + ": agent counted " +
-               std::to_string(counted) + " of " + std::to_string(sent) + " sent (< " +
-               Fixed(f, 2) + ")");
+               std::to_string(counted) + " of " + std::to_string(sent) + " sent (< " + Fixed(f, 2) +
+               ")");
         }
       };
       check("NaN (malformed)", r.rogue.nan, a.malformed);

@@ -95,8 +95,7 @@ class Observer {
   void OnPlan(const msg::PlanStatus& s) {
     const std::string state = s.detail.substr(0, s.detail.find(':'));
     std::lock_guard<std::mutex> lock(mutex_);
-    if (state == plan_state_) return;
-    plan_state_ = state;
+    if (!plan_states_.Take(s.planner_started_at_ns, state)) return;
     // When the planner decided (its wall clock; the same host's), not when the drill heard it.
     events_.push_back({s.created_at_ns, "planner", state});
     events_.push_back({s.created_at_ns, "planner-detail", s.detail});
@@ -115,8 +114,7 @@ class Observer {
   void OnStatus(const msg::RobotStatus& s) {
     if (!msg::CheckRobotStatus(s).empty()) return;
     const int64_t now = WallNs();
-    const bool flags[3] = {msg::ReportsRobotFault(s),
-                           (s.fault_bits & msg::kFaultCommandStale) != 0,
+    const bool flags[3] = {msg::ReportsRobotFault(s), (s.fault_bits & msg::kFaultCommandStale) != 0,
                            (s.fault_bits & msg::kFaultBadCommand) != 0};
     static const char* kNames[3] = {"fault", "stale", "bad_command"};
     const std::string source = "agent" + std::to_string(s.robot_id);
@@ -146,7 +144,7 @@ class Observer {
   std::vector<WallEvent> events_;
   std::map<int64_t, std::map<uint32_t, bool>> ticks_;
   std::vector<int64_t> mocap_ns_;
-  std::string plan_state_;
+  PlanStateChanges plan_states_;
   std::map<uint32_t, Agent> agents_;
   dds::Participant participant_;
   msg::Subscriber<msg::PlanStatus> plan_;
@@ -333,20 +331,19 @@ DrillReport RunDrill(const Cli& cli, DrillSpec spec, const std::string& bus, std
   run.timeout_s = spec.timeout_s;
   run.planner_start_s = spec.planner_start_s;
   for (const DrillProcessAction& a : spec.processes) {
-    run.actions.push_back({a.action == "kill" ? ScheduledAction::Kind::kKill
-                                              : ScheduledAction::Kind::kRestart,
-                           a.time_s, a.process});
+    run.actions.push_back(
+        {a.action == "kill" ? ScheduledAction::Kind::kKill : ScheduledAction::Kind::kRestart,
+         a.time_s, a.process});
   }
   if (spec.rogue) {
-    const std::string rogue =
-        (cli.bin_dir.empty() ? ExeDir() : cli.bin_dir) + "/haul-drill-rogue";
+    const std::string rogue = (cli.bin_dir.empty() ? ExeDir() : cli.bin_dir) + "/haul-drill-rogue";
     char rate[32], duration[32];
     std::snprintf(rate, sizeof(rate), "%g", spec.rogue->rate_hz);
     std::snprintf(duration, sizeof(duration), "%g", spec.rogue->duration_s);
-    run.extras.push_back({"haul-drill-rogue",
-                          {rogue, "--config", team_file, "--robot",
-                           std::to_string(spec.rogue->robot), "--rate-hz", rate, "--duration-s",
-                           duration}});
+    run.extras.push_back(
+        {"haul-drill-rogue",
+         {rogue, "--config", team_file, "--robot", std::to_string(spec.rogue->robot), "--rate-hz",
+          rate, "--duration-s", duration}});
     run.actions.push_back({ScheduledAction::Kind::kStart, spec.rogue->time_s, "haul-drill-rogue"});
   }
 

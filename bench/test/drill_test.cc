@@ -23,8 +23,7 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
 }
 
 std::string Drill(const std::string& body) {
-  return "drill: t\ndescription: a test\nteam: " + kTeam + "\nscenario: " + kScenario + "\n" +
-         body;
+  return "drill: t\ndescription: a test\nteam: " + kTeam + "\nscenario: " + kScenario + "\n" + body;
 }
 
 std::string LoadError(const std::string& text) {
@@ -144,9 +143,9 @@ criteria: {}
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("robot_removed"), std::string::npos);
 
-  const std::string bad = WriteTemp(
-      "bad_override.yaml", Drill("team_overrides: {planner.mocap_timeout_s: 2 * lease}\n"
-                                 "measure: {}\ncriteria: {}\n"));
+  const std::string bad =
+      WriteTemp("bad_override.yaml", Drill("team_overrides: {planner.mocap_timeout_s: 2 * lease}\n"
+                                           "measure: {}\ncriteria: {}\n"));
   try {
     WriteDrillFiles(LoadDrill(bad), ::testing::TempDir());
     FAIL();
@@ -277,8 +276,8 @@ TEST(JudgeDrill, AFailingDrillNamesEachCriterionItMissed) {
   spec.criteria.max_detect_s = DrillValue{"0.7 * status_lease_s", 0.21};
   DrillRecord record = RobotFailureRecord();
   record.planner_exit = 3;
-  record.processes.push_back({"haul-mocap-bridge", 1, "ended by signal Segmentation fault", true,
-                              false});
+  record.processes.push_back(
+      {"haul-mocap-bridge", 1, "ended by signal Segmentation fault", true, false});
   record.truth.back().payload_W.x_m = 1.9;
   const DrillVerdict v = JudgeDrill(spec, record, MeasureDrill(spec, record));
   EXPECT_FALSE(v.passed);
@@ -310,8 +309,7 @@ TEST(MeasureDrill, FromTheLastMocapFrameAndTheSetpointsOnTheBus) {
   spec.safe = "setpoints_zero";
   DrillRecord r;
   r.team = TwoRobots();
-  r.events = {{12.0, "sim", "event mocap_dropout duration_s=0.5"},
-              {12.11, "planner", "hold"}};
+  r.events = {{12.0, "sim", "event mocap_dropout duration_s=0.5"}, {12.11, "planner", "hold"}};
   for (int k = 0; k < 120; ++k) r.mocap_t_s.push_back(11.0 + k / 120.0 + 0.006);
   const double last = r.mocap_t_s.back();
   for (int k = 0; k < 60; ++k) r.mocap_t_s.push_back(12.5 + k / 120.0 + 0.006);
@@ -352,8 +350,20 @@ TEST(MeasureDrill, TheRogueAloneMustNotMoveAWheel) {
   r.agent_counts[2].out_of_range = 20;
   const DrillVerdict v = JudgeDrill(spec, r, MeasureDrill(spec, r));
   ASSERT_EQ(v.missed.size(), 2u);
-  EXPECT_EQ(v.missed[0], "rogue.min_counted_fraction: out-of-range: agent counted 20 of 30 sent (< 0.90)");
+  EXPECT_EQ(v.missed[0],
+            "rogue.min_counted_fraction: out-of-range: agent counted 20 of 30 sent (< 0.90)");
   EXPECT_EQ(v.missed[1].rfind("rogue.wheels_still_before_planner: robot 2's wheels", 0), 0u);
+}
+
+TEST(PlanStateChanges, ARestartedPlannerThatSaysRunningAtOnceIsANewEvent) {
+  PlanStateChanges changes;
+  EXPECT_TRUE(changes.Take(100, "wait_for_team"));
+  EXPECT_TRUE(changes.Take(100, "running"));
+  EXPECT_FALSE(changes.Take(100, "running"));  // every tick repeats the state
+  // Killed and restarted: the drill first hears the new process already running.
+  EXPECT_TRUE(changes.Take(200, "running"));
+  EXPECT_FALSE(changes.Take(200, "running"));
+  EXPECT_TRUE(changes.Take(200, "goal"));
 }
 
 TEST(DrillLogs, ParsesTheAgentsAndTheRoguesSummaries) {

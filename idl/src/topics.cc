@@ -172,6 +172,7 @@ struct Traits<PlanStatus> {
     out.distance_to_goal_m(m.distance_to_goal_m);
     out.detail(m.detail);
     out.mocap_frame_number(m.mocap_frame_number);
+    out.planner_started_at(ToWireStamp(m.planner_started_at_ns));
   }
   static PlanStatus FromWire(const Wire& in) {
     PlanStatus m;
@@ -188,6 +189,7 @@ struct Traits<PlanStatus> {
     m.distance_to_goal_m = in.distance_to_goal_m();
     m.detail = in.detail();
     m.mocap_frame_number = in.mocap_frame_number();
+    m.planner_started_at_ns = in.planner_started_at().time_ns();
     return m;
   }
 };

@@ -127,6 +127,7 @@ struct Io {
   haul::planner::TeamLinks& links;  // each robot's commands to its haul-agent or ROS 2 base
   haul::msg::Publisher<haul::msg::PlanStatus>& status;
   const InputStore& inputs;
+  int64_t started_at_ns;  // wall clock: stamps every PlanStatus as this planner's
 };
 
 std::string Seconds(double s) {
@@ -172,9 +173,10 @@ LoopStats RunLoop(const Args& args, double rate_hz, OnlineController* controller
     last_tick = tick_start;
     last_tick_mono_ns = mono.NowNs();
     CheckOutsideStops(args, std::chrono::duration<double>(tick_start - start).count(), controller);
-    const haul::planner::OnlineOutputs out =
+    haul::planner::OnlineOutputs out =
         controller->Tick({last_tick_mono_ns, wall.NowNs()}, io.inputs.Snapshot());
     io.links.Send(out.commands);
+    out.status.planner_started_at_ns = io.started_at_ns;
     if (!controller->done()) io.status.Publish(out.status);
     for (const std::string& e : out.events) std::fprintf(stderr, "haul-planner: %s\n", e.c_str());
     const double tick_ms =
@@ -226,8 +228,8 @@ int Run(const Args& args, const haul::TeamConfig& config, OnlineController& cont
     std::fprintf(stderr, "haul-planner: %s\n", line.c_str());
   }
   std::fprintf(stderr, "haul-planner: warm-up solves took %.1f ms\n", controller.WarmUp());
-  const LoopStats stats =
-      RunLoop(args, config.planner.control_rate_hz, &controller, {links, status, store});
+  const LoopStats stats = RunLoop(args, config.planner.control_rate_hz, &controller,
+                                  {links, status, store, haul::WallClock().NowNs()});
   stats.Print(controller.solves());
   PrintRejected(store.counts(), links.MisaddressedStatuses());
   std::fprintf(stderr, "haul-planner: exit %d: %s\n", controller.exit_code(),

@@ -103,6 +103,8 @@ struct PlanStatus {
   double distance_to_goal_m = 0.0;
   std::string detail;
   uint64_t mocap_frame_number = 0;  // mocap frame the last plan started from
+  // Wall ns when this haul-planner process started: a new value is a restarted planner.
+  int64_t planner_started_at_ns = 0;
 };
 
 // Enum names, one table each, for logs and tools ("stop", "pivot", "drive", ...).
