@@ -24,9 +24,6 @@ if [[ "${HAUL_DEMO_IN_NETNS:-}" != 1 ]]; then
   fi
 else
   ip link set lo up
-  # The userspace bus uses AF_UNIX datagrams; Linux queues only 10 per socket by default,
-  # too few for eight controllers' cyclic frames. Per namespace: the host is left alone.
-  sysctl -qw net.unix.max_dgram_qlen=512 || true
 fi
 
 out=${HAUL_DEMO_OUT:-build/demo-report}

@@ -19,7 +19,6 @@ if [[ "${HAUL_IN_NETNS:-}" != 1 ]] && unshare -n true 2>/dev/null; then
 fi
 if [[ "${HAUL_IN_NETNS:-}" == 1 ]]; then
   ip link set lo up
-  sysctl -qw net.unix.max_dgram_qlen=512  # the userspace bus: see tests/e2e/team_run_test.sh
 fi
 out=$(mktemp -d /tmp/haul-e2e-latency.XXXXXX)
 rows=()

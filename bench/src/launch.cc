@@ -780,19 +780,6 @@ void StopTeam(const TeamConfig& team, const std::vector<std::string>& extras, Pr
   procs->Stop({"haul-sim"}, 3.0);
 }
 
-// AF_UNIX datagram sockets queue net.unix.max_dgram_qlen frames (10 by default): on a busy
-// host a reader that is late by a few ms loses frames, and a controller looks silent.
-void WarnIfUnixBusQueueIsShort(const std::string& bus, std::ostream& err) {
-  if (bus.rfind("unixbus:", 0) != 0) return;
-  std::ifstream in("/proc/sys/net/unix/max_dgram_qlen");
-  int qlen = 0;
-  if (in >> qlen && qlen < 64) {
-    err << "haul-launch: warning: net.unix.max_dgram_qlen is " << qlen
-        << ": the userspace bus may lose frames under load (raise it, e.g. sysctl -w "
-           "net.unix.max_dgram_qlen=512, or use vcan0)\n";
-  }
-}
-
 }  // namespace
 
 TeamRunResult RunTeam(const TeamRun& o, std::ostream& err) {
@@ -821,7 +808,6 @@ TeamRunResult RunTeam(const TeamRun& o, std::ostream& err) {
   r.bus = ChooseBus(o.bus);
   err << "haul-launch: " << team.robots.size() << " robots on " << r.bus << ", logs in " << logs
       << "\n";
-  WarnIfUnixBusQueueIsShort(r.bus, err);
   std::signal(SIGINT, OnStopSignal);
   std::signal(SIGTERM, OnStopSignal);
   PlanLog plan;

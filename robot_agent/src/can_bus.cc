@@ -44,11 +44,19 @@ class MemoryCanHub::Endpoint final : public CanBus {
     return SendResult::kOk;
   }
 
-  ReceiveResult Receive(CanFrame* frame, int /*timeout_ms*/) override {
+  using CanBus::Receive;
+  ReceiveResult Receive(CanFrame* frame, int /*timeout_ms*/, ReceiveInfo* info) override {
     std::lock_guard<std::mutex> lock(hub_->mutex_);
-    if (queue_.empty()) return ReceiveResult::kTimeout;
-    *frame = queue_.front();
+    *info = ReceiveInfo{};
+    info->drained_ns = internal::MonotonicNowNs();
+    if (queue_.empty()) {
+      info->drained = true;
+      return ReceiveResult::kTimeout;
+    }
+    *frame = queue_.front().first;
+    info->arrival_ns = queue_.front().second;
     queue_.pop_front();
+    info->drained = queue_.empty();
     ++counters_.received;
     return ReceiveResult::kFrame;
   }
@@ -60,13 +68,13 @@ class MemoryCanHub::Endpoint final : public CanBus {
 
   // Called with the hub's mutex held.
   void Offer(const CanFrame& frame) {
-    if (internal::Passes(frame, options_)) queue_.push_back(frame);
+    if (internal::Passes(frame, options_)) queue_.emplace_back(frame, internal::MonotonicNowNs());
   }
 
  private:
   MemoryCanHub* hub_;
   CanBusOptions options_;
-  std::deque<CanFrame> queue_;
+  std::deque<std::pair<CanFrame, int64_t>> queue_;  // with the time each was queued
   internal::AtomicCounters counters_;
 };
 

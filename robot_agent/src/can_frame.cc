@@ -1,11 +1,7 @@
 #include <linux/can/error.h>
-#include <sys/time.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
-#include <algorithm>
-#include <cerrno>
-
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -166,35 +162,14 @@ FdCanBus::~FdCanBus() {
   if (fd_ >= 0) close(fd_);
 }
 
-ReceiveResult FdCanBus::ReceiveRecord(struct can_frame* raw, int timeout_ms) {
-  // One system call per record: a blocking recv bounded by SO_RCVTIMEO (set only when the
-  // timeout changes) rather than poll then recv. Under user-mode Linux every system call costs
-  // ~0.1 ms, and the receive threads wait like this for every frame.
-  timeout_ms = std::max(0, timeout_ms);
-  int flags = 0;
-  if (timeout_ms == 0) {
-    flags = MSG_DONTWAIT;
-  } else if (timeout_ms != receive_timeout_ms_) {
-    const struct timeval tv = {timeout_ms / 1000, (timeout_ms % 1000) * 1000};
-    if (setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv)) < 0) {
-      last_error_ = ErrnoText(name_, "setsockopt(SO_RCVTIMEO)", errno);
-      return ReceiveResult::kError;
-    }
-    receive_timeout_ms_ = timeout_ms;
-  }
-  const ssize_t n = recv(fd_, raw, sizeof(*raw), flags);
-  if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) {
-    return ReceiveResult::kTimeout;
-  }
-  if (n != static_cast<ssize_t>(sizeof(*raw))) {
-    last_error_ = n < 0 ? ErrnoText(name_, "recv", errno) : name_ + ": recv: short record";
-    return ReceiveResult::kError;
-  }
-  return ReceiveResult::kFrame;
-}
-
 std::string ErrnoText(const std::string& bus, const std::string& call, int error_number) {
   return bus + ": " + call + ": " + std::strerror(error_number);
+}
+
+int64_t MonotonicNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 }  // namespace internal

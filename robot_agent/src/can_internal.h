@@ -15,6 +15,8 @@ CanFrame FromLinux(const struct can_frame& raw);
 bool Passes(const CanFrame& frame, const CanBusOptions& options);
 // "socketcan:vcan0: bind: No such device" from the bus name, the call and errno.
 std::string ErrnoText(const std::string& bus, const std::string& call, int error_number);
+// CLOCK_MONOTONIC (steady_clock) now, in ns: the clock of ReceiveInfo.
+int64_t MonotonicNowNs();
 
 // CanBusCounters that a sending and a receiving thread may bump at the same time.
 struct AtomicCounters {
@@ -23,15 +25,16 @@ struct AtomicCounters {
   std::atomic<uint64_t> send_errors{0};
   std::atomic<uint64_t> received{0};
   std::atomic<uint64_t> error_frames{0};
+  std::atomic<uint64_t> receive_overruns{0};
 
   CanBusCounters Snapshot() const {
-    return {sent.load(), back_pressure.load(), send_errors.load(), received.load(),
-            error_frames.load()};
+    return {sent.load(),     back_pressure.load(), send_errors.load(),
+            received.load(), error_frames.load(),  receive_overruns.load()};
   }
 };
 
-// What the SocketCAN and unixbus transports share: a non-blocking socket that carries one
-// `struct can_frame` per read, its name, last error and counters. Owns `fd` (closed here).
+// What the SocketCAN and unixbus transports share: their name, last error and counters, and
+// a file descriptor they own (closed here; -1 for none).
 class FdCanBus : public CanBus {
  public:
   FdCanBus(std::string name, std::string interface) : name_(name), interface_(interface) {}
@@ -43,14 +46,9 @@ class FdCanBus : public CanBus {
   CanBusCounters counters() const override { return counters_.Snapshot(); }
 
  protected:
-  // Waits up to `timeout_ms` for one record: kFrame with *raw filled, kTimeout, or kError
-  // with last_error_ naming the call.
-  ReceiveResult ReceiveRecord(struct can_frame* raw, int timeout_ms);
-
   const std::string name_;
   const std::string interface_;
   int fd_ = -1;
-  int receive_timeout_ms_ = 0;  // SO_RCVTIMEO in force (0: none yet)
   std::string last_error_;
   AtomicCounters counters_;
 };

@@ -7,6 +7,9 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <time.h>
+
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <vector>
@@ -46,17 +49,99 @@ class SocketCanBus final : public FdCanBus {
     return SendResult::kError;
   }
 
-  ReceiveResult Receive(CanFrame* frame, int timeout_ms) override {
-    struct can_frame raw;
-    const ReceiveResult r = ReceiveRecord(&raw, timeout_ms);
-    if (r != ReceiveResult::kFrame) return r;
-    *frame = FromLinux(raw);
+  // Frames come from the kernel in batches (one recvmmsg for all that wait, up to kBatch): a
+  // batch shorter than kBatch emptied the queue, so its last frame is `drained`.
+  using CanBus::Receive;
+  ReceiveResult Receive(CanFrame* frame, int timeout_ms, ReceiveInfo* info) override {
+    *info = ReceiveInfo{};
+    if (next_ == count_) {
+      const ReceiveResult r = ReadBatch(timeout_ms);
+      if (r == ReceiveResult::kTimeout) {
+        info->drained = true;
+        info->drained_ns = MonotonicNowNs();
+      }
+      if (r != ReceiveResult::kFrame) return r;
+    }
+    const size_t k = next_++;
+    *frame = FromLinux(raw_[k]);
+    info->arrival_ns = arrival_ns_[k];
+    if (next_ == count_ && batch_drained_) {
+      info->drained = true;
+      info->drained_ns = batch_read_ns_;
+    }
     ++counters_.received;
     if (frame->error) ++counters_.error_frames;
-    return r;
+    return ReceiveResult::kFrame;
   }
 
  private:
+  static constexpr size_t kBatch = 32;
+
+  // One system call for every frame that waits: a recvmmsg that blocks for the first (bounded
+  // by SO_RCVTIMEO, set only when the timeout changes) and takes the rest without waiting.
+  // Under user-mode Linux every system call costs ~0.1 ms.
+  ReceiveResult ReadBatch(int timeout_ms) {
+    timeout_ms = std::max(0, timeout_ms);
+    if (timeout_ms > 0 && timeout_ms != receive_timeout_ms_) {
+      const struct timeval tv = {timeout_ms / 1000, (timeout_ms % 1000) * 1000};
+      if (setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv)) < 0) {
+        last_error_ = ErrnoText(name_, "setsockopt(SO_RCVTIMEO)", errno);
+        return ReceiveResult::kError;
+      }
+      receive_timeout_ms_ = timeout_ms;
+    }
+    struct mmsghdr messages[kBatch];
+    struct iovec iov[kBatch];
+    for (size_t i = 0; i < kBatch; ++i) {
+      iov[i] = {&raw_[i], sizeof(raw_[i])};
+      std::memset(&messages[i], 0, sizeof(messages[i]));
+      messages[i].msg_hdr.msg_iov = &iov[i];
+      messages[i].msg_hdr.msg_iovlen = 1;
+      messages[i].msg_hdr.msg_control = control_[i];
+      messages[i].msg_hdr.msg_controllen = sizeof(control_[i]);
+    }
+    const int flags = MSG_WAITFORONE | (timeout_ms == 0 ? MSG_DONTWAIT : 0);
+    const int n = recvmmsg(fd_, messages, kBatch, flags, nullptr);
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) {
+      return ReceiveResult::kTimeout;
+    }
+    if (n <= 0) {
+      last_error_ = ErrnoText(name_, "recvmmsg", n < 0 ? errno : EIO);
+      return ReceiveResult::kError;
+    }
+    return TakeBatch(messages, static_cast<size_t>(n));
+  }
+
+  // Checks the records and turns the kernel's receive times (CLOCK_REALTIME) into monotonic.
+  ReceiveResult TakeBatch(struct mmsghdr* messages, size_t n) {
+    batch_read_ns_ = MonotonicNowNs();
+    struct timespec real_now;
+    clock_gettime(CLOCK_REALTIME, &real_now);
+    const int64_t real_minus_mono = ToNs(real_now) - batch_read_ns_;
+    for (size_t i = 0; i < n; ++i) {
+      if (messages[i].msg_len != sizeof(raw_[i])) {
+        last_error_ = name_ + ": recvmmsg: short record";
+        return ReceiveResult::kError;
+      }
+      arrival_ns_[i] = batch_read_ns_;
+      for (struct cmsghdr* c = CMSG_FIRSTHDR(&messages[i].msg_hdr); c != nullptr;
+           c = CMSG_NXTHDR(&messages[i].msg_hdr, c)) {
+        if (c->cmsg_level != SOL_SOCKET || c->cmsg_type != SCM_TIMESTAMPNS) continue;
+        struct timespec stamp;
+        std::memcpy(&stamp, CMSG_DATA(c), sizeof(stamp));
+        arrival_ns_[i] = std::min(batch_read_ns_, ToNs(stamp) - real_minus_mono);
+      }
+    }
+    count_ = n;
+    next_ = 0;
+    batch_drained_ = n < kBatch;
+    return ReceiveResult::kFrame;
+  }
+
+  static int64_t ToNs(const struct timespec& t) {
+    return static_cast<int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
+  }
+
   void Configure(const CanBusOptions& options) {
     std::vector<struct can_filter> filters;
     for (const CanFilter& f : options.filters) {
@@ -67,6 +152,10 @@ class SocketCanBus final : public FdCanBus {
         setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(),
                    static_cast<socklen_t>(filters.size() * sizeof(struct can_filter))) < 0) {
       throw CanError(ErrnoText(name_, "setsockopt(CAN_RAW_FILTER)", errno));
+    }
+    const int on = 1;  // the kernel's receive time on every frame: ReceiveInfo::arrival_ns
+    if (setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof(on)) < 0) {
+      throw CanError(ErrnoText(name_, "setsockopt(SO_TIMESTAMPNS)", errno));
     }
     const can_err_mask_t err_mask = options.error_frames ? CAN_ERR_MASK : 0;
     if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof(err_mask)) < 0) {
@@ -100,6 +189,14 @@ class SocketCanBus final : public FdCanBus {
       throw CanError(ErrnoText(name_, "bind", errno));
     }
   }
+
+  int receive_timeout_ms_ = 0;  // SO_RCVTIMEO in force (0: none yet)
+  struct can_frame raw_[kBatch];
+  int64_t arrival_ns_[kBatch] = {};
+  alignas(struct cmsghdr) char control_[kBatch][CMSG_SPACE(sizeof(struct timespec))];
+  size_t count_ = 0, next_ = 0;  // the batch read, and the next frame of it to return
+  bool batch_drained_ = false;
+  int64_t batch_read_ns_ = 0;
 };
 
 }  // namespace

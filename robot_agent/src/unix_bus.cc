@@ -1,10 +1,18 @@
-// The userspace virtual bus: one AF_UNIX datagram socket per node in a shared folder; a frame
-// is sent to every other node's socket.
-#include <dirent.h>
-#include <poll.h>
-#include <sys/socket.h>
+// The userspace virtual bus: one ring of frames in a shared file that every node of the bus
+// maps. A sender claims the next sequence number, writes its slot and commits it; each reader
+// follows the sequence at its own pace from where it joined. Nobody waits for anybody: a
+// reader more than the ring behind loses the oldest frames (an overrun, counted), as a CAN
+// controller would. Readers sleep on a futex in the file and senders wake them.
+//
+// Slots are seqlocks of 64-bit atomics (lock-free and address-free on every 64-bit Linux
+// target), so a frame is read without a lock and a torn read is detected, never used. A sender
+// killed between its claim and its commit leaves one slot that never commits: readers skip it
+// after kStuckSlotNs, counted as an overrun.
+#include <fcntl.h>
+#include <linux/futex.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
-#include <sys/un.h>
+#include <sys/syscall.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -12,10 +20,11 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <climits>
 #include <cstdlib>
 #include <cstring>
-#include <mutex>
-#include <vector>
+#include <memory>
+#include <thread>
 
 #include "can_internal.h"
 #include "transports.h"
@@ -23,9 +32,38 @@
 namespace haul::can::internal {
 namespace {
 
+constexpr uint64_t kMagic = 0x3176'6e69'7262'7568;  // "haubrinv1": the layout below, version 1
+constexpr uint64_t kWriting = ~uint64_t{0};         // a slot whose frame is being written
+constexpr int64_t kStuckSlotNs = 50'000'000;        // a claim not committed after this: lost
+constexpr int kJoinWaitMs = 2000;                   // for a file another node is creating
+
+struct Slot {
+  std::atomic<uint64_t> seq;       // the sequence committed here; kWriting while written
+  std::atomic<uint64_t> stamp_ns;  // when it was put on the bus (CLOCK_MONOTONIC)
+  std::atomic<uint64_t> id_node;   // Linux can_id (low 32 bits) | sending node (high 32)
+  std::atomic<uint64_t> len;
+  std::atomic<uint64_t> data;  // the 8 data bytes
+};
+
+struct Header {
+  std::atomic<uint64_t> magic;      // kMagic once the creator has initialised the file
+  std::atomic<uint64_t> capacity;   // slots
+  std::atomic<uint64_t> claimed;    // the next sequence a sender will claim
+  std::atomic<uint32_t> commits;    // futex word: bumped after every commit
+  std::atomic<uint32_t> sleepers;   // readers waiting on `commits`
+  std::atomic<uint32_t> next_node;  // node numbers, so a node skips its own frames
+  uint32_t reserved;
+};
+
+static_assert(std::atomic<uint64_t>::is_always_lock_free, "unixbus needs lock-free 64-bit atomics");
+static_assert(std::atomic<uint32_t>::is_always_lock_free, "unixbus needs lock-free 32-bit atomics");
+
+constexpr size_t FileSize() { return sizeof(Header) + kUnixBusCapacity * sizeof(Slot); }
+
 std::string BusFolder(const std::string& name) {
   const char* base = std::getenv("HAUL_UNIXBUS_DIR");
-  return std::string(base != nullptr && base[0] != '\0' ? base : "/tmp/haul-unixbus") + "/" + name;
+  return std::string(base != nullptr && base[0] != '\0' ? base : "/dev/shm/haul-unixbus") + "/" +
+         name;
 }
 
 void MakeFolders(const std::string& bus, const std::string& path) {
@@ -38,123 +76,239 @@ void MakeFolders(const std::string& bus, const std::string& path) {
   }
 }
 
-sockaddr_un Address(const std::string& path) {
-  sockaddr_un addr;
-  std::memset(&addr, 0, sizeof(addr));
-  addr.sun_family = AF_UNIX;
-  std::strncpy(addr.sun_path, path.c_str(), sizeof(addr.sun_path) - 1);
-  return addr;
+void FutexWait(std::atomic<uint32_t>* word, uint32_t expected, int timeout_ms) {
+  const struct timespec ts = {timeout_ms / 1000, (timeout_ms % 1000) * 1000000L};
+  syscall(SYS_futex, reinterpret_cast<uint32_t*>(word), FUTEX_WAIT, expected, &ts, nullptr, 0);
 }
+
+void FutexWakeAll(std::atomic<uint32_t>* word) {
+  syscall(SYS_futex, reinterpret_cast<uint32_t*>(word), FUTEX_WAKE, INT_MAX, nullptr, nullptr, 0);
+}
+
+// The shared file, mapped. The first node creates and initialises it; the others wait until it
+// is ready. Owns the mapping.
+class RingFile {
+ public:
+  RingFile(const std::string& bus, const std::string& path) {
+    int fd = open(path.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    const bool creator = fd >= 0;
+    if (!creator && errno == EEXIST) fd = open(path.c_str(), O_RDWR | O_CLOEXEC);
+    if (fd < 0) throw CanError(ErrnoText(bus, "open " + path, errno));
+    try {
+      if (creator) {
+        fchmod(fd, 0666);  // every user of the host may join, whatever the umask
+        if (ftruncate(fd, static_cast<off_t>(FileSize())) < 0) {
+          throw CanError(ErrnoText(bus, "ftruncate " + path, errno));
+        }
+      } else {
+        WaitForSize(bus, path, fd);
+      }
+      void* map = mmap(nullptr, FileSize(), PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+      if (map == MAP_FAILED) throw CanError(ErrnoText(bus, "mmap " + path, errno));
+      map_ = map;
+    } catch (...) {
+      close(fd);
+      throw;
+    }
+    close(fd);
+    if (creator) Initialise();
+    WaitForMagic(bus, path);
+  }
+  ~RingFile() { munmap(map_, FileSize()); }
+  RingFile(const RingFile&) = delete;
+  RingFile& operator=(const RingFile&) = delete;
+
+  Header& header() { return *static_cast<Header*>(map_); }
+  Slot& slot(uint64_t seq) {
+    return reinterpret_cast<Slot*>(static_cast<char*>(map_) +
+                                   sizeof(Header))[seq % kUnixBusCapacity];
+  }
+
+ private:
+  void Initialise() {
+    Header& h = header();
+    h.capacity.store(kUnixBusCapacity);
+    h.claimed.store(0);
+    h.commits.store(0);
+    h.sleepers.store(0);
+    h.next_node.store(1);
+    for (uint64_t k = 0; k < kUnixBusCapacity; ++k) slot(k).seq.store(kWriting - 1);
+    h.magic.store(kMagic, std::memory_order_release);
+  }
+
+  static void WaitForSize(const std::string& bus, const std::string& path, int fd) {
+    struct stat st;
+    for (int waited = 0;; ++waited) {
+      if (fstat(fd, &st) < 0) throw CanError(ErrnoText(bus, "fstat " + path, errno));
+      if (static_cast<size_t>(st.st_size) == FileSize()) return;
+      if (waited >= kJoinWaitMs || static_cast<size_t>(st.st_size) > FileSize()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    throw CanError(bus + ": " + path + " is " + std::to_string(st.st_size) + " bytes, not the " +
+                   std::to_string(FileSize()) +
+                   " of this version's ring (left by another haul version? remove it)");
+  }
+
+  void WaitForMagic(const std::string& bus, const std::string& path) {
+    for (int waited = 0; header().magic.load(std::memory_order_acquire) != kMagic; ++waited) {
+      if (waited >= kJoinWaitMs) {
+        throw CanError(bus + ": " + path + " was never initialised (its creator died? remove it)");
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    if (header().capacity.load() != kUnixBusCapacity) {
+      throw CanError(bus + ": " + path + " has a ring of " +
+                     std::to_string(header().capacity.load()) + " frames, not " +
+                     std::to_string(kUnixBusCapacity) + " (another haul version? remove it)");
+    }
+  }
+
+  void* map_ = nullptr;
+};
 
 class UnixBus final : public FdCanBus {
  public:
   UnixBus(const std::string& name, const CanBusOptions& options)
-      : FdCanBus("unixbus:" + name, "unixbus:" + name),
-        folder_(BusFolder(name)),
-        options_(options) {
+      : FdCanBus("unixbus:" + name, "unixbus:" + name), options_(options) {
     if (name.find('/') != std::string::npos || name == "." || name == "..") {
       throw CanError(name_ + ": a bus name is one word without '/', got '" + name + "'");
     }
-    MakeFolders(name_, folder_);
-    static std::atomic<int> sequence{0};
-    own_path_ =
-        folder_ + "/" + std::to_string(getpid()) + "-" + std::to_string(sequence++) + ".sock";
-    if (own_path_.size() >= sizeof(sockaddr_un::sun_path)) {
-      throw CanError(name_ + ": socket path '" + own_path_ + "' is too long for AF_UNIX");
-    }
-    fd_ = socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    if (fd_ < 0) throw CanError(ErrnoText(name_, "socket(AF_UNIX, SOCK_DGRAM)", errno));
-    const sockaddr_un addr = Address(own_path_);
-    unlink(own_path_.c_str());
-    if (bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) < 0) {
-      throw CanError(ErrnoText(name_, "bind " + own_path_, errno));
-    }
-    if (options.receive_buffer_bytes > 0) {
-      setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &options.receive_buffer_bytes,
-                 sizeof(options.receive_buffer_bytes));
-    }
+    const std::string folder = BusFolder(name);
+    MakeFolders(name_, folder);
+    ring_ = std::make_unique<RingFile>(name_, folder + "/ring");
+    node_ = ring_->header().next_node.fetch_add(1);
+    cursor_ = ring_->header().claimed.load(std::memory_order_acquire);  // frames from now on
   }
-  ~UnixBus() override { unlink(own_path_.c_str()); }
 
   SendResult Send(const CanFrame& frame) override {
     const struct can_frame raw = ToLinux(frame);
-    std::lock_guard<std::mutex> lock(send_mutex_);
-    RefreshPeers();
-    bool failed = false;
-    for (const std::string& peer : peers_) {
-      const sockaddr_un addr = Address(peer);
-      if (sendto(fd_, &raw, sizeof(raw), MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&addr),
-                 sizeof(addr)) == static_cast<ssize_t>(sizeof(raw))) {
-        continue;
-      }
-      if (errno == EAGAIN || errno == ENOBUFS) {
-        ++counters_.back_pressure;  // that node is not reading: it loses the frame
-      } else if (errno == ECONNREFUSED || errno == ENOENT) {
-        unlink(peer.c_str());  // a node that died without cleaning up
-        folder_mtime_ns_ = -1;
-      } else {
-        failed = true;
-        last_error_ = ErrnoText(name_, "sendto " + peer, errno);
-      }
-    }
-    if (failed) {
-      ++counters_.send_errors;
-      return SendResult::kError;
-    }
+    Header& h = ring_->header();
+    const uint64_t seq = h.claimed.fetch_add(1, std::memory_order_acq_rel);
+    Slot& s = ring_->slot(seq);
+    s.seq.store(kWriting, std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_release);
+    uint64_t data = 0;
+    std::memcpy(&data, raw.data, sizeof(data));
+    s.stamp_ns.store(static_cast<uint64_t>(MonotonicNowNs()), std::memory_order_relaxed);
+    s.id_node.store(raw.can_id | (uint64_t{node_} << 32), std::memory_order_relaxed);
+    s.len.store(raw.len, std::memory_order_relaxed);
+    s.data.store(data, std::memory_order_relaxed);
+    s.seq.store(seq, std::memory_order_release);
+    h.commits.fetch_add(1, std::memory_order_release);
+    if (h.sleepers.load(std::memory_order_acquire) > 0) FutexWakeAll(&h.commits);
     ++counters_.sent;
     return SendResult::kOk;
   }
 
-  // Frames that do not pass the filters are dropped here, as the kernel would.
-  ReceiveResult Receive(CanFrame* frame, int timeout_ms) override {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  // Frames that do not pass the filters, and this node's own, are skipped here, as the kernel
+  // would.
+  using CanBus::Receive;
+  ReceiveResult Receive(CanFrame* frame, int timeout_ms, ReceiveInfo* info) override {
+    *info = ReceiveInfo{};
+    const int64_t deadline = MonotonicNowNs() + int64_t{std::max(0, timeout_ms)} * 1000000;
     for (;;) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-          deadline - std::chrono::steady_clock::now());
+      const uint32_t commits = ring_->header().commits.load(std::memory_order_acquire);
+      const int64_t now = MonotonicNowNs();
       struct can_frame raw;
-      const ReceiveResult r = ReceiveRecord(&raw, static_cast<int>(left.count()));
-      if (r != ReceiveResult::kFrame) return r;
-      const CanFrame f = FromLinux(raw);
-      if (!Passes(f, options_)) continue;
-      *frame = f;
-      ++counters_.received;
-      return r;
+      uint64_t stamp = 0;
+      if (Next(&raw, &stamp, now)) {
+        const CanFrame f = FromLinux(raw);
+        if (!Passes(f, options_)) continue;
+        *frame = f;
+        info->arrival_ns = static_cast<int64_t>(stamp);
+        info->drained = Drained(&info->drained_ns);
+        ++counters_.received;
+        return ReceiveResult::kFrame;
+      }
+      if (now >= deadline) {
+        info->drained = Drained(&info->drained_ns);
+        return ReceiveResult::kTimeout;
+      }
+      Sleep(commits, deadline - now);
     }
   }
 
  private:
-  // Rescans the folder when it changed (a node joined or left). Some filesystems (hostfs under
-  // user-mode Linux) keep whole-second times, so a folder changed in the last two seconds is
-  // rescanned every time: a second change within the same second would not show in its time.
-  void RefreshPeers() {
-    struct stat st;
-    if (stat(folder_.c_str(), &st) < 0) return;
-    const int64_t mtime_ns =
-        static_cast<int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
-    struct timespec now;
-    clock_gettime(CLOCK_REALTIME, &now);
-    const int64_t now_ns = static_cast<int64_t>(now.tv_sec) * 1000000000 + now.tv_nsec;
-    const bool recent = now_ns - mtime_ns < 2000000000;
-    if (mtime_ns == folder_mtime_ns_ && !recent) return;
-    folder_mtime_ns_ = mtime_ns;
-    peers_.clear();
-    DIR* dir = opendir(folder_.c_str());
-    if (dir == nullptr) return;
-    while (const dirent* entry = readdir(dir)) {
-      const std::string file = entry->d_name;
-      if (file.size() < 5 || file.compare(file.size() - 5, 5, ".sock") != 0) continue;
-      const std::string path = folder_ + "/" + file;
-      if (path != own_path_) peers_.push_back(path);
+  // The next frame from another node at the cursor; false when there is none yet.
+  bool Next(struct can_frame* raw, uint64_t* stamp, int64_t now) {
+    for (;;) {
+      const uint64_t claimed = ring_->header().claimed.load(std::memory_order_acquire);
+      if (cursor_ >= claimed) return false;
+      if (claimed - cursor_ > kUnixBusCapacity) {  // lapped: the oldest frames are gone
+        counters_.receive_overruns += claimed - kUnixBusCapacity - cursor_;
+        cursor_ = claimed - kUnixBusCapacity;
+      }
+      uint32_t node = 0;
+      const int read = ReadSlot(raw, stamp, &node);
+      if (read < 0) {  // claimed but not committed yet: a sender is writing it
+        if (!SkipIfStuck(now)) return false;
+        continue;
+      }
+      stuck_since_ns_ = -1;
+      ++cursor_;
+      if (read > 0 && node != node_) return true;
     }
-    closedir(dir);
   }
 
-  std::string folder_;
+  // 1: *raw holds the frame of sequence cursor_; 0: it was overwritten while read (lapped, it
+  // counts as lost); -1: not committed yet.
+  int ReadSlot(struct can_frame* raw, uint64_t* stamp, uint32_t* node) {
+    Slot& s = ring_->slot(cursor_);
+    const uint64_t before = s.seq.load(std::memory_order_acquire);
+    if (before != cursor_) {
+      if (before == kWriting || before < cursor_ || before == kWriting - 1) return -1;
+      ++counters_.receive_overruns;
+      return 0;
+    }
+    *stamp = s.stamp_ns.load(std::memory_order_relaxed);
+    const uint64_t id_node = s.id_node.load(std::memory_order_relaxed);
+    const uint64_t len = s.len.load(std::memory_order_relaxed);
+    const uint64_t data = s.data.load(std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_acquire);
+    if (s.seq.load(std::memory_order_relaxed) != cursor_) {
+      ++counters_.receive_overruns;
+      return 0;
+    }
+    std::memset(raw, 0, sizeof(*raw));
+    raw->can_id = static_cast<canid_t>(id_node & 0xFFFFFFFFu);
+    raw->len = static_cast<uint8_t>(len > 8 ? 8 : len);
+    std::memcpy(raw->data, &data, sizeof(data));
+    *node = static_cast<uint32_t>(id_node >> 32);
+    return 1;
+  }
+
+  // A slot claimed and not committed for kStuckSlotNs belongs to a sender that died: skip it.
+  bool SkipIfStuck(int64_t now) {
+    if (stuck_since_ns_ < 0) stuck_since_ns_ = now;
+    if (now - stuck_since_ns_ < kStuckSlotNs) return false;
+    stuck_since_ns_ = -1;
+    ++cursor_;
+    ++counters_.receive_overruns;
+    return true;
+  }
+
+  bool Drained(int64_t* drained_ns) {
+    *drained_ns = MonotonicNowNs();
+    return cursor_ >= ring_->header().claimed.load(std::memory_order_acquire);
+  }
+
+  // Until a sender commits a frame (or `left_ns`, at most the stuck-slot wait, has passed).
+  void Sleep(uint32_t commits_seen, int64_t left_ns) {
+    Header& h = ring_->header();
+    const int64_t wait_ns = std::min(left_ns, stuck_since_ns_ >= 0 ? kStuckSlotNs : left_ns);
+    const int wait_ms = static_cast<int>(std::max<int64_t>(1, (wait_ns + 999999) / 1000000));
+    h.sleepers.fetch_add(1, std::memory_order_acq_rel);
+    if (h.commits.load(std::memory_order_acquire) == commits_seen) {
+      FutexWait(&h.commits, commits_seen, wait_ms);
+    }
+    h.sleepers.fetch_sub(1, std::memory_order_acq_rel);
+  }
+
   CanBusOptions options_;
-  std::string own_path_;
-  std::mutex send_mutex_;
-  std::vector<std::string> peers_;
-  int64_t folder_mtime_ns_ = -1;
+  std::unique_ptr<RingFile> ring_;
+  uint32_t node_ = 0;
+  uint64_t cursor_ = 0;  // the next sequence this node reads
+  int64_t stuck_since_ns_ = -1;
 };
 
 }  // namespace

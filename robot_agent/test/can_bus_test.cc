@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <string>
+#include <thread>
 
 #include "haul/robot_agent/odrive_can_simple.h"
 
@@ -115,11 +117,95 @@ TEST_F(UnixBusTest, ADeadNodeDoesNotBlockTheBus) {
   EXPECT_EQ(a->Send(Frame(0x001, 0)), SendResult::kOk);
 }
 
-TEST_F(UnixBusTest, ASlowReaderLosesFramesButTheSenderNeverBlocks) {
+// What a starved reader would have had on CAN: no socket queue (net.unix.max_dgram_qlen is 10
+// by default) decides how far behind a node may fall.
+TEST_F(UnixBusTest, AReaderBehindByLessThanTheRingLosesNothing) {
+  auto a = OpenCanBus("unixbus:q");
+  auto slow = OpenCanBus("unixbus:q");
+  const int n = static_cast<int>(kUnixBusCapacity) - 1;
+  for (int i = 0; i < n; ++i) ASSERT_EQ(a->Send(Frame(0x001, i & 0xFF)), SendResult::kOk);
+  CanFrame got;
+  ReceiveInfo info;
+  for (int i = 0; i < n; ++i) {
+    ASSERT_EQ(slow->Receive(&got, 0, &info), ReceiveResult::kFrame) << "frame " << i;
+    ASSERT_EQ(got, Frame(0x001, i & 0xFF));
+    EXPECT_EQ(info.drained, i == n - 1) << "frame " << i;
+  }
+  EXPECT_EQ(slow->counters().receive_overruns, 0u);
+  EXPECT_EQ(a->counters().back_pressure, 0u);
+}
+
+TEST_F(UnixBusTest, AReaderLappedByTheRingLosesTheOldestFramesCountedAndTheSenderNeverBlocks) {
   auto a = OpenCanBus("unixbus:s");
   auto slow = OpenCanBus("unixbus:s");
-  for (int i = 0; i < 5000; ++i) ASSERT_EQ(a->Send(Frame(0x001, 0)), SendResult::kOk);
-  EXPECT_GT(a->counters().back_pressure, 0u);
+  const int n = static_cast<int>(kUnixBusCapacity) + 1000;
+  for (int i = 0; i < n; ++i) ASSERT_EQ(a->Send(Frame(0x001, i & 0xFF)), SendResult::kOk);
+  EXPECT_EQ(a->counters().back_pressure, 0u);
+  CanFrame got;
+  ASSERT_EQ(slow->Receive(&got, 0), ReceiveResult::kFrame);
+  EXPECT_EQ(got, Frame(0x001, 1000 & 0xFF)) << "the first frame still in the ring";
+  EXPECT_EQ(slow->counters().receive_overruns, 1000u);
+}
+
+TEST_F(UnixBusTest, AFrameCarriesTheTimeItWasPutOnTheBus) {
+  auto a = OpenCanBus("unixbus:t");
+  auto b = OpenCanBus("unixbus:t");
+  CanFrame got;
+  ReceiveInfo info;
+  ASSERT_EQ(b->Receive(&got, 0, &info), ReceiveResult::kTimeout);
+  EXPECT_TRUE(info.drained) << "nothing waiting";
+  const auto before = std::chrono::steady_clock::now().time_since_epoch().count();
+  a->Send(Frame(0x002, 1));
+  const auto after = std::chrono::steady_clock::now().time_since_epoch().count();
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));  // read late: stamp is the send's
+  ASSERT_EQ(b->Receive(&got, 0, &info), ReceiveResult::kFrame);
+  EXPECT_GE(info.arrival_ns, before);
+  EXPECT_LE(info.arrival_ns, after);
+  EXPECT_TRUE(info.drained);
+  EXPECT_GE(info.drained_ns, after + 30000000);
+}
+
+TEST_F(UnixBusTest, AReceiverWaitingForAFrameWakesWhenItIsSent) {
+  auto a = OpenCanBus("unixbus:w");
+  auto b = OpenCanBus("unixbus:w");
+  std::thread sender([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    a->Send(Frame(0x003, 3));
+  });
+  CanFrame got;
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(b->Receive(&got, 5000), ReceiveResult::kFrame);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+  EXPECT_EQ(got, Frame(0x003, 3));
+  sender.join();
+}
+
+TEST_F(UnixBusTest, ANodeThatJoinsLaterHearsOnlyWhatIsSentAfterIt) {
+  auto a = OpenCanBus("unixbus:j");
+  a->Send(Frame(0x004, 1));
+  auto b = OpenCanBus("unixbus:j");
+  CanFrame got;
+  EXPECT_EQ(b->Receive(&got, 0), ReceiveResult::kTimeout);
+  a->Send(Frame(0x004, 2));
+  ASSERT_EQ(b->Receive(&got, 0), ReceiveResult::kFrame);
+  EXPECT_EQ(got, Frame(0x004, 2));
+}
+
+TEST(MemoryCanHub, ReceiveSaysWhenTheFrameCameAndWhetherMoreWait) {
+  MemoryCanHub hub;
+  auto a = hub.Connect();
+  auto b = hub.Connect();
+  a->Send(Frame(0x001, 1));
+  a->Send(Frame(0x001, 2));
+  CanFrame got;
+  ReceiveInfo info;
+  ASSERT_EQ(b->Receive(&got, 0, &info), ReceiveResult::kFrame);
+  EXPECT_GT(info.arrival_ns, 0);
+  EXPECT_FALSE(info.drained);
+  ASSERT_EQ(b->Receive(&got, 0, &info), ReceiveResult::kFrame);
+  EXPECT_TRUE(info.drained);
+  EXPECT_EQ(b->Receive(&got, 0, &info), ReceiveResult::kTimeout);
+  EXPECT_TRUE(info.drained);
 }
 
 TEST(CanBusSpec, NamesTransportAndRejectsUnknownOnes) {
@@ -170,6 +256,17 @@ TEST(SocketCan, BusSemanticsAndFiltersOnVcan0) {
   ASSERT_EQ(b->Receive(&got, 200), ReceiveResult::kFrame);  // the heartbeat
   ASSERT_EQ(b->Receive(&got, 200), ReceiveResult::kFrame);
   EXPECT_EQ(got, extended);
+  // The kernel's receive time, on the monotonic clock, and the queue drained behind it.
+  const auto before = std::chrono::steady_clock::now().time_since_epoch().count();
+  a->Send(Frame(0x7FF, 2));
+  const auto after = std::chrono::steady_clock::now().time_since_epoch().count();
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  ReceiveInfo info;
+  ASSERT_EQ(b->Receive(&got, 200, &info), ReceiveResult::kFrame);
+  EXPECT_EQ(got, Frame(0x7FF, 2));
+  EXPECT_GE(info.arrival_ns, before);
+  EXPECT_LE(info.arrival_ns, after + 1000000) << "stamped on arrival, not on the late read";
+  EXPECT_TRUE(info.drained);
 }
 
 TEST(CanFrameText, ErrorFramesAreDescribed) {

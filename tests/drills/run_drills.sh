@@ -6,11 +6,6 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/../lib/private_netns.sh"
 haul_private_netns run_drills "$@"
-if haul_in_private_netns; then
-  # The userspace bus is AF_UNIX datagrams; Linux queues 10 per socket by default, too few for
-  # eight controllers' cyclic frames (and a flood) on a loaded host. Per namespace.
-  sysctl -qw net.unix.max_dgram_qlen=512
-fi
 drill=$1
 shift
 [[ $# -gt 0 ]] || set -- --all

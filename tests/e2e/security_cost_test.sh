@@ -15,9 +15,6 @@ root=$(cd "$here/../.." && pwd)
 
 source "$here/../lib/private_netns.sh"
 haul_private_netns security_cost_test "$@"
-if haul_in_private_netns; then
-  sysctl -qw net.unix.max_dgram_qlen=512  # as team_run_test.sh: per namespace
-fi
 
 work=$(mktemp -d /tmp/haul-security-cost.XXXXXX)
 trap 'echo "security_cost_test: reports and logs kept in $work"' EXIT

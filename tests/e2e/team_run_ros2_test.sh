@@ -17,7 +17,6 @@ if [[ "${HAUL_IN_NETNS:-}" != 1 ]] && unshare -n true 2>/dev/null; then
 fi
 if [[ "${HAUL_IN_NETNS:-}" == 1 ]]; then
   ip link set lo up
-  sysctl -qw net.unix.max_dgram_qlen=512  # as team_run_test.sh: per namespace
   # Cyclone DDS (haul-ros2-base) discovers over multicast, as on a robot LAN; without the flag
   # on the namespace's loopback it finds the planner only seconds later.
   ip link set lo multicast on

@@ -18,10 +18,6 @@ run_userspace() {
   fi
   if [[ "${HAUL_IN_NETNS:-}" == 1 ]]; then
     ip link set lo up
-    # The userspace bus is AF_UNIX datagrams; Linux queues only 10 per socket by default, too
-    # few for eight controllers' cyclic frames on a loaded host. Per namespace, so the host's
-    # setting is left alone.
-    sysctl -qw net.unix.max_dgram_qlen=512
   fi
   "$launch" --config "$team" --scenario "$scenario" --out "$out" --bus "unixbus:e2e-$$" \
     --timeout-s 120 | tee "$out/stdout.txt"

@@ -4,18 +4,22 @@
 //   auto bus = haul::can::OpenCanBus("socketcan:vcan0", options);  // filters, buffer
 //   bus->Send(frame);                       // never blocks
 //   bus->Receive(&frame, /*timeout_ms=*/20);
+//   bus->Receive(&frame, 20, &info);        // and when it arrived, and whether more wait
 //
 // Bus names (the `spec` of OpenCanBus):
 //   socketcan:IFACE  Linux SocketCAN raw socket bound to IFACE (can0 on a robot, vcan0 in
 //                    hardware-in-the-loop tests). A bare name without a colon ("can0") means
 //                    the same.
 //   unixbus:NAME     A userspace virtual bus for hosts whose kernel has no CAN: every process
-//                    that opens the same NAME on one host is a node. Frames travel as the
-//                    16-byte Linux `struct can_frame` in AF_UNIX datagrams; each node owns a
-//                    socket file in $HAUL_UNIXBUS_DIR/NAME/ (default /tmp/haul-unixbus/NAME/)
-//                    and sends every frame to every other node's socket, so, as on a bus, every
-//                    node sees every frame except its own. A node whose queue is full loses the
-//                    frame (counted), as a slow CAN reader would. There are no error frames.
+//                    that opens the same NAME on one host is a node. The bus is one ring of
+//                    kUnixBusCapacity frames in a shared file, $HAUL_UNIXBUS_DIR/NAME/ring
+//                    (default /dev/shm/haul-unixbus/NAME/ring), which every node writes to and
+//                    reads from at its own pace, so, as on a bus, every node sees every frame
+//                    except its own, in one order, and a sender never waits for a reader. A
+//                    node that falls more than the ring behind loses the oldest frames
+//                    (counted as receive_overruns), as a CAN controller's overrun would; no
+//                    sysctl or socket queue limits it. Each frame carries the time it was put
+//                    on the bus. There are no error frames.
 //   memory           (MemoryCanHub below) an in-process bus for unit tests.
 //
 // Threading: one thread may Send while another Receives on the same bus; two threads must not
@@ -63,10 +67,27 @@ struct CanFilter {
   uint32_t mask = 0;
 };
 
+// The ring size of a unixbus: a reader may fall this many frames behind without losing any
+// (about 2 s of the simulated team's traffic under a 6000 frames/s flood).
+inline constexpr uint32_t kUnixBusCapacity = 16384;
+
 struct CanBusOptions {
   std::vector<CanFilter> filters;  // empty: receive every frame
   bool error_frames = true;        // deliver error frames (SocketCAN: CAN_ERR_MASK of all classes)
   int receive_buffer_bytes = 0;    // SO_RCVBUF; 0 keeps the system default
+};
+
+// What a Receive knows besides the frame. Times are CLOCK_MONOTONIC ns (steady_clock).
+struct ReceiveInfo {
+  // When the frame reached this node: the kernel's receive time on SocketCAN (SO_TIMESTAMPNS),
+  // the time it was put on the bus on a unixbus, the time it was queued on a MemoryCanHub.
+  // -1 when no frame was returned.
+  int64_t arrival_ns = -1;
+  // No frame was waiting behind the one returned (or none was waiting at all, on kTimeout):
+  // every frame that reached this node by `drained_ns` has been returned. A reader that has
+  // not drained cannot say that a node fell silent, only that it has not caught up.
+  bool drained = false;
+  int64_t drained_ns = -1;
 };
 
 enum class SendResult {
@@ -87,6 +108,7 @@ struct CanBusCounters {
   uint64_t send_errors = 0;
   uint64_t received = 0;
   uint64_t error_frames = 0;
+  uint64_t receive_overruns = 0;  // frames this node never read: it fell too far behind
 };
 
 class CanBus {
@@ -98,8 +120,13 @@ class CanBus {
 
   // Queues one frame for the bus without blocking.
   virtual SendResult Send(const CanFrame& frame) = 0;
-  // Waits up to `timeout_ms` (0: poll) for the next frame that passes the filters.
-  virtual ReceiveResult Receive(CanFrame* frame, int timeout_ms) = 0;
+  // Waits up to `timeout_ms` (0: poll) for the next frame that passes the filters; `info`
+  // says when it arrived and whether the queue is now empty.
+  virtual ReceiveResult Receive(CanFrame* frame, int timeout_ms, ReceiveInfo* info) = 0;
+  ReceiveResult Receive(CanFrame* frame, int timeout_ms) {
+    ReceiveInfo unused;
+    return Receive(frame, timeout_ms, &unused);
+  }
   // The bus's name as given to OpenCanBus, e.g. "socketcan:vcan0".
   virtual std::string Name() const = 0;
   // The interface name for candump-style logs ("vcan0", "unixbus:sim").
