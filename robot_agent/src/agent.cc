@@ -14,6 +14,7 @@ constexpr double kTwoPi = 6.283185307179586;
 constexpr int64_t kFlagHoldNs = 1000000000;  // transient status bits stay up this long
 constexpr int64_t kLogEveryNs = 1000000000;  // throttle for repeated warnings
 constexpr size_t kMaxLogLines = 200;
+constexpr int64_t kReaderStallMinNs = 1000000000;  // see ReaderStallNs
 
 int64_t Ns(double s) { return static_cast<int64_t>(s * 1e9); }
 double S(int64_t ns) { return static_cast<double>(ns) * 1e-9; }
@@ -107,6 +108,8 @@ class Agent::State {
     }
     Send(out, now);
   }
+
+  void OnBusDrained(int64_t drained_ns) { drained_ns_ = std::max(drained_ns_, drained_ns); }
 
   StepReport Step(int64_t now) {
     std::vector<can::CanFrame> out;
@@ -246,8 +249,9 @@ class Agent::State {
       if (!drivers_[side]->ClearWatchdogError(out)) continue;
       watchdog_cleared_[side] = true;
       drivers_[side]->Enable(out);
-      Log("", Axis(side) + " reports " + f.error_text +
-                  " (its watchdog expired while no agent fed it): errors cleared, enabling again",
+      Log("",
+          Axis(side) + " reports " + f.error_text +
+              " (its watchdog expired while no agent fed it): errors cleared, enabling again",
           now);
     }
     if (drivers_[kLeft]->feedback().enabled && drivers_[kRight]->feedback().enabled) {
@@ -343,19 +347,36 @@ class Agent::State {
     }
   }
 
-  // A silent, failing or dropped-out controller is a fault (latched).
+  // How long the CAN reader may go without draining its queue: beyond this it is stuck, and
+  // a controller's silence could go unseen.
+  int64_t ReaderStallNs() const {
+    return std::max<int64_t>(kReaderStallMinNs, 3 * Ns(robot_.agent.heartbeat_timeout_s));
+  }
+
+  // A silent, failing or dropped-out controller is a fault (latched). Silence is judged on the
+  // bus's evidence: frames count from when they arrived, and only up to the time the reader
+  // last drained its queue (OnBusDrained), so a reader that is late is not mistaken for a
+  // controller that is quiet.
   void CheckControllers(int64_t now, std::vector<can::CanFrame>* out) {
     if (bus_off_ && (fault_bits_ & msg::kFaultCanBus) == 0) {
       EnterFault(msg::kFaultCanBus, "CAN bus-off", now, out);
     }
+    if (drained_ns_ >= 0 && now - drained_ns_ > ReaderStallNs() &&
+        (fault_bits_ & msg::kFaultCanBus) == 0) {
+      EnterFault(
+          msg::kFaultCanBus,
+          "the CAN reader has not caught up with the bus for " + Fixed(S(now - drained_ns_)) + " s",
+          now, out);
+    }
     if (phase_ == Phase::kStarting) return;  // the start-up wait judges the controllers
+    const int64_t horizon = drained_ns_ < 0 ? now : std::min(now, drained_ns_);
     for (int side : {kLeft, kRight}) {
       if (estopped_[side]) continue;
       const AxisFeedback& f = drivers_[side]->feedback();
       const int64_t heard = std::max(f.last_status_ns, enable_started_ns_);
-      if (now - heard > Ns(robot_.agent.heartbeat_timeout_s)) {
+      if (horizon - heard > Ns(robot_.agent.heartbeat_timeout_s)) {
         EnterFault(kSilentBit[side],
-                   Axis(side) + " silent for " + Fixed(S(now - heard)) +
+                   Axis(side) + " silent for " + Fixed(S(horizon - heard)) +
                        " s (heartbeat_timeout_s " + Fixed(robot_.agent.heartbeat_timeout_s) + ")",
                    now, out, side);
       } else if (f.error) {
@@ -514,6 +535,7 @@ class Agent::State {
   bool healthy_idled_ = false;
   bool bus_off_ = false;
   int64_t last_bus_error_ns_ = -1;
+  int64_t drained_ns_ = -1;  // every frame that arrived by then was passed in; -1: not said
 
   AgentCounters counters_;
   std::map<std::string, Throttle> throttles_;
@@ -561,6 +583,10 @@ void Agent::OnDeadlineMissed() {
 void Agent::OnFrame(const can::CanFrame& frame, int64_t now_ns) {
   std::lock_guard<std::mutex> lock(mutex_);
   state_->OnFrame(frame, now_ns);
+}
+void Agent::OnBusDrained(int64_t drained_ns) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  state_->OnBusDrained(drained_ns);
 }
 StepReport Agent::Step(int64_t now_ns) {
   std::lock_guard<std::mutex> lock(mutex_);

@@ -222,13 +222,18 @@ class Process {
     }
   }
 
+  // Frames count from when they reached the bus, and the agent learns when the queue was
+  // drained: a reader that was not scheduled for a while is late, not deaf.
   void ReadBus() {
     can::CanFrame frame;
+    can::ReceiveInfo info;
     while (reading_) {
-      const can::ReceiveResult r = bus_->Receive(&frame, 20);
+      const can::ReceiveResult r = bus_->Receive(&frame, 20, &info);
       if (r == can::ReceiveResult::kFrame) {
-        agent_->OnFrame(frame, mono_.NowNs());
-      } else if (r == can::ReceiveResult::kError) {
+        agent_->OnFrame(frame, info.arrival_ns >= 0 ? info.arrival_ns : mono_.NowNs());
+      }
+      if (r != can::ReceiveResult::kError && info.drained) agent_->OnBusDrained(info.drained_ns);
+      if (r == can::ReceiveResult::kError) {
         Say("CAN receive: " + bus_->last_error());
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
       }

@@ -46,7 +46,8 @@ class AgentTest : public ::testing::Test {
     return o;
   }
 
-  // One control period: controllers answer, the agent reads and steps, the peer records.
+  // One control period: controllers answer, the agent reads (and says its queue is drained)
+  // and steps, the peer records.
   void Tick(int64_t dt_ns = 20 * kMs) {
     now_ += dt_ns;
     wall_.AdvanceNs(dt_ns);
@@ -55,7 +56,23 @@ class AgentTest : public ::testing::Test {
     for (const auto& f : feedback) peer_bus_->Send(f);
     can::CanFrame f;
     while (agent_bus_->Receive(&f, 0) == can::ReceiveResult::kFrame) agent_.OnFrame(f, now_);
+    agent_.OnBusDrained(now_);
+    StepAndRecord();
+  }
+  // A control period in which the agent's CAN reader is not scheduled: the controllers'
+  // frames wait in `unread` with the time they arrived.
+  void TickWithoutReading(std::vector<std::pair<can::CanFrame, int64_t>>* unread) {
+    now_ += 20 * kMs;
+    wall_.AdvanceNs(20 * kMs);
+    std::vector<can::CanFrame> feedback;
+    for (auto& a : axes_) a.Advance(now_, &feedback);
+    for (const auto& f : feedback) unread->emplace_back(f, now_);
+    agent_.OnCommand(Command(++seq_, 0.2, 0.0), now_);
+    StepAndRecord();
+  }
+  void StepAndRecord() {
     agent_.Step(now_);
+    can::CanFrame f;
     while (peer_bus_->Receive(&f, 0) == can::ReceiveResult::kFrame) {
       sent_.push_back({now_, f});
       for (auto& a : axes_) a.Handle(f);
@@ -358,6 +375,60 @@ TEST_F(AgentTest, SilentControllerIsAFaultThatStopsTheOtherWheel) {
   Drive(0.2, 0.0, 0.5);
   EXPECT_EQ(LastWheel(2), 0.0) << "the fault latches";
   EXPECT_NE(log_.find("FAULT: left motor controller (node 1) silent for"), std::string::npos)
+      << log_;
+}
+
+// The reader thread starved for 0.5 s (more than heartbeat_timeout_s 0.3 s) while the
+// controllers kept talking: the agent is behind, the controllers are not silent.
+TEST_F(AgentTest, AReaderThatIsBehindIsNotTakenForASilentController) {
+  StartAndWaitReady();
+  Drive(0.2, 0.0, 0.5);
+  std::vector<std::pair<can::CanFrame, int64_t>> unread;
+  for (int i = 0; i < 25; ++i) TickWithoutReading(&unread);
+  EXPECT_EQ(Status().fault_bits, 0u) << log_;
+  for (const auto& [frame, arrived] : unread) agent_.OnFrame(frame, arrived);  // catching up
+  agent_.OnBusDrained(now_);
+  Drive(0.2, 0.0, 0.2);
+  EXPECT_EQ(Status().fault_bits, 0u) << log_;
+  EXPECT_EQ(Status().state, msg::AgentState::kActive) << log_;
+  EXPECT_GT(LastWheel(1), 0.0);
+}
+
+// Once the reader has drained its queue, a controller that really was quiet is a fault, timed
+// from its last frame's arrival, not from when the reader got round to it.
+TEST_F(AgentTest, SilenceSeenOnceTheReaderCatchesUpCountsFromTheLastFrameHeard) {
+  StartAndWaitReady();
+  Drive(0.2, 0.0, 0.5);
+  axes_[0].SetSilent(true);
+  const int64_t silent_at = now_;
+  std::vector<std::pair<can::CanFrame, int64_t>> unread;
+  for (int i = 0; i < 20; ++i) TickWithoutReading(&unread);
+  EXPECT_EQ(Status().fault_bits, 0u) << "not judged before the reader caught up";
+  for (const auto& [frame, arrived] : unread) agent_.OnFrame(frame, arrived);
+  agent_.OnBusDrained(now_);
+  agent_.OnCommand(Command(++seq_, 0.2, 0.0), now_);
+  StepAndRecord();
+  EXPECT_NE(Status().fault_bits & msg::kFaultLeftSilent, 0u) << log_;
+  EXPECT_EQ(Status().fault_bits & msg::kFaultRightSilent, 0u) << log_;
+  EXPECT_TRUE(SentSince(silent_at, od::EncodeEstop(1)));
+  EXPECT_NE(log_.find("FAULT: left motor controller (node 1) silent for 0.4"), std::string::npos)
+      << log_;
+}
+
+// A reader that never catches up could hide a silent controller for ever: after max(1 s,
+// 3 x heartbeat_timeout_s) that is a fault of its own.
+TEST_F(AgentTest, AReaderStuckForASecondIsAFault) {
+  StartAndWaitReady();
+  Drive(0.2, 0.0, 0.5);
+  std::vector<std::pair<can::CanFrame, int64_t>> unread;
+  for (int i = 0; i < 49; ++i) TickWithoutReading(&unread);
+  EXPECT_EQ(Status().fault_bits, 0u) << log_;
+  for (int i = 0; i < 3; ++i) TickWithoutReading(&unread);
+  EXPECT_NE(Status().fault_bits & msg::kFaultCanBus, 0u) << log_;
+  EXPECT_EQ(LastWheel(1), 0.0);
+  EXPECT_EQ(LastWheel(2), 0.0);
+  EXPECT_NE(log_.find("FAULT: the CAN reader has not caught up with the bus for 1.0"),
+            std::string::npos)
       << log_;
 }
 

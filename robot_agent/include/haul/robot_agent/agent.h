@@ -7,7 +7,8 @@
 //   haul::agent::Agent agent(robot, bus, wall_clock);
 //   agent.Start(now);                           // Set_Controller_Mode, CLOSED_LOOP_CONTROL
 //   agent.OnCommand(command, now);              // from the DDS reader (any thread)
-//   agent.OnFrame(frame, now);                  // from the CAN reader (any thread)
+//   agent.OnFrame(frame, arrival);              // from the CAN reader (any thread)
+//   agent.OnBusDrained(drained);                // from the CAN reader, when its queue is empty
 //   agent.Step(now);                            // once per control period, and on a command
 //
 // What it guarantees (robot_agent/README.md has the whole contract):
@@ -22,7 +23,11 @@
 //   next fresh command re-enables them (bounded by agent.start_timeout_s).
 // - A controller that stays silent for agent.heartbeat_timeout_s, reports an error or leaves
 //   closed-loop control is a fault: it gets an Estop, the other wheel is commanded to zero and
-//   idled after agent.idle_timeout_s. Faults latch until the agent restarts.
+//   idled after agent.idle_timeout_s. Faults latch until the agent restarts. Silence is judged
+//   on the bus's evidence: a frame counts from when it arrived (the time OnFrame is given), and
+//   only up to the last time the reader drained its queue (OnBusDrained), so a reader that is
+//   behind is never taken for a silent controller. A reader that has not drained for
+//   max(1 s, 3 x heartbeat_timeout_s) is itself a fault (FAULT_CAN_BUS).
 // Nothing here throws after construction. All methods are thread-safe.
 
 #include <cstdint>
@@ -85,7 +90,11 @@ class Agent {
   // a stale command at once.
   void OnPlannerLiveliness(int alive_writers, int64_t now_ns);
   void OnDeadlineMissed();
-  void OnFrame(const can::CanFrame& frame, int64_t now_ns);
+  // `arrival_ns`: when the frame reached the bus (can::ReceiveInfo::arrival_ns), monotonic.
+  void OnFrame(const can::CanFrame& frame, int64_t arrival_ns);
+  // Every frame that arrived by `drained_ns` has been passed to OnFrame (can::ReceiveInfo).
+  // Without calls, silence is judged up to Step's `now_ns` (tests that drive time by hand).
+  void OnBusDrained(int64_t drained_ns);
   StepReport Step(int64_t now_ns);
   // Shutdown: zero speed, then idle, on every axis not already estopped.
   void Stop(int64_t now_ns);
