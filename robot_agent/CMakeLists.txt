@@ -31,6 +31,7 @@ haul_warnings(haul_robot_agent)
 # haul-agent: the process (DDS, CAN reader thread, control loop, sd_notify, CLI).
 add_library(haul_agent_runtime STATIC
   src/cli.cc
+  src/realtime.cc
   src/runner.cc
 )
 target_include_directories(haul_agent_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -46,7 +46,7 @@ CanConfig ParseCan(const YamlNode& n) {
 
 AgentSettings ParseAgent(const YamlNode& n) {
   n.ExpectKeys({"control_rate_hz", "max_wheel_accel_radps2", "stop_ramp_s", "idle_timeout_s",
-                "heartbeat_timeout_s", "start_timeout_s"});
+                "heartbeat_timeout_s", "start_timeout_s", "realtime_priority", "lock_memory"});
   AgentSettings a;
   a.control_rate_hz = n.PositiveNumberOr("control_rate_hz", a.control_rate_hz);
   a.max_wheel_accel_radps2 = n.PositiveNumberOr("max_wheel_accel_radps2", a.max_wheel_accel_radps2);
@@ -54,6 +54,15 @@ AgentSettings ParseAgent(const YamlNode& n) {
   a.idle_timeout_s = n.PositiveNumberOr("idle_timeout_s", a.idle_timeout_s);
   a.heartbeat_timeout_s = n.PositiveNumberOr("heartbeat_timeout_s", a.heartbeat_timeout_s);
   a.start_timeout_s = n.PositiveNumberOr("start_timeout_s", a.start_timeout_s);
+  if (const auto p = n.OptionalChild("realtime_priority")) {
+    const int64_t v = p->AsInteger();
+    if (v < 0 || v > 99) {
+      p->Fail("expected 0 (normal scheduling) or a SCHED_FIFO priority 1..99, got " +
+              p->Describe());
+    }
+    a.realtime_priority = static_cast<int>(v);
+  }
+  a.lock_memory = n.BoolOr("lock_memory", a.lock_memory);
   return a;
 }
 

@@ -76,6 +76,9 @@ robots:                         # one entry per robot; ids unique, >= 1
       idle_timeout_s: 5.0       # > cmd_timeout_s + stop_ramp_s; no command this long: axes IDLE
       heartbeat_timeout_s: 0.3  # 2 periods..2 s; a controller silent this long is a fault
       start_timeout_s: 3.0      # <= 60; bounded wait for CLOSED_LOOP_CONTROL at start
+      realtime_priority: 0      # 0: normal; 1..99: control loop and CAN reader at SCHED_FIFO
+                                #   (needs the unit's LimitRTPRIO=, or root; else a warning)
+      lock_memory: false        # mlockall (needs LimitMEMLOCK=infinity, or root; else a warning)
   - id: 2
     mocap_body: robot2
     formation: {x_m: -1.0, y_m: 1.0}

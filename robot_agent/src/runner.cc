@@ -19,6 +19,7 @@
 #include "haul/common/yaml_config.h"
 #include "haul/idl/topics.h"
 #include "haul/robot_agent/agent.h"
+#include "realtime.h"
 
 namespace haul::agent {
 namespace {
@@ -71,7 +72,7 @@ bool Load(const CliOptions& o, Loaded* loaded, std::ostream& err) {
 std::string DescribeTransport(const std::string& spec) {
   const can::CanBusSpec s = can::ParseCanBusSpec(spec);
   if (s.transport == "socketcan") return "SocketCAN raw socket on " + s.name;
-  return "userspace virtual bus '" + s.name + "' (AF_UNIX datagrams, no kernel CAN)";
+  return "userspace virtual bus '" + s.name + "' (a shared-memory ring, no kernel CAN)";
 }
 
 int64_t Percentile(std::vector<int64_t> v, double q) {
@@ -112,7 +113,13 @@ class Process {
         {msg::RobotCommandTopic(r.id)}, events);
     Say("command reader QoS: " + commands.QosSummary() + "; " + participant.SecuritySummary());
 
-    std::thread reader([this] { ReadBus(); });
+    // After the participant: its threads keep the normal policy (they do not inherit ours).
+    if (r.agent.lock_memory) Warn("agent.lock_memory", LockMemory(), "memory locked");
+    std::thread reader([this] {
+      RealTimeThread("CAN reader");
+      ReadBus();
+    });
+    RealTimeThread("control loop");
     const int status_code = Loop(status);
     reading_ = false;
     reader.join();
@@ -238,6 +245,19 @@ class Process {
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
       }
     }
+  }
+
+  // The calling thread at agent.realtime_priority, if the team file asks for it.
+  void RealTimeThread(const std::string& which) {
+    const int priority = loaded_.robot.agent.realtime_priority;
+    if (priority == 0) return;
+    const std::string why_not = UseFifoScheduling(priority);
+    Warn("agent.realtime_priority", why_not.empty() ? "" : which + " thread: " + why_not,
+         which + " thread at SCHED_FIFO priority " + std::to_string(priority));
+  }
+  // "key: done" when `why_not` is empty, else a warning: the agent goes on without it.
+  void Warn(const std::string& key, const std::string& why_not, const std::string& done) const {
+    Say(why_not.empty() ? key + ": " + done : "warning: " + key + ": " + why_not);
   }
 
   void PrintLog() {

@@ -41,6 +41,12 @@ if(HAUL_BUILD_TESTS)
             ${HAUL_AGENT_SYSTEMD_ARGS})
   set_tests_properties(agent_stop_motors_test PROPERTIES TIMEOUT 60
     LABELS "integration;agent;systemd")
+  # agent.realtime_priority and agent.lock_memory: used where allowed, warned about where not.
+  add_test(NAME agent_realtime_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/agent_systemd_test.sh realtime
+            ${HAUL_AGENT_SYSTEMD_ARGS})
+  set_tests_properties(agent_realtime_test PROPERTIES TIMEOUT 60
+    LABELS "integration;agent;systemd")
 
   # The transports' unit tests again where SocketCAN is real (vcan0); the SocketCAN case fails
   # there rather than skip.

@@ -8,6 +8,11 @@
 #   stop-after-crash   the agent is killed (SIGKILL) while the wheels turn; the controllers keep
 #                      their last setpoint; `haul-agent --stop-motors` (the unit's
 #                      ExecStopPost=) then sends zero speed and idle to both.
+#   realtime           agent.realtime_priority 20 and agent.lock_memory: as root, the control
+#                      loop and CAN reader threads (two, and only those) run SCHED_FIFO 20 and
+#                      the memory is locked; without CAP_SYS_NICE, CAP_IPC_LOCK and with
+#                      RLIMIT_RTPRIO 0 (a unit without LimitRTPRIO=), the agent warns, naming
+#                      the key and the unit setting, and runs its axes as without.
 #   usage: agent_systemd_test.sh MODE HAUL_AGENT HAUL_ODRIVE_PEER HAUL_SECURITY_PROBE PROFILES
 # Inside a private network namespace when it may; each mode stops by itself within 40 s.
 set -euo pipefail
@@ -129,6 +134,44 @@ case $mode in
         "$work/peer.log" | grep -q . || fail "no Set_Axis_State IDLE to node $node"
     done
     ;;
-  *) echo "usage: agent_systemd_test.sh watchdog|stop-after-crash ..." >&2; exit 2 ;;
+  realtime)
+    sed -i 's|start_timeout_s: 3.0}|start_timeout_s: 3.0, realtime_priority: 20, lock_memory: true}|' \
+      "$work/team.yaml"
+    grep -q "realtime_priority: 20" "$work/team.yaml" || fail "could not set the switches"
+    up() { for _ in $(seq 100); do grep -q "closed-loop control after" "$1" && return 0; sleep 0.1; done; return 1; }
+    # FIFO threads of the agent: field 41 of /proc/PID/task/TID/stat is the policy (1: FIFO).
+    fifo_threads() { awk '{sub(/.*\) /, ""); if ($39 == 1) n++} END {print n + 0}' /proc/"$1"/task/*/stat; }
+    start_peer rt-allowed
+    start_agent "$work/agent.log"
+    up "$work/agent.log" || fail "the axes did not come up with the switches on"
+    cat "$work/agent.log"
+    grep -q "agent.realtime_priority: control loop thread at SCHED_FIFO priority 20" "$work/agent.log" ||
+      fail "the control loop did not say it runs at SCHED_FIFO 20"
+    grep -q "agent.realtime_priority: CAN reader thread at SCHED_FIFO priority 20" "$work/agent.log" ||
+      fail "the CAN reader did not say it runs at SCHED_FIFO 20"
+    grep -q "agent.lock_memory: memory locked" "$work/agent.log" || fail "memory was not locked"
+    n=$(fifo_threads "$agent_pid")
+    echo "SCHED_FIFO threads: $n of $(ls /proc/$agent_pid/task | wc -l)"
+    [[ $n == 2 ]] || fail "expected the 2 agent threads at SCHED_FIFO, not $n (Fast DDS's stay normal)"
+    grep -E "^VmLck:" /proc/"$agent_pid"/status
+    [[ $(awk '/^VmLck:/ {print $2}' /proc/"$agent_pid"/status) -gt 0 ]] || fail "VmLck is 0"
+    kill -TERM "$agent_pid"; wait "$agent_pid" || fail "the agent did not exit 0 on SIGTERM"
+    kill "$peer_pid" 2>/dev/null || true; wait "$peer_pid" 2>/dev/null || true
+    # Not allowed: no capabilities for it, RLIMIT_RTPRIO 0, RLIMIT_MEMLOCK 64 KiB.
+    start_peer rt-refused
+    env -- setpriv --bounding-set=-sys_nice,-ipc_lock --inh-caps=-sys_nice,-ipc_lock -- \
+      prlimit --rtprio=0 --memlock=65536 -- \
+      "$agent" --config "$work/team.yaml" --robot 1 --can "$bus" >"$work/agent.log" 2>&1 &
+    agent_pid=$!
+    up "$work/agent.log" || fail "without the rights the agent did not bring its axes up"
+    cat "$work/agent.log"
+    grep -q "warning: agent.realtime_priority: control loop thread: SCHED_FIFO priority 20 refused (Operation not permitted; RLIMIT_RTPRIO is 0): allow it with LimitRTPRIO=20" \
+      "$work/agent.log" || fail "no warning naming agent.realtime_priority and LimitRTPRIO="
+    grep -q "warning: agent.lock_memory: memory not locked: RLIMIT_MEMLOCK is 65536 bytes" \
+      "$work/agent.log" || fail "no warning naming agent.lock_memory and its limit"
+    [[ $(fifo_threads "$agent_pid") == 0 ]] || fail "a thread runs at SCHED_FIFO without the rights"
+    kill -TERM "$agent_pid"; wait "$agent_pid" || fail "the agent did not exit 0 on SIGTERM"
+    ;;
+  *) echo "usage: agent_systemd_test.sh watchdog|stop-after-crash|realtime ..." >&2; exit 2 ;;
 esac
 echo "agent_systemd_test ($mode): PASSED"

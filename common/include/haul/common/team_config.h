@@ -48,6 +48,11 @@ struct AgentSettings {
   double idle_timeout_s = 5.0;           // no command for this long: axes to IDLE
   double heartbeat_timeout_s = 0.3;      // controller heartbeat missing this long: fault
   double start_timeout_s = 3.0;          // bounded wait for CLOSED_LOOP_CONTROL at start
+  // 0: normal scheduling. 1..99: the control loop and CAN reader threads at SCHED_FIFO of this
+  // priority, when the process may (root, or the unit's LimitRTPRIO=); else a warning.
+  int realtime_priority = 0;
+  bool lock_memory =
+      false;  // mlockall when the process may (LimitMEMLOCK=infinity); else a warning
 };
 
 struct RobotConfig {
@@ -83,7 +88,7 @@ struct Obstacle {
 // What haul-planner does when a robot is lost (liveliness, status timeout or a fault bit):
 // stop the team and exit, or stop, drop the robot, re-measure the formation and continue.
 enum class RobotLossPolicy : uint32_t { kStop = 0, kReplan = 1, kWait = 2 };
-const char* ToString(RobotLossPolicy policy);  // "stop", "replan", "wait"
+const char* ToString(RobotLossPolicy policy);                       // "stop", "replan", "wait"
 bool FromString(const std::string& text, RobotLossPolicy* policy);  // false: no such policy
 
 struct PlannerSettings {
