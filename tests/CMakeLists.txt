@@ -6,9 +6,14 @@ target_link_libraries(haul_dds_smoke PRIVATE haul::idl haul::common)
 haul_warnings(haul_dds_smoke)
 
 # Long-lived participants hearing a restarted one (tests/dds_rematch/main.cc).
+# Child processes a test driver reads line by line (the two tools below).
+add_library(haul_test_children STATIC lib/children.cc)
+target_include_directories(haul_test_children PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+haul_warnings(haul_test_children)
+
 add_executable(haul_dds_rematch dds_rematch/main.cc)
 set_target_properties(haul_dds_rematch PROPERTIES OUTPUT_NAME haul-dds-rematch)
-target_link_libraries(haul_dds_rematch PRIVATE haul::idl haul::common)
+target_link_libraries(haul_dds_rematch PRIVATE haul::idl haul::common haul_test_children)
 haul_warnings(haul_dds_rematch)
 
 if(HAUL_BUILD_TESTS)

@@ -3,6 +3,7 @@
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -56,6 +57,53 @@ void AddSecurityProperties(const SecurityFiles& files, fdds::DomainParticipantQo
   }
 }
 
+std::string PrefixText(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
+  std::ostringstream out;
+  out << prefix;
+  return out.str();
+}
+
+// Forwards the participant-level events haul asks for; ignores the rest.
+class ParticipantListener final : public fdds::DomainParticipantListener {
+ public:
+  explicit ParticipantListener(ParticipantEvents events) : events_(std::move(events)) {}
+
+  void on_participant_discovery(
+      fdds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Info = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    if (!events_.on_participant || info.status == Info::CHANGED_QOS_PARTICIPANT) return;
+    Guard([&] {
+      events_.on_participant(PrefixText(info.info.m_guid.guidPrefix),
+                             info.info.m_participantName.to_string(),
+                             info.status == Info::DISCOVERED_PARTICIPANT);
+    });
+  }
+
+  void onParticipantAuthentication(
+      fdds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    using Info = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo;
+    if (!events_.on_authentication) return;
+    Guard([&] {
+      events_.on_authentication(PrefixText(info.guid.guidPrefix),
+                                info.status == Info::AUTHORIZED_PARTICIPANT);
+    });
+  }
+
+  bool wanted() const { return events_.on_participant || events_.on_authentication; }
+
+ private:
+  template <class F>
+  static void Guard(F&& f) {
+    try {
+      f();
+    } catch (...) {
+    }
+  }
+  ParticipantEvents events_;
+};
+
 }  // namespace
 
 class Participant::Impl {
@@ -89,7 +137,11 @@ class Participant::Impl {
       }
       AddSecurityProperties(files_, &qos);
     }
-    participant_ = factory->create_participant(options.domain_id, qos);
+    listener_ = std::make_unique<ParticipantListener>(options.events);
+    participant_ = listener_->wanted()
+                       ? factory->create_participant(options.domain_id, qos, listener_.get(),
+                                                     fdds::StatusMask::none())
+                       : factory->create_participant(options.domain_id, qos);
     if (participant_ == nullptr && security_.enabled) {
       throw DdsError("dds: Fast DDS refused a secure participant on domain " +
                      std::to_string(options.domain_id) + " as role '" + security_.role +
@@ -109,9 +161,12 @@ class Participant::Impl {
   }
 
   ~Impl() {
+    participant_->set_listener(nullptr);
     participant_->delete_contained_entities();
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
+
+  std::string GuidPrefix() const { return PrefixText(participant_->guid().guidPrefix); }
 
   // Registers the type once and returns the topic, creating it on first use.
   fdds::Topic* TopicFor(const std::string& name, std::unique_ptr<fdds::TopicDataType> type) {
@@ -157,6 +212,7 @@ class Participant::Impl {
   SecurityOptions security_;
   SecurityFiles files_;
   Grant grant_;
+  std::unique_ptr<ParticipantListener> listener_;  // outlives participant_
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
@@ -169,6 +225,7 @@ Participant::Participant(const ParticipantOptions& options)
 Participant::~Participant() = default;
 const std::string& Participant::profiles_file() const { return impl_->profiles_file(); }
 const SecurityOptions& Participant::security() const { return impl_->security(); }
+std::string Participant::GuidPrefix() const { return impl_->GuidPrefix(); }
 std::string Participant::SecuritySummary() const {
   const SecurityOptions& s = security();
   return s.enabled ? "DDS Security on, as " + s.role + " (" + s.dir + ")" : "DDS Security off";

@@ -20,10 +20,7 @@
 // Output of the driver: one line per restart, then a table; exit 0 when every restart passed,
 // 1 otherwise, 2 on bad arguments.
 
-#include <poll.h>
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -42,6 +39,7 @@
 
 #include "haul/common/clock.h"
 #include "haul/idl/topics.h"
+#include "lib/children.h"
 
 namespace {
 
@@ -196,52 +194,15 @@ int RunPeer(const Args& args) {
 
 // ---- driver -----------------------------------------------------------------------------------
 
-struct Child {
-  pid_t pid = -1;
-  int out_fd = -1;
-  std::string buffer;
-};
+using haul::testing::Child;
+using haul::testing::StopChild;
 
-// Starts `self --peer peer-<index> --incarnation K ...` with its stdout on a pipe.
+// Starts `self --peer peer-<index> --incarnation K ...`.
 Child StartPeer(const std::string& self, const Args& args, int index, int incarnation) {
-  int fds[2];
-  if (pipe(fds) != 0) {
-    std::perror("haul-dds-rematch: pipe");
-    std::exit(1);
-  }
-  const std::vector<std::string> argv_s = {self,
-                                           "--peer",
-                                           "peer-" + std::to_string(index),
-                                           "--incarnation",
-                                           std::to_string(incarnation),
-                                           "--profiles",
-                                           args.profiles,
-                                           "--participant-profile",
-                                           args.participant_profile,
-                                           "--domain",
-                                           std::to_string(args.domain_id)};
-  const pid_t pid = fork();
-  if (pid == 0) {
-    dup2(fds[1], STDOUT_FILENO);
-    close(fds[0]);
-    close(fds[1]);
-    std::vector<char*> argv;
-    for (const std::string& s : argv_s) argv.push_back(const_cast<char*>(s.c_str()));
-    argv.push_back(nullptr);
-    execv(self.c_str(), argv.data());
-    std::perror("haul-dds-rematch: exec");
-    _exit(127);
-  }
-  close(fds[1]);
-  return {pid, fds[0], ""};
-}
-
-void StopChild(Child* c, int sig) {
-  if (c->pid <= 0) return;
-  kill(c->pid, sig);
-  waitpid(c->pid, nullptr, 0);
-  close(c->out_fd);
-  c->pid = -1;
+  return haul::testing::StartChild(
+      {self, "--peer", "peer-" + std::to_string(index), "--incarnation",
+       std::to_string(incarnation), "--profiles", args.profiles, "--participant-profile",
+       args.participant_profile, "--domain", std::to_string(args.domain_id)});
 }
 
 struct Heard {
@@ -251,32 +212,20 @@ struct Heard {
   int64_t mono_ns;
 };
 
-// Reads whatever the peers wrote within `timeout_ms`; appends complete lines as events.
+// Reads whatever the peers wrote within `timeout_ms`; appends their events.
 void Drain(std::vector<Child>* peers, int timeout_ms, std::vector<Heard>* out) {
-  std::vector<pollfd> fds;
-  for (const Child& c : *peers) fds.push_back({c.out_fd, POLLIN, 0});
-  if (poll(fds.data(), fds.size(), timeout_ms) <= 0) return;
-  for (size_t i = 0; i < fds.size(); ++i) {
-    if ((fds[i].revents & (POLLIN | POLLHUP)) == 0) continue;
-    char chunk[4096];
-    const ssize_t n = read(fds[i].fd, chunk, sizeof(chunk));
-    if (n <= 0) continue;
-    Child& c = (*peers)[i];
-    c.buffer.append(chunk, static_cast<size_t>(n));
-    for (size_t eol; (eol = c.buffer.find('\n')) != std::string::npos;) {
-      std::istringstream line(c.buffer.substr(0, eol));
-      c.buffer.erase(0, eol + 1);
-      std::string tag;
-      Heard h{static_cast<int>(i), "", "", 0, 0};
-      long long ns = 0;
-      if (line >> tag >> h.kind >> h.from >> h.incarnation >> ns &&
-          (tag == "heard" || tag == "ready")) {
-        h.mono_ns = ns;
-        if (tag == "ready") h.kind = "ready";
-        out->push_back(h);
-      }
+  haul::testing::ReadLines(peers, timeout_ms, [out](size_t i, const std::string& text) {
+    std::istringstream line(text);
+    std::string tag;
+    Heard h{static_cast<int>(i), "", "", 0, 0};
+    long long ns = 0;
+    if (line >> tag >> h.kind >> h.from >> h.incarnation >> ns &&
+        (tag == "heard" || tag == "ready")) {
+      h.mono_ns = ns;
+      if (tag == "ready") h.kind = "ready";
+      out->push_back(h);
     }
-  }
+  });
 }
 
 // The latest time by which every (listener, sender) pair asked for was heard on every kind,
@@ -451,13 +400,6 @@ int RunDriver(const std::string& self, const Args& args) {
   return Summarize(args, results) ? 0 : 1;
 }
 
-std::string SelfPath(const char* argv0) {
-  char path[4096];
-  const ssize_t n = readlink("/proc/self/exe", path, sizeof(path) - 1);
-  if (n <= 0) return argv0;
-  return std::string(path, static_cast<size_t>(n));
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -465,7 +407,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   try {
-    return args.peer.empty() ? RunDriver(SelfPath(argv[0]), args) : RunPeer(args);
+    return args.peer.empty() ? RunDriver(haul::testing::SelfPath(argv[0]), args) : RunPeer(args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "haul-dds-rematch: %s\n", e.what());
     return 1;

@@ -6,6 +6,12 @@ set_target_properties(haul_security_probe PROPERTIES OUTPUT_NAME haul-security-p
 target_link_libraries(haul_security_probe PRIVATE haul::idl haul::common)
 haul_warnings(haul_security_probe)
 
+# Secure team starts, timed: every participant authenticated and every topic heard.
+add_executable(haul_secure_start secure_start.cc)
+set_target_properties(haul_secure_start PROPERTIES OUTPUT_NAME haul-secure-start)
+target_link_libraries(haul_secure_start PRIVATE haul::idl haul::common haul_test_children)
+haul_warnings(haul_secure_start)
+
 if(HAUL_BUILD_TESTS)
   # Who may drive robot 1 and publish mocap with DDS Security on (no certificate, robot 3's
   # certificate with its own, a rogue CA's and self-signed permissions; the planner as the

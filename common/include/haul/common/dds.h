@@ -15,6 +15,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace eprosima::fastdds::dds {
 class TopicDataType;
@@ -45,6 +46,18 @@ struct SecurityOptions {
   bool check_files = true;
 };
 
+// What a participant learns of the others (Fast DDS's participant listener); each callback is
+// optional and runs on a Fast DDS thread (short, must not throw). A remote participant is
+// named by its GUID prefix ("1.f.7f.1.8c.44.97.28.0.0.0.0").
+struct ParticipantEvents {
+  // A remote participant was discovered (alive true) or is gone (alive false: removed, or its
+  // lease expired). With DDS Security on, Fast DDS reports discovery after authentication.
+  std::function<void(const std::string& guid_prefix, const std::string& name, bool alive)>
+      on_participant;
+  // DDS Security: a remote participant's handshake ended, authorized or not.
+  std::function<void(const std::string& guid_prefix, bool authorized)> on_authentication;
+};
+
 struct ParticipantOptions {
   uint32_t domain_id = 0;
   // XML profiles file. Empty: use $HAUL_DDS_PROFILES if set, else Fast DDS defaults (with a
@@ -57,6 +70,7 @@ struct ParticipantOptions {
   // controlled (Fast DDS's builtin PKI-DH, Access-Permissions and AES-GCM-GMAC plugins), with
   // the role's files checked first (CheckSecurityFiles).
   SecurityOptions security;
+  ParticipantEvents events;
 };
 
 class Participant {
@@ -75,6 +89,8 @@ class Participant {
   const SecurityOptions& security() const;
   // For the log at start: "DDS Security on, as planner (/etc/haul/security)" or "... off".
   std::string SecuritySummary() const;
+  // This participant's GUID prefix, as ParticipantEvents names others.
+  std::string GuidPrefix() const;
 
   class Impl;
   Impl& impl() { return *impl_; }
