@@ -3,6 +3,7 @@ add_library(haul_common
   src/clock.cc
   src/yaml_config.cc
   src/dds.cc
+  src/handshake_watch.cc
   src/dds_security.cc
   src/team_config.cc
   src/diff_drive.cc
@@ -12,6 +13,8 @@ target_include_directories(haul_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_link_libraries(haul_common PRIVATE yaml-cpp fastrtps fastcdr OpenSSL::Crypto)
 haul_warnings(haul_common)
 
+haul_add_test(common_handshake_watch_test SOURCES test/handshake_watch_test.cc LIBS haul::common)
+target_include_directories(common_handshake_watch_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 haul_add_test(common_se2_test SOURCES test/se2_test.cc LIBS haul::common)
 haul_add_test(common_clock_test SOURCES test/clock_test.cc LIBS haul::common)
 haul_add_test(common_yaml_config_test SOURCES test/yaml_config_test.cc LIBS haul::common)

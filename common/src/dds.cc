@@ -13,16 +13,23 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <climits>
+#include <condition_variable>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <shared_mutex>
 #include <sstream>
+#include <thread>
 #include <utility>
+#include <vector>
 
+#include "handshake_watch.h"
 #include "haul/common/dds_security.h"
 
 namespace haul::dds {
@@ -63,35 +70,36 @@ std::string PrefixText(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
   return out.str();
 }
 
-// Forwards the participant-level events haul asks for; ignores the rest.
+// Forwards the participant-level events to haul's callbacks and the handshake watch.
 class ParticipantListener final : public fdds::DomainParticipantListener {
  public:
-  explicit ParticipantListener(ParticipantEvents events) : events_(std::move(events)) {}
+  ParticipantListener(ParticipantEvents events, internal::HandshakeWatch* watch)
+      : events_(std::move(events)), watch_(watch) {}
 
   void on_participant_discovery(
       fdds::DomainParticipant*,
       eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using Info = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
-    if (!events_.on_participant || info.status == Info::CHANGED_QOS_PARTICIPANT) return;
-    Guard([&] {
-      events_.on_participant(PrefixText(info.info.m_guid.guidPrefix),
-                             info.info.m_participantName.to_string(),
-                             info.status == Info::DISCOVERED_PARTICIPANT);
-    });
+    if (info.status == Info::CHANGED_QOS_PARTICIPANT) return;
+    const std::string prefix = PrefixText(info.info.m_guid.guidPrefix);
+    const std::string name = info.info.m_participantName.to_string();
+    const bool alive = info.status == Info::DISCOVERED_PARTICIPANT;
+    watch_->OnParticipant(prefix, name, alive);
+    if (events_.on_participant) Guard([&] { events_.on_participant(prefix, name, alive); });
   }
 
   void onParticipantAuthentication(
       fdds::DomainParticipant*,
       eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
     using Info = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo;
-    if (!events_.on_authentication) return;
-    Guard([&] {
-      events_.on_authentication(PrefixText(info.guid.guidPrefix),
-                                info.status == Info::AUTHORIZED_PARTICIPANT);
-    });
+    const std::string prefix = PrefixText(info.guid.guidPrefix);
+    const bool authorized = info.status == Info::AUTHORIZED_PARTICIPANT;
+    watch_->OnAuthentication(prefix, authorized,
+                             std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                 std::chrono::steady_clock::now().time_since_epoch())
+                                 .count());
+    if (events_.on_authentication) Guard([&] { events_.on_authentication(prefix, authorized); });
   }
-
-  bool wanted() const { return events_.on_participant || events_.on_authentication; }
 
  private:
   template <class F>
@@ -102,96 +110,83 @@ class ParticipantListener final : public fdds::DomainParticipantListener {
     }
   }
   ParticipantEvents events_;
+  internal::HandshakeWatch* watch_;
 };
 
 }  // namespace
 
+// What a participant re-creates when it starts afresh: a writer or a reader of its.
+class Endpoint {
+ public:
+  virtual ~Endpoint() = default;
+  virtual void Make() = 0;  // creates the Fast DDS entity; throws DdsError
+  virtual void Drop() = 0;  // deletes it
+};
+
 class Participant::Impl {
  public:
-  explicit Impl(const ParticipantOptions& options) {
-    profiles_file_ = options.profiles_file;
-    if (profiles_file_.empty()) {
+  explicit Impl(const ParticipantOptions& options)
+      : options_(options),
+        watch_({options.security.stuck_handshake_s, options.security.watch_prefix}),
+        listener_(options.events, &watch_) {
+    if (options_.profiles_file.empty()) {
       const char* env = std::getenv("HAUL_DDS_PROFILES");
-      if (env != nullptr) profiles_file_ = env;
+      if (env != nullptr) options_.profiles_file = env;
     }
-    auto* factory = fdds::DomainParticipantFactory::get_instance();
-    fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
-    if (profiles_file_.empty()) {
-      std::cerr << "haul: no DDS profiles file given (set --dds-profiles or HAUL_DDS_PROFILES); "
-                   "using Fast DDS defaults\n";
-    } else {
-      LoadProfiles(factory);
-      if (factory->get_participant_qos_from_profile(options.participant_profile, qos) !=
-          ReturnCode_t::RETCODE_OK) {
-        throw DdsError(profiles_file_ + ": no participant profile '" + options.participant_profile +
-                       "' in this file");
-      }
-    }
-    if (!options.name.empty()) qos.name(options.name);
-    security_ = options.security;
-    if (security_.enabled) {
-      files_ = SecurityFilesFor(security_.dir, security_.role);
-      if (security_.check_files) {
-        grant_ = CheckSecurityFiles(files_, static_cast<int64_t>(std::time(nullptr)));
-        CheckDomain(files_, grant_, options.domain_id);
-      }
-      AddSecurityProperties(files_, &qos);
-    }
-    listener_ = std::make_unique<ParticipantListener>(options.events);
-    participant_ = listener_->wanted()
-                       ? factory->create_participant(options.domain_id, qos, listener_.get(),
-                                                     fdds::StatusMask::none())
-                       : factory->create_participant(options.domain_id, qos);
-    if (participant_ == nullptr && security_.enabled) {
-      throw DdsError("dds: Fast DDS refused a secure participant on domain " +
-                     std::to_string(options.domain_id) + " as role '" + security_.role +
-                     "' (files in " + security_.dir + ")" +
-                     (security_.check_files ? ", although haul's checks of them passed" : "") +
-                     "; Fast DDS's log above may say more");
-    }
-    if (participant_ == nullptr) {
-      throw DdsError("dds: cannot create a participant on domain " +
-                     std::to_string(options.domain_id));
-    }
-    publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-    subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-    if (publisher_ == nullptr || subscriber_ == nullptr) {
-      throw DdsError("dds: cannot create the publisher or subscriber");
+    qos_ = LoadQos();
+    if (options_.security.enabled) SetUpSecurity();
+    CreateParticipant();
+    if (options_.security.enabled && options_.security.stuck_handshake_s > 0) {
+      watcher_ = std::thread([this] { WatchHandshakes(); });
     }
   }
 
   ~Impl() {
-    participant_->set_listener(nullptr);
-    participant_->delete_contained_entities();
-    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    {
+      std::lock_guard<std::mutex> lock(stop_mutex_);
+      stopping_ = true;
+    }
+    stop_cv_.notify_all();
+    if (watcher_.joinable()) watcher_.join();
+    DeleteParticipant();
   }
 
-  std::string GuidPrefix() const { return PrefixText(participant_->guid().guidPrefix); }
+  std::string GuidPrefix() const {
+    std::shared_lock<std::shared_mutex> lock(entities_);
+    return PrefixText(participant_->guid().guidPrefix);
+  }
+  uint32_t restarts() const { return restarts_.load(); }
 
-  // Registers the type once and returns the topic, creating it on first use.
-  fdds::Topic* TopicFor(const std::string& name, std::unique_ptr<fdds::TopicDataType> type) {
-    std::lock_guard<std::mutex> lock(mutex_);
+  // Held shared by every use of an entity, exclusively while they are re-created.
+  std::shared_mutex& entities() { return entities_; }
+
+  // Registers the type once and creates the topic on first use; the caller holds entities()
+  // exclusively. The type support stays for re-creations.
+  fdds::TypeSupport TopicFor(const std::string& name, std::unique_ptr<fdds::TopicDataType> type) {
     auto it = topics_.find(name);
-    if (it != topics_.end()) return it->second;
-    fdds::TypeSupport support(type.release());
-    const std::string type_name = support.get_type_name();
-    if (participant_->find_type(type_name).empty()) support.register_type(participant_);
-    fdds::Topic* topic = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
-    if (topic == nullptr) throw DdsError("dds: cannot create topic '" + name + "'");
-    topics_[name] = topic;
-    return topic;
+    if (it == topics_.end()) {
+      it = topics_.emplace(name, TopicEntry{fdds::TypeSupport(type.release()), nullptr}).first;
+      CreateTopic(name, &it->second);
+    }
+    return it->second.support;
+  }
+  fdds::Topic* topic(const std::string& name) { return topics_.at(name).topic; }
+  void Register(Endpoint* e) { endpoints_.push_back(e); }
+  void Unregister(Endpoint* e) {
+    endpoints_.erase(std::remove(endpoints_.begin(), endpoints_.end(), e), endpoints_.end());
   }
 
-  const std::string& profiles_file() const { return profiles_file_; }
-  const SecurityOptions& security() const { return security_; }
+  const std::string& profiles_file() const { return options_.profiles_file; }
+  const SecurityOptions& security() const { return options_.security; }
   // Why an entity on `topic` may have been refused: this role's permissions do not cover it.
   std::string PermissionHint(const std::string& topic, bool publish) const {
-    if (!security_.enabled || !security_.check_files) return "";
+    const SecurityOptions& sec = options_.security;
+    if (!sec.enabled || !sec.check_files) return "";
     const std::vector<std::string>& allowed = publish ? grant_.publish : grant_.subscribe;
     if (GrantCovers(allowed, topic)) return "";
     std::string list;
     for (const std::string& t : allowed) list += (list.empty() ? "" : ", ") + t;
-    return "; DDS Security: role '" + security_.role + "' may not " +
+    return "; DDS Security: role '" + sec.role + "' may not " +
            (publish ? "publish" : "subscribe to") + " '" + topic + "' (" + files_.permissions +
            " allows " + (list.empty() ? std::string("none") : list) + ")";
   }
@@ -199,25 +194,134 @@ class Participant::Impl {
   fdds::Subscriber* subscriber() { return subscriber_; }
 
  private:
-  void LoadProfiles(fdds::DomainParticipantFactory* factory) {
-    if (!std::ifstream(profiles_file_)) {
-      throw DdsError(profiles_file_ + ": cannot open DDS profiles file");
+  struct TopicEntry {
+    fdds::TypeSupport support;
+    fdds::Topic* topic;
+  };
+
+  fdds::DomainParticipantQos LoadQos() {
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
+    const std::string& file = options_.profiles_file;
+    if (file.empty()) {
+      std::cerr << "haul: no DDS profiles file given (set --dds-profiles or HAUL_DDS_PROFILES); "
+                   "using Fast DDS defaults\n";
+    } else {
+      if (!std::ifstream(file)) throw DdsError(file + ": cannot open DDS profiles file");
+      if (factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
+        throw DdsError(file + ": Fast DDS rejected this XML profiles file");
+      }
+      if (factory->get_participant_qos_from_profile(options_.participant_profile, qos) !=
+          ReturnCode_t::RETCODE_OK) {
+        throw DdsError(file + ": no participant profile '" + options_.participant_profile +
+                       "' in this file");
+      }
     }
-    if (factory->load_XML_profiles_file(profiles_file_) != ReturnCode_t::RETCODE_OK) {
-      throw DdsError(profiles_file_ + ": Fast DDS rejected this XML profiles file");
+    if (!options_.name.empty()) qos.name(options_.name);
+    return qos;
+  }
+
+  void SetUpSecurity() {
+    const SecurityOptions& sec = options_.security;
+    files_ = SecurityFilesFor(sec.dir, sec.role);
+    if (sec.check_files) {
+      grant_ = CheckSecurityFiles(files_, static_cast<int64_t>(std::time(nullptr)));
+      CheckDomain(files_, grant_, options_.domain_id);
+    }
+    AddSecurityProperties(files_, &qos_);
+  }
+
+  // The Fast DDS participant with its publisher, subscriber and the topics made so far.
+  void CreateParticipant() {
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    participant_ =
+        factory->create_participant(options_.domain_id, qos_, &listener_, fdds::StatusMask::none());
+    const SecurityOptions& sec = options_.security;
+    if (participant_ == nullptr && sec.enabled) {
+      throw DdsError("dds: Fast DDS refused a secure participant on domain " +
+                     std::to_string(options_.domain_id) + " as role '" + sec.role + "' (files in " +
+                     sec.dir + ")" +
+                     (sec.check_files ? ", although haul's checks of them passed" : "") +
+                     "; Fast DDS's log above may say more");
+    }
+    if (participant_ == nullptr) {
+      throw DdsError("dds: cannot create a participant on domain " +
+                     std::to_string(options_.domain_id));
+    }
+    publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    if (publisher_ == nullptr || subscriber_ == nullptr) {
+      throw DdsError("dds: cannot create the publisher or subscriber");
+    }
+    for (auto& [name, entry] : topics_) CreateTopic(name, &entry);
+  }
+
+  void CreateTopic(const std::string& name, TopicEntry* entry) {
+    const std::string type_name = entry->support.get_type_name();
+    if (participant_->find_type(type_name).empty()) entry->support.register_type(participant_);
+    entry->topic = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+    if (entry->topic == nullptr) throw DdsError("dds: cannot create topic '" + name + "'");
+  }
+
+  void DeleteParticipant() {
+    participant_->set_listener(nullptr);
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    participant_ = nullptr;
+    for (auto& [name, entry] : topics_) entry.topic = nullptr;
+  }
+
+  // Every 0.25 s: are handshakes stuck (handshake_watch.h)? Then start afresh.
+  void WatchHandshakes() {
+    std::unique_lock<std::mutex> lock(stop_mutex_);
+    while (!stop_cv_.wait_for(lock, std::chrono::milliseconds(250), [this] { return stopping_; })) {
+      std::string why;
+      if (watch_.Check(qos_.name().to_string(), NowNs(), &why)) Restart(why);
     }
   }
 
-  std::string profiles_file_;
-  SecurityOptions security_;
+  // A new participant (a new GUID, every handshake again) with every endpoint re-created.
+  void Restart(const std::string& why) {
+    std::cerr << "haul: DDS Security: " << why << "; participant '" << qos_.name().to_string()
+              << "' starts afresh (Fast DDS 2.9.1 leaves some handshakes unfinished; "
+                 "deploy/security/README.md)\n";
+    std::unique_lock<std::shared_mutex> lock(entities_);
+    for (Endpoint* e : endpoints_) e->Drop();
+    DeleteParticipant();
+    watch_.Restarted(NowNs());
+    try {
+      CreateParticipant();
+      for (Endpoint* e : endpoints_) e->Make();
+    } catch (const std::exception& e) {
+      std::cerr << "haul: DDS Security: starting afresh failed: " << e.what() << "\n";
+      std::abort();  // an agent's unit restarts it; no DDS at all would be worse
+    }
+    restarts_.fetch_add(1);
+  }
+
+  static int64_t NowNs() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+
+  ParticipantOptions options_;
+  fdds::DomainParticipantQos qos_;
   SecurityFiles files_;
   Grant grant_;
-  std::unique_ptr<ParticipantListener> listener_;  // outlives participant_
+  internal::HandshakeWatch watch_;
+  ParticipantListener listener_;  // outlives participant_
+  mutable std::shared_mutex entities_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
-  std::mutex mutex_;
-  std::map<std::string, fdds::Topic*> topics_;
+  std::map<std::string, TopicEntry> topics_;
+  std::vector<Endpoint*> endpoints_;
+  std::atomic<uint32_t> restarts_{0};
+  std::mutex stop_mutex_;
+  std::condition_variable stop_cv_;
+  bool stopping_ = false;
+  std::thread watcher_;
 };
 
 Participant::Participant(const ParticipantOptions& options)
@@ -226,6 +330,7 @@ Participant::~Participant() = default;
 const std::string& Participant::profiles_file() const { return impl_->profiles_file(); }
 const SecurityOptions& Participant::security() const { return impl_->security(); }
 std::string Participant::GuidPrefix() const { return impl_->GuidPrefix(); }
+uint32_t Participant::HandshakeRestarts() const { return impl_->restarts(); }
 std::string Participant::SecuritySummary() const {
   const SecurityOptions& s = security();
   return s.enabled ? "DDS Security on, as " + s.role + " (" + s.dir + ")" : "DDS Security off";
@@ -275,29 +380,49 @@ std::string Summarize(const Qos& qos, int depth) {
 
 }  // namespace
 
-class RawWriter::Impl {
+class RawWriter::Impl final : public Endpoint {
  public:
   Impl(Participant& participant, const WriterOptions& options,
        std::unique_ptr<fdds::TopicDataType> type)
-      : participant_(participant) {
-    fdds::Topic* topic = participant.impl().TopicFor(options.topic, std::move(type));
-    if (participant.profiles_file().empty()) {
-      writer_ =
-          participant.impl().publisher()->create_datawriter(topic, fdds::DATAWRITER_QOS_DEFAULT);
-    } else {
-      writer_ = participant.impl().publisher()->create_datawriter_with_profile(topic,
-                                                                               options.qos_profile);
-    }
+      : participant_(participant), options_(options) {
+    std::unique_lock<std::shared_mutex> lock(participant.impl().entities());
+    participant.impl().TopicFor(options.topic, std::move(type));
+    Make();
+    participant.impl().Register(this);
+  }
+  ~Impl() override {
+    std::unique_lock<std::shared_mutex> lock(participant_.impl().entities());
+    participant_.impl().Unregister(this);
+    Drop();
+  }
+
+  void Make() override {
+    Participant::Impl& p = participant_.impl();
+    fdds::Topic* topic = p.topic(options_.topic);
+    writer_ = participant_.profiles_file().empty()
+                  ? p.publisher()->create_datawriter(topic, fdds::DATAWRITER_QOS_DEFAULT)
+                  : p.publisher()->create_datawriter_with_profile(topic, options_.qos_profile);
     if (writer_ == nullptr) {
-      throw DdsError(ProfileError(participant, "writer", options.qos_profile, options.topic));
+      throw DdsError(ProfileError(participant_, "writer", options_.qos_profile, options_.topic));
     }
   }
-  ~Impl() { participant_.impl().publisher()->delete_datawriter(writer_); }
+  void Drop() override {
+    if (writer_ != nullptr) participant_.impl().publisher()->delete_datawriter(writer_);
+    writer_ = nullptr;
+  }
 
-  fdds::DataWriter* writer() { return writer_; }
+  // Runs `f(writer)` unless the participant is starting afresh (then `otherwise`): callers may
+  // be on Fast DDS's threads, which must not wait for a re-creation that waits for them.
+  template <class F, class R>
+  R With(F&& f, R otherwise) {
+    std::shared_lock<std::shared_mutex> lock(participant_.impl().entities(), std::try_to_lock);
+    if (!lock.owns_lock() || writer_ == nullptr) return otherwise;
+    return f(writer_);
+  }
 
  private:
   Participant& participant_;
+  const WriterOptions options_;
   fdds::DataWriter* writer_ = nullptr;
 };
 
@@ -306,46 +431,71 @@ RawWriter::RawWriter(Participant& participant, const WriterOptions& options,
     : impl_(std::make_unique<Impl>(participant, options, std::move(type))) {}
 RawWriter::~RawWriter() = default;
 
-bool RawWriter::Write(void* sample) { return impl_->writer()->write(sample); }
+bool RawWriter::Write(void* sample) {
+  return impl_->With([sample](fdds::DataWriter* w) { return w->write(sample); }, false);
+}
 
 int RawWriter::MatchedReaders() const {
-  fdds::PublicationMatchedStatus status;
-  impl_->writer()->get_publication_matched_status(status);
-  return status.current_count;
+  return impl_->With(
+      [](fdds::DataWriter* w) {
+        fdds::PublicationMatchedStatus status;
+        w->get_publication_matched_status(status);
+        return status.current_count;
+      },
+      0);
 }
 
 std::string RawWriter::QosSummary() const {
-  const fdds::DataWriterQos qos = impl_->writer()->get_qos();
-  return Summarize(qos, qos.history().depth);
+  return impl_->With(
+      [](fdds::DataWriter* w) {
+        const fdds::DataWriterQos qos = w->get_qos();
+        return Summarize(qos, qos.history().depth);
+      },
+      std::string("(starting afresh)"));
 }
 
 bool RawWriter::AssertLiveliness() {
-  return impl_->writer()->assert_liveliness() == ReturnCode_t::RETCODE_OK;
+  return impl_->With(
+      [](fdds::DataWriter* w) { return w->assert_liveliness() == ReturnCode_t::RETCODE_OK; },
+      false);
 }
 
-class RawReader::Impl : public fdds::DataReaderListener {
+class RawReader::Impl final : public fdds::DataReaderListener, public Endpoint {
  public:
   Impl(Participant& participant, const ReaderOptions& options,
        std::unique_ptr<fdds::TopicDataType> type, OnSample on_sample)
-      : participant_(participant), events_(options.events), on_sample_(std::move(on_sample)) {
-    fdds::Topic* topic = participant.impl().TopicFor(options.topic, std::move(type));
-    support_ =
-        participant.impl().subscriber()->get_participant()->find_type(topic->get_type_name());
-    if (participant.profiles_file().empty()) {
-      reader_ = participant.impl().subscriber()->create_datareader(
-          topic, fdds::DATAREADER_QOS_DEFAULT, this);
-    } else {
-      reader_ = participant.impl().subscriber()->create_datareader_with_profile(
-          topic, options.qos_profile, this);
-    }
-    if (reader_ == nullptr) {
-      throw DdsError(ProfileError(participant, "reader", options.qos_profile, options.topic));
-    }
+      : participant_(participant),
+        options_(options),
+        events_(options.events),
+        on_sample_(std::move(on_sample)) {
+    std::unique_lock<std::shared_mutex> lock(participant.impl().entities());
+    support_ = participant.impl().TopicFor(options.topic, std::move(type));
+    Make();
+    participant.impl().Register(this);
   }
 
   ~Impl() override {
+    std::unique_lock<std::shared_mutex> lock(participant_.impl().entities());
+    participant_.impl().Unregister(this);
+    Drop();
+  }
+
+  void Make() override {
+    Participant::Impl& p = participant_.impl();
+    fdds::Topic* topic = p.topic(options_.topic);
+    reader_ =
+        participant_.profiles_file().empty()
+            ? p.subscriber()->create_datareader(topic, fdds::DATAREADER_QOS_DEFAULT, this)
+            : p.subscriber()->create_datareader_with_profile(topic, options_.qos_profile, this);
+    if (reader_ == nullptr) {
+      throw DdsError(ProfileError(participant_, "reader", options_.qos_profile, options_.topic));
+    }
+  }
+  void Drop() override {
+    if (reader_ == nullptr) return;
     reader_->set_listener(nullptr);
     participant_.impl().subscriber()->delete_datareader(reader_);
+    reader_ = nullptr;
   }
 
   void on_data_available(fdds::DataReader* reader) override {
@@ -377,15 +527,29 @@ class RawReader::Impl : public fdds::DataReaderListener {
     if (events_.on_matched) Guard([&] { events_.on_matched(status.current_count); });
   }
 
-  int MatchedWriters() const {
-    fdds::SubscriptionMatchedStatus status;
-    reader_->get_subscription_matched_status(status);
-    return status.current_count;
+  // As RawWriter::Impl::With.
+  template <class F, class R>
+  R With(F&& f, R otherwise) const {
+    std::shared_lock<std::shared_mutex> lock(participant_.impl().entities(), std::try_to_lock);
+    if (!lock.owns_lock() || reader_ == nullptr) return otherwise;
+    return f(reader_);
   }
-
+  int MatchedWriters() const {
+    return With(
+        [](fdds::DataReader* r) {
+          fdds::SubscriptionMatchedStatus status;
+          r->get_subscription_matched_status(status);
+          return status.current_count;
+        },
+        0);
+  }
   std::string QosSummary() const {
-    const fdds::DataReaderQos qos = reader_->get_qos();
-    return Summarize(qos, qos.history().depth);
+    return With(
+        [](fdds::DataReader* r) {
+          const fdds::DataReaderQos qos = r->get_qos();
+          return Summarize(qos, qos.history().depth);
+        },
+        std::string("(starting afresh)"));
   }
 
   uint64_t callback_errors() const { return callback_errors_.load(); }
@@ -401,6 +565,7 @@ class RawReader::Impl : public fdds::DataReaderListener {
   }
 
   Participant& participant_;
+  const ReaderOptions options_;
   ReaderEvents events_;
   OnSample on_sample_;
   fdds::TypeSupport support_;

@@ -179,11 +179,18 @@ Obstacle ParseObstacle(const YamlNode& n) {
 }
 
 DdsSecuritySettings ParseSecurity(const YamlNode& n) {
-  n.ExpectKeys({"enabled", "dir"});
+  n.ExpectKeys({"enabled", "dir", "restart_stuck_handshake_s"});
   DdsSecuritySettings s;
   if (n.Has("enabled")) s.enabled = n.Child("enabled").AsBool();
   s.dir = n.StringOr("dir", s.dir);
   if (s.dir.empty()) n.Child("dir").Fail("expected a folder, got ''");
+  if (const auto t = n.OptionalChild("restart_stuck_handshake_s")) {
+    s.restart_stuck_handshake_s = t->AsNonNegativeNumber();
+    if (s.restart_stuck_handshake_s != 0.0 &&
+        (s.restart_stuck_handshake_s < 1.0 || s.restart_stuck_handshake_s > 60.0)) {
+      t->Fail("expected 0 (off) or 1..60 s, got " + t->Describe());
+    }
+  }
   return s;
 }
 
@@ -585,6 +592,7 @@ dds::ParticipantOptions ParticipantOptionsFor(const TeamConfig& team, const std:
   o.security.enabled = team.dds.security.enabled;
   o.security.dir = team.dds.security.dir;
   o.security.role = role;
+  o.security.stuck_handshake_s = team.dds.security.restart_stuck_handshake_s;
   return o;
 }
 

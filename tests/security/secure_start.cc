@@ -15,9 +15,11 @@
 // heard every topic it reads; it fails when that takes more than --limit-s. Then all are
 // killed and the next start begins.
 //
+// A participant whose handshakes are stuck starts afresh (haul/common/dds.h, SecurityOptions);
+// the start is complete when the new one is authenticated by all and has heard its topics.
+//
 // Peers write one tab-separated line per event on stdout, read by the driver as data:
-//   me <guid prefix>            auth <guid prefix> <1|0> <mono ns>            heard <topic> <mono
-//   ns>
+//   me <guid prefix>     auth <guid prefix> <1|0> <mono ns>     heard <topic> <mono ns>
 // The driver prints one line per start and a table; exit 0 when every start completed in time,
 // 1 otherwise, 2 on bad arguments.
 
@@ -148,14 +150,21 @@ class Peer {
 
   int Run() {
     haul::dds::ParticipantOptions o =
-        haul::ParticipantOptionsFor(team_, SecurityRole(), "secure-start " + role_);
+        haul::ParticipantOptionsFor(team_, SecurityRole(), "haul-secure-start " + role_);
     o.events.on_authentication = [this](const std::string& prefix, bool ok) {
       Say("auth\t" + prefix + "\t" + (ok ? "1" : "0") + "\t" + Now());
     };
     participant_ = std::make_unique<haul::dds::Participant>(o);
-    Say("me\t" + participant_->GuidPrefix());
+    std::string me = participant_->GuidPrefix();
+    Say("me\t" + me);
     Open(*participant_);
     while (g_stop == 0) {
+      if (participant_->GuidPrefix() != me) {  // started afresh: a new participant
+        me = participant_->GuidPrefix();
+        std::lock_guard<std::mutex> lock(mutex_);
+        heard_.clear();
+        Say("me\t" + me);
+      }
       WriteAll();
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
@@ -266,7 +275,11 @@ std::vector<std::string> Roles(const haul::TeamConfig& team, int monitors) {
 class StartState {
  public:
   StartState(const std::vector<std::string>& roles, const haul::TeamConfig& team)
-      : roles_(roles), prefix_(roles.size()), authorized_(roles.size()), heard_(roles.size()) {
+      : roles_(roles),
+        prefix_(roles.size()),
+        authorized_(roles.size()),
+        refused_(roles.size()),
+        heard_(roles.size()) {
     for (const std::string& role : roles) expected_.push_back(TopicsRead(role, team));
   }
 
@@ -275,8 +288,15 @@ class StartState {
     std::string tag, a, b;
     long long ns = 0;
     line >> tag >> a;
+    // At start, and again when its participant starts afresh (a new prefix): what the old one
+    // heard no longer counts. The first events may come before the first "me".
+    if (tag == "me" && !prefix_[peer].empty() && prefix_[peer] != a) {
+      authorized_[peer].clear();
+      refused_[peer].clear();
+      heard_[peer].clear();
+    }
     if (tag == "me") prefix_[peer] = a;
-    if (tag == "auth" && line >> b >> ns && b == "1") authorized_[peer][a] = ns;
+    if (tag == "auth" && line >> b >> ns) (b == "1" ? authorized_ : refused_)[peer][a] = ns;
     if (tag == "heard" && line >> ns) heard_[peer][a] = ns;
   }
 
@@ -311,7 +331,9 @@ class StartState {
           add(roles_[i] + " <-> " + roles_[j] + " unauthenticated" +
               (ij || ji ? std::string(" on one side (") + (ij ? roles_[j] : roles_[i]) +
                               " has not authorized " + (ij ? roles_[i] : roles_[j]) + ")"
-                        : ""));
+                        : "") +
+              (refused_[i].count(prefix_[j]) > 0 ? ", " + roles_[i] + " refused it" : "") +
+              (refused_[j].count(prefix_[i]) > 0 ? ", " + roles_[j] + " refused it" : ""));
         }
       }
       for (const std::string& topic : expected_[i]) {
@@ -326,6 +348,7 @@ class StartState {
   std::vector<std::vector<std::string>> expected_;
   std::vector<std::string> prefix_;
   std::vector<std::map<std::string, int64_t>> authorized_;  // by the other's prefix
+  std::vector<std::map<std::string, int64_t>> refused_;     // by the other's prefix
   std::vector<std::map<std::string, int64_t>> heard_;       // by topic
 };
 

@@ -44,6 +44,14 @@ struct SecurityOptions {
   // Check the files with CheckSecurityFiles before Fast DDS loads them. False only in tests
   // that play an attacker, who would not run haul's checks.
   bool check_files = true;
+  // Fast DDS 2.9.1 sometimes leaves a handshake unfinished for good when participants start
+  // together. A participant whose name starts with `watch_prefix`, known to discovery but
+  // neither authorized nor refused for `stuck_handshake_s`, makes this participant start
+  // afresh: a new participant (new GUID, every handshake again) with every writer and reader
+  // re-created, said on stderr. The wait doubles after each restart (up to 60 s); after five
+  // restarts in a row with nobody new authorized, it gives up. 0 turns it off.
+  double stuck_handshake_s = 4.0;
+  std::string watch_prefix = "haul-";
 };
 
 // What a participant learns of the others (Fast DDS's participant listener); each callback is
@@ -91,6 +99,8 @@ class Participant {
   std::string SecuritySummary() const;
   // This participant's GUID prefix, as ParticipantEvents names others.
   std::string GuidPrefix() const;
+  // How often it started afresh because of a stuck handshake (SecurityOptions).
+  uint32_t HandshakeRestarts() const;
 
   class Impl;
   Impl& impl() { return *impl_; }

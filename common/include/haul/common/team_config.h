@@ -122,6 +122,9 @@ struct DdsSecuritySettings {
   // The security folder (haul-security team makes it), relative to the team file. Each process
   // uses its role's identity in it: planner/, bridge/, monitor/, agent-<id>/.
   std::string dir = "../security";
+  // A handshake that has not ended after this long makes the participant start afresh
+  // (haul/common/dds.h, SecurityOptions::stuck_handshake_s); 0 turns that off; 1..60 s.
+  double restart_stuck_handshake_s = 4.0;
 };
 
 struct DdsSettings {
