@@ -11,6 +11,7 @@ payload:
 dds:
   domain_id: 0
   profiles_file: ../../deploy/dds/haul_profiles.xml
+  participant_profile: haul_participant_loopback  # one host: unicast discovery on 127.0.0.1
 
 mocap:
   source: natnet:unicast:127.0.0.1

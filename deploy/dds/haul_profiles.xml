@@ -11,8 +11,13 @@
                                       announced every 0.25 s: a robot that dies (power, kernel)
                                       is dropped within 3 s, a restarted process is heard again
                                       within 1 s.
-    haul_participant_loopback         tests and single-host runs: UDPv4 on 127.0.0.1 only (unicast
-                                      discovery to the local ports, no multicast), shared memory.
+    haul_participant_loopback         single-host runs (the simulated team, tests): UDPv4 on
+                                      127.0.0.1 only, unicast discovery to the local participant
+                                      ports, no multicast, no shared memory. With DDS Security it
+                                      is also the one whose starts complete: with multicast
+                                      discovery Fast DDS 2.9.1 left a pair unauthenticated in 9 of
+                                      10 simultaneous starts of the eight participants, with
+                                      unicast discovery in 0 of 20 (haul-secure-start, below).
     haul_participant_discovery_client large teams or networks that drop multicast: discovery
                                       through a Fast DDS Discovery Server (Debian's fastdds-tools:
                                       `fastdds discovery -i 0 -l ADDRESS -p 11811`, or
@@ -29,10 +34,10 @@
   stress-ng (tests/dds_rematch_test.sh). The cost: one DATA(p) of ~0.5 kB per participant per
   0.25 s to the multicast group and to each known peer.
 
-  Shared memory: Fast DDS's shared-memory transport works only between processes of one Unix
-  user (its /dev/shm segments are private to their owner), and a reader that cannot open a
-  writer's segment hears nothing, without an error. Run every haul process of a host as one
-  user (the units use the static user `haul`), or remove the SHM transport from the profile.
+  No profile uses shared memory: Fast DDS's shared-memory transport works only between processes
+  of one Unix user (its /dev/shm segments are private to their owner, and a reader that cannot
+  open a writer's segment hears nothing, without an error), and a process that was SIGKILLed and
+  restarted on the same host gets no more samples from the writers that outlived it.
 
   Topics (50 Hz control loop, 120 Hz mocap). Commands and statuses have one topic per robot,
   haul/robot/<id>/command and haul/robot/<id>/status, all with the profiles below:
@@ -61,10 +66,10 @@
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
-    <!-- haul_participant is UDPv4 only, no shared-memory transport: with Fast DDS 2.9.1's shared
-         memory, a process that was SIGKILLed and restarted on the same host (an agent or the
-         bridge as systemd restarts them) gets no more samples from the writers that outlived it;
-         over UDP it is matched again and served (tests/drills/agent_crash_restart.yaml). -->
+    <!-- UDPv4 only, no shared-memory transport: with Fast DDS 2.9.1's shared memory, a process
+         that was SIGKILLed and restarted on the same host (an agent or the bridge as systemd
+         restarts them) gets no more samples from the writers that outlived it; over UDP it is
+         matched again and served (tests/drills/agent_crash_restart.yaml). -->
     <transport_descriptors>
       <transport_descriptor>
         <transport_id>haul_udp</transport_id>
@@ -77,10 +82,6 @@
         <!-- Unicast discovery probes this many participant ports on 127.0.0.1 (4 by default;
              the simulated team has eight participants). -->
         <maxInitialPeersRange>32</maxInitialPeersRange>
-      </transport_descriptor>
-      <transport_descriptor>
-        <transport_id>haul_shm</transport_id>
-        <type>SHM</type>
       </transport_descriptor>
     </transport_descriptors>
 
@@ -117,10 +118,7 @@
         <defaultUnicastLocatorList>
           <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
         </defaultUnicastLocatorList>
-        <userTransports>
-          <transport_id>haul_udp_loopback</transport_id>
-          <transport_id>haul_shm</transport_id>
-        </userTransports>
+        <userTransports><transport_id>haul_udp_loopback</transport_id></userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
     </participant>

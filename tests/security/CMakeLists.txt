@@ -23,4 +23,13 @@ if(HAUL_BUILD_TESTS)
             ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml)
   set_tests_properties(security_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120
     LABELS "integration;security")
+
+  # Secure team starts in a row (the simulated team's eight participants at once, each its own
+  # identity): every pair authenticated and every topic heard within 10 s, every time.
+  add_test(NAME secure_start_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/secure_start_test.sh
+            $<TARGET_FILE:haul_secure_start> ${PROJECT_SOURCE_DIR}/deploy/security/haul-security
+            ${PROJECT_SOURCE_DIR}/sim/scenarios/exp3_team.yaml 20 10)
+  set_tests_properties(secure_start_test PROPERTIES TIMEOUT 300
+    LABELS "integration;security;timing")
 endif()
