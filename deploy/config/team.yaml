@@ -22,6 +22,8 @@ dds:
     dir: ../security           # relative to this file: haul-security team makes it; each
                                #   process uses its role's identity in it (planner/, bridge/,
                                #   monitor/, agent-<id>/)
+    restart_stuck_handshake_s: 4.0  # 0 (off) or 1..60: a handshake unfinished this long makes
+                               #   the participant start afresh (Fast DDS 2.9.1 leaves some)
 
 mocap:                          # haul-mocap-bridge: how to reach OptiTrack Motive (NatNet)
   source: natnet:multicast      # default --source: natnet:multicast | natnet:unicast[:HOST] |

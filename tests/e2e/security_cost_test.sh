@@ -52,18 +52,9 @@ mission() {  # mission NAME: one mission, its report in $work/NAME; false when i
   [[ $(tail -n 1 "$work/$1.txt") == "report: $work/$1" ]] || fail "$1: haul-launch did not finish"
   bash "$here/check_report.sh" "$work/$1" 0.02 0.02
 }
-# A mission gets a second go, said aloud: on a loaded host the plain one sometimes loses a
-# robot to an expired command, and Fast DDS 2.9.1 sometimes leaves one pair of secure
-# participants unauthenticated (deploy/security/README.md, "Known limits"). Two failures fail.
-run() {
-  mission "$1" && return 0
-  echo "security_cost_test: the $1 mission failed ($(grep -h -m1 -o 'stopped: .*' \
-    "$work/$1/logs/haul-planner.log" | cut -c1-160)); once more"
-  mv "$work/$1" "$work/$1-failed"
-  mission "$1" || fail "$1: the mission failed twice"
-}
-run plain
-run secure
+# One go each: a failed mission fails the test.
+mission plain || fail "plain: the mission failed"
+mission secure || fail "secure: the mission failed"
 grep -q "security: {enabled: true" "$work/team_secure.yaml" || fail "security was not on"
 # Every secure process said whose identity it used: none ran without security.
 for log in "$work"/secure/logs/haul-agent-*.log "$work/secure/logs/haul-planner.log"; do
