@@ -48,17 +48,17 @@ class MemoryCanHub::Endpoint final : public CanBus {
   ReceiveResult Receive(CanFrame* frame, int /*timeout_ms*/, ReceiveInfo* info) override {
     std::lock_guard<std::mutex> lock(hub_->mutex_);
     *info = ReceiveInfo{};
-    info->drained_ns = internal::MonotonicNowNs();
-    if (queue_.empty()) {
-      info->drained = true;
-      return ReceiveResult::kTimeout;
+    const bool frame_waits = !queue_.empty();
+    if (frame_waits) {
+      *frame = queue_.front().first;
+      info->arrival_ns = queue_.front().second;
+      queue_.pop_front();
+      ++counters_.received;
     }
-    *frame = queue_.front().first;
-    info->arrival_ns = queue_.front().second;
-    queue_.pop_front();
-    info->drained = queue_.empty();
-    ++counters_.received;
-    return ReceiveResult::kFrame;
+    if (queue_.empty()) caught_up_ns_ = internal::MonotonicNowNs();
+    info->drained = caught_up_ns_ >= 0;
+    info->drained_ns = caught_up_ns_;
+    return frame_waits ? ReceiveResult::kFrame : ReceiveResult::kTimeout;
   }
 
   std::string Name() const override { return "memory"; }
@@ -75,6 +75,7 @@ class MemoryCanHub::Endpoint final : public CanBus {
   MemoryCanHub* hub_;
   CanBusOptions options_;
   std::deque<std::pair<CanFrame, int64_t>> queue_;  // with the time each was queued
+  int64_t caught_up_ns_ = -1;                       // ReceiveInfo::drained_ns
   internal::AtomicCounters counters_;
 };
 

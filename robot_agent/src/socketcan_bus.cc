@@ -50,25 +50,24 @@ class SocketCanBus final : public FdCanBus {
   }
 
   // Frames come from the kernel in batches (one recvmmsg for all that wait, up to kBatch): a
-  // batch shorter than kBatch emptied the queue, so its last frame is `drained`.
+  // batch shorter than kBatch emptied the queue, so once its last frame is returned the node
+  // has caught up as of the batch's read.
   using CanBus::Receive;
   ReceiveResult Receive(CanFrame* frame, int timeout_ms, ReceiveInfo* info) override {
     *info = ReceiveInfo{};
     if (next_ == count_) {
       const ReceiveResult r = ReadBatch(timeout_ms);
-      if (r == ReceiveResult::kTimeout) {
-        info->drained = true;
-        info->drained_ns = MonotonicNowNs();
+      if (r == ReceiveResult::kTimeout) caught_up_ns_ = MonotonicNowNs();
+      if (r != ReceiveResult::kFrame) {
+        TellCaughtUp(info);
+        return r;
       }
-      if (r != ReceiveResult::kFrame) return r;
     }
     const size_t k = next_++;
     *frame = FromLinux(raw_[k]);
     info->arrival_ns = arrival_ns_[k];
-    if (next_ == count_ && batch_drained_) {
-      info->drained = true;
-      info->drained_ns = batch_read_ns_;
-    }
+    if (next_ == count_ && batch_drained_) caught_up_ns_ = batch_read_ns_;
+    TellCaughtUp(info);
     ++counters_.received;
     if (frame->error) ++counters_.error_frames;
     return ReceiveResult::kFrame;
@@ -138,6 +137,11 @@ class SocketCanBus final : public FdCanBus {
     return ReceiveResult::kFrame;
   }
 
+  void TellCaughtUp(ReceiveInfo* info) const {
+    info->drained = caught_up_ns_ >= 0;
+    info->drained_ns = caught_up_ns_;
+  }
+
   static int64_t ToNs(const struct timespec& t) {
     return static_cast<int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
   }
@@ -197,6 +201,7 @@ class SocketCanBus final : public FdCanBus {
   size_t count_ = 0, next_ = 0;  // the batch read, and the next frame of it to return
   bool batch_drained_ = false;
   int64_t batch_read_ns_ = 0;
+  int64_t caught_up_ns_ = -1;  // ReceiveInfo::drained_ns
 };
 
 }  // namespace

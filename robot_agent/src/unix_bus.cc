@@ -216,12 +216,13 @@ class UnixBus final : public FdCanBus {
         if (!Passes(f, options_)) continue;
         *frame = f;
         info->arrival_ns = static_cast<int64_t>(stamp);
-        info->drained = Drained(&info->drained_ns);
+        NoteIfCaughtUp();
+        TellCaughtUp(info);
         ++counters_.received;
         return ReceiveResult::kFrame;
       }
       if (now >= deadline) {
-        info->drained = Drained(&info->drained_ns);
+        TellCaughtUp(info);
         return ReceiveResult::kTimeout;
       }
       Sleep(commits, deadline - now);
@@ -229,11 +230,15 @@ class UnixBus final : public FdCanBus {
   }
 
  private:
-  // The next frame from another node at the cursor; false when there is none yet.
+  // The next frame from another node at the cursor; false when there is none yet (at the end
+  // of the ring: caught up at `now`, sampled before the look; or a slot still being written).
   bool Next(struct can_frame* raw, uint64_t* stamp, int64_t now) {
     for (;;) {
       const uint64_t claimed = ring_->header().claimed.load(std::memory_order_acquire);
-      if (cursor_ >= claimed) return false;
+      if (cursor_ >= claimed) {
+        caught_up_ns_ = now;
+        return false;
+      }
       if (claimed - cursor_ > kUnixBusCapacity) {  // lapped: the oldest frames are gone
         counters_.receive_overruns += claimed - kUnixBusCapacity - cursor_;
         cursor_ = claimed - kUnixBusCapacity;
@@ -287,9 +292,13 @@ class UnixBus final : public FdCanBus {
     return true;
   }
 
-  bool Drained(int64_t* drained_ns) {
-    *drained_ns = MonotonicNowNs();
-    return cursor_ >= ring_->header().claimed.load(std::memory_order_acquire);
+  void NoteIfCaughtUp() {
+    const int64_t now = MonotonicNowNs();
+    if (cursor_ >= ring_->header().claimed.load(std::memory_order_acquire)) caught_up_ns_ = now;
+  }
+  void TellCaughtUp(ReceiveInfo* info) const {
+    info->drained = caught_up_ns_ >= 0;
+    info->drained_ns = caught_up_ns_;
   }
 
   // Until a sender commits a frame (or `left_ns`, at most the stuck-slot wait, has passed).
@@ -309,6 +318,7 @@ class UnixBus final : public FdCanBus {
   uint32_t node_ = 0;
   uint64_t cursor_ = 0;  // the next sequence this node reads
   int64_t stuck_since_ns_ = -1;
+  int64_t caught_up_ns_ = -1;  // ReceiveInfo::drained_ns
 };
 
 }  // namespace

@@ -83,9 +83,11 @@ struct ReceiveInfo {
   // the time it was put on the bus on a unixbus, the time it was queued on a MemoryCanHub.
   // -1 when no frame was returned.
   int64_t arrival_ns = -1;
-  // No frame was waiting behind the one returned (or none was waiting at all, on kTimeout):
-  // every frame that reached this node by `drained_ns` has been returned. A reader that has
-  // not drained cannot say that a node fell silent, only that it has not caught up.
+  // The last time this node had caught up with the bus (found nothing more waiting): every
+  // frame that reached it by `drained_ns` has been returned or dropped by the filters. It moves
+  // on each time the reader catches up, so on a busy bus read fast enough it stays fresh, and
+  // it ages while the reader is behind: a reader cannot say a node fell silent after it, only
+  // that it has not caught up. `drained` false: not caught up once since the bus was opened.
   bool drained = false;
   int64_t drained_ns = -1;
 };
