@@ -12,7 +12,7 @@ packages=(
   can-utils iproute2 util-linux procps jq python3 tmux
   cyclonedds-dev cyclonedds-tools
   user-mode-linux kmod libsystemd-dev libpcap-dev clang libclang-rt-14-dev
-  openssl libssl-dev systemd
+  openssl libssl-dev systemd stress-ng
 )
 
 missing=()

@@ -5,6 +5,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cinttypes>
 #include <csignal>
@@ -238,6 +239,7 @@ class Runner {
     while (!g_stop) {
       const int64_t t_ns = mono_.NowNs() - start_ns;
       if (end_ns > 0 && t_ns >= end_ns) break;
+      NoteStall(t_ns);
       // Frames first: after a late tick, what was heard meanwhile must feed the watchdogs before
       // they are checked.
       ReceiveFrames(t_ns);
@@ -285,6 +287,22 @@ class Runner {
     }
   }
 
+  // The simulator stands in for hardware that is never starved (motor controllers, cameras):
+  // a loop that ran late by more than kStallNs is said in the events log ("stalled gap_s=..."),
+  // so a drill that failed because the simulator itself was not scheduled says so.
+  void NoteStall(int64_t t_ns) {
+    constexpr int64_t kStallNs = 50000000;
+    const int64_t gap_ns = t_ns - last_tick_t_ns_;
+    if (last_tick_t_ns_ >= 0 && gap_ns > kStallNs) {
+      char line[96];
+      std::snprintf(line, sizeof(line), "%.3f stalled gap_s=%.3f", t_ns * 1e-9, gap_ns * 1e-9);
+      files_.events.Line(line);
+      ++stalls_;
+      max_stall_ns_ = std::max(max_stall_ns_, gap_ns);
+    }
+    last_tick_t_ns_ = t_ns;
+  }
+
   void ReceiveFrames(int64_t t_ns) {
     haul::can::CanFrame f;
     while (bus_->Receive(&f, 0) == haul::can::ReceiveResult::kFrame) plant_.HandleFrame(f, t_ns);
@@ -314,6 +332,8 @@ class Runner {
                  c.frames_heard, c.frames_dropped_in, c.frames_dropped_out, c.flood_frames,
                  send_failures_, c.mocap_frames, c.mocap_frames_dropped, server_->clients());
     std::fputs(plant_.ObstacleReport().c_str(), stderr);
+    std::fprintf(stderr, "haul-sim: %" PRIu64 " stalls of the loop over 50 ms (longest %.3f s)\n",
+                 stalls_, max_stall_ns_ * 1e-9);
   }
 
   const Args& args_;
@@ -327,6 +347,9 @@ class Runner {
   haul::sim::PlantOutput out_;
   std::vector<uint8_t> packet_;
   uint64_t send_failures_ = 0;
+  int64_t last_tick_t_ns_ = -1;
+  uint64_t stalls_ = 0;
+  int64_t max_stall_ns_ = 0;
 };
 
 }  // namespace
