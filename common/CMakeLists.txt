@@ -1,6 +1,7 @@
 add_library(haul_common
   src/se2.cc
   src/clock.cc
+  src/bounds.cc
   src/yaml_config.cc
   src/dds.cc
   src/dds_security.cc

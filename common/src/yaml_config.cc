@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -45,12 +47,21 @@ YamlNode YamlNode::LoadString(const std::string& text, const std::string& source
   return node;
 }
 
-YamlNode YamlNode::LoadFile(const std::string& file_path) {
+std::string ReadConfigFile(const std::string& file_path) {
+  struct stat info {};
+  if (::stat(file_path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) {
+    throw ConfigError(file_path + ": is a directory, expected a YAML file");
+  }
   std::ifstream in(file_path);
   if (!in) throw ConfigError(file_path + ": cannot open file (does it exist and is it readable?)");
   std::ostringstream text;
   text << in.rdbuf();
-  return LoadString(text.str(), file_path);
+  if (in.bad()) throw ConfigError(file_path + ": cannot read file");
+  return text.str();
+}
+
+YamlNode YamlNode::LoadFile(const std::string& file_path) {
+  return LoadString(ReadConfigFile(file_path), file_path);
 }
 
 bool YamlNode::IsMap() const { return node_->IsMap(); }
@@ -76,7 +87,13 @@ std::string YamlNode::Describe() const {
   if (node_->IsMap()) return "a map";
   if (node_->IsSequence()) return "a sequence";
   const std::string& s = node_->Scalar();
-  return s.empty() ? "an empty string" : s;
+  if (s.empty()) return "an empty string";
+  // A number written with hundreds of digits is shown in short form ("1e+308").
+  double value = 0.0;
+  if (s.size() > 24 && YAML::convert<double>::decode(*node_, value)) return ShortNumber(value);
+  if (s.size() > 80)
+    return "'" + s.substr(0, 60) + "...' (" + std::to_string(s.size()) + " characters)";
+  return s;
 }
 
 void YamlNode::ExpectMap() const {
@@ -183,6 +200,26 @@ std::string YamlNode::AsString() const {
   return node_->Scalar();
 }
 
+double YamlNode::AsBounded(const Bound& bound) const {
+  double value = 0.0;
+  if (!IsScalar() || !YAML::convert<double>::decode(*node_, value)) {
+    Fail("expected a number in " + DescribeBound(bound) + ", got " + Describe());
+  }
+  const std::string error = BoundError(value, bound);
+  if (!error.empty()) Fail(error);
+  return value;
+}
+
+int64_t YamlNode::AsBoundedInteger(const Bound& bound) const {
+  long long value = 0;
+  if (!IsScalar() || !YAML::convert<long long>::decode(*node_, value)) {
+    Fail("expected an integer in " + DescribeBound(bound) + ", got " + Describe());
+  }
+  const std::string error = BoundError(static_cast<double>(value), bound);
+  if (!error.empty()) Fail(error);
+  return static_cast<int64_t>(value);
+}
+
 std::vector<double> YamlNode::AsNumbers(size_t expected_count) const {
   if (!IsSequence() || node_->size() != expected_count) {
     Fail("expected a list of " + std::to_string(expected_count) + " numbers, got " + Describe() +
@@ -195,6 +232,9 @@ std::vector<double> YamlNode::AsNumbers(size_t expected_count) const {
 
 double YamlNode::NumberOr(const std::string& key, double fallback) const {
   return Has(key) ? Number(key) : fallback;
+}
+double YamlNode::BoundedOr(const std::string& key, const Bound& bound, double fallback) const {
+  return Has(key) ? Child(key).AsBounded(bound) : fallback;
 }
 double YamlNode::PositiveNumberOr(const std::string& key, double fallback) const {
   return Has(key) ? PositiveNumber(key) : fallback;

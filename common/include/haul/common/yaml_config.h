@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "haul/common/bounds.h"
+
 namespace YAML {
 class Node;
 }
@@ -28,6 +30,10 @@ class ConfigError : public std::runtime_error {
 // A path named inside a file, resolved against that file's folder: ("cfg/team.yaml",
 // "../dds/p.xml") -> "cfg/../dds/p.xml". Absolute and empty paths are returned as they are.
 std::string ResolveRelativeTo(const std::string& base_file, const std::string& path);
+
+// The text of a configuration file. Throws ConfigError naming the file when it is missing,
+// unreadable or a directory.
+std::string ReadConfigFile(const std::string& file_path);
 
 class YamlNode {
  public:
@@ -67,6 +73,10 @@ class YamlNode {
   bool AsBool() const;
   std::string AsString() const;  // non-empty string
   std::vector<double> AsNumbers(size_t expected_count) const;
+  // A number within `bound` (haul/common/bounds.h), else "expected 0.001..1 m, got 1e+39".
+  double AsBounded(const Bound& bound) const;
+  // An integer within `bound`, else "expected an integer in 1..1000 robots, got 1.5".
+  int64_t AsBoundedInteger(const Bound& bound) const;
 
   // Shorthands for a child of a map.
   double Number(const std::string& key) const { return Child(key).AsNumber(); }
@@ -76,6 +86,10 @@ class YamlNode {
   double NonNegativeNumberOr(const std::string& key, double fallback) const;
   int64_t IntegerOr(const std::string& key, int64_t fallback) const;
   bool BoolOr(const std::string& key, bool fallback) const;
+  double Bounded(const std::string& key, const Bound& bound) const {
+    return Child(key).AsBounded(bound);
+  }
+  double BoundedOr(const std::string& key, const Bound& bound, double fallback) const;
   std::string String(const std::string& key) const { return Child(key).AsString(); }
   std::string StringOr(const std::string& key, const std::string& fallback) const;
 

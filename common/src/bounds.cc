@@ -1,0 +1,33 @@
+#include "haul/common/bounds.h"
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+
+namespace haul {
+
+std::string ShortNumber(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.6g", value);
+  return text;
+}
+
+bool InBound(double value, const Bound& bound) {
+  return std::isfinite(value) && value >= bound.min && value <= bound.max;
+}
+
+std::string DescribeBound(const Bound& bound) {
+  const std::string unit = bound.unit;
+  const std::string range = ShortNumber(bound.min) + ".." + ShortNumber(bound.max);
+  if (unit.empty()) return range;
+  // A symbol ("m", "rad/s^2") follows the number; a phrase goes in parentheses.
+  const bool phrase = unit.find(' ') != std::string::npos;
+  return range + (phrase ? " (" + unit + ")" : " " + unit);
+}
+
+std::string BoundError(double value, const Bound& bound) {
+  if (InBound(value, bound)) return "";
+  return "expected " + DescribeBound(bound) + ", got " + ShortNumber(value);
+}
+
+}  // namespace haul
