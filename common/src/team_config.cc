@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "haul/common/bounds.h"
 #include "haul/common/dds_security.h"
 #include "haul/common/yaml_config.h"
 
@@ -15,6 +16,14 @@ namespace {
 
 [[noreturn]] void Fail(const TeamConfig& c, const std::string& key, const std::string& what) {
   throw ConfigError(c.source + ": " + key + ": " + what);
+}
+
+// A world pose [x_m, y_m, yaw_rad] within the position and angle bounds.
+Pose2 ReadPose(const YamlNode& n) {
+  n.AsNumbers(3);  // shape first: "expected a list of 3 numbers"
+  const std::vector<YamlNode> e = n.Elements();
+  return {e[0].AsBounded(bounds::kPositionM), e[1].AsBounded(bounds::kPositionM),
+          e[2].AsBounded(bounds::kAngleRad)};
 }
 
 uint32_t NodeId(const YamlNode& n) {
@@ -32,7 +41,13 @@ int Direction(const YamlNode& n) {
 CanConfig ParseCan(const YamlNode& n) {
   n.ExpectKeys({"interface", "left_node_id", "right_node_id", "protocol"});
   CanConfig c;
-  c.interface = n.StringOr("interface", c.interface);
+  if (n.Has("interface")) {
+    const YamlNode i = n.Child("interface");
+    c.interface = i.AsString();
+    if (CanonicalCanBus(c.interface).empty()) {
+      i.Fail("expected a CAN bus IFACE, socketcan:IFACE or unixbus:NAME, got " + i.Describe());
+    }
+  }
   if (n.Has("left_node_id")) c.left_node_id = NodeId(n.Child("left_node_id"));
   if (n.Has("right_node_id")) c.right_node_id = NodeId(n.Child("right_node_id"));
   if (n.Has("protocol")) {
@@ -48,12 +63,14 @@ AgentSettings ParseAgent(const YamlNode& n) {
   n.ExpectKeys({"control_rate_hz", "max_wheel_accel_radps2", "stop_ramp_s", "idle_timeout_s",
                 "heartbeat_timeout_s", "start_timeout_s"});
   AgentSettings a;
-  a.control_rate_hz = n.PositiveNumberOr("control_rate_hz", a.control_rate_hz);
-  a.max_wheel_accel_radps2 = n.PositiveNumberOr("max_wheel_accel_radps2", a.max_wheel_accel_radps2);
-  a.stop_ramp_s = n.NonNegativeNumberOr("stop_ramp_s", a.stop_ramp_s);
-  a.idle_timeout_s = n.PositiveNumberOr("idle_timeout_s", a.idle_timeout_s);
-  a.heartbeat_timeout_s = n.PositiveNumberOr("heartbeat_timeout_s", a.heartbeat_timeout_s);
-  a.start_timeout_s = n.PositiveNumberOr("start_timeout_s", a.start_timeout_s);
+  a.control_rate_hz = n.BoundedOr("control_rate_hz", bounds::kAgentRateHz, a.control_rate_hz);
+  a.max_wheel_accel_radps2 =
+      n.BoundedOr("max_wheel_accel_radps2", bounds::kWheelAccelRadps2, a.max_wheel_accel_radps2);
+  a.stop_ramp_s = n.BoundedOr("stop_ramp_s", bounds::kShortTimeS, a.stop_ramp_s);
+  a.idle_timeout_s = n.BoundedOr("idle_timeout_s", bounds::kTimeoutS, a.idle_timeout_s);
+  a.heartbeat_timeout_s =
+      n.BoundedOr("heartbeat_timeout_s", bounds::kTimeoutS, a.heartbeat_timeout_s);
+  a.start_timeout_s = n.BoundedOr("start_timeout_s", bounds::kTimeoutS, a.start_timeout_s);
   return a;
 }
 
@@ -81,7 +98,7 @@ std::optional<Vec2> ParseFormation(const YamlNode& n) {
   if (n.IsScalar() && n.AsString() == "auto") return std::nullopt;
   if (!n.IsMap()) n.Fail("expected 'auto' or {x_m: .., y_m: ..}, got " + n.Describe());
   n.ExpectKeys({"x_m", "y_m"});
-  return Vec2{n.Number("x_m"), n.Number("y_m")};
+  return Vec2{n.Bounded("x_m", bounds::kOffsetM), n.Bounded("y_m", bounds::kOffsetM)};
 }
 
 RobotConfig ParseRobot(const YamlNode& n) {
@@ -98,15 +115,18 @@ RobotConfig ParseRobot(const YamlNode& n) {
   r.mocap_body = n.String("mocap_body");
   r.formation_m = ParseFormation(n.Child("formation"));
   if (n.Has("can")) r.can = ParseCan(n.Child("can"));
-  r.wheel_radius_m = n.PositiveNumberOr("wheel_radius_m", r.wheel_radius_m);
-  r.wheel_separation_m = n.PositiveNumberOr("wheel_separation_m", r.wheel_separation_m);
-  r.gear_ratio = n.PositiveNumberOr("gear_ratio", r.gear_ratio);
+  r.wheel_radius_m = n.BoundedOr("wheel_radius_m", bounds::kWheelRadiusM, r.wheel_radius_m);
+  r.wheel_separation_m =
+      n.BoundedOr("wheel_separation_m", bounds::kWheelSeparationM, r.wheel_separation_m);
+  r.gear_ratio = n.BoundedOr("gear_ratio", bounds::kGearRatio, r.gear_ratio);
   if (n.Has("left_direction")) r.left_direction = Direction(n.Child("left_direction"));
   if (n.Has("right_direction")) r.right_direction = Direction(n.Child("right_direction"));
-  r.max_wheel_speed_radps = n.PositiveNumberOr("max_wheel_speed_radps", r.max_wheel_speed_radps);
-  r.max_linear_mps = n.PositiveNumberOr("max_linear_mps", r.max_linear_mps);
-  r.max_angular_radps = n.PositiveNumberOr("max_angular_radps", r.max_angular_radps);
-  r.cmd_timeout_s = n.PositiveNumberOr("cmd_timeout_s", r.cmd_timeout_s);
+  r.max_wheel_speed_radps =
+      n.BoundedOr("max_wheel_speed_radps", bounds::kWheelSpeedRadps, r.max_wheel_speed_radps);
+  r.max_linear_mps = n.BoundedOr("max_linear_mps", bounds::kLinearSpeedMps, r.max_linear_mps);
+  r.max_angular_radps =
+      n.BoundedOr("max_angular_radps", bounds::kAngularSpeedRadps, r.max_angular_radps);
+  r.cmd_timeout_s = n.BoundedOr("cmd_timeout_s", bounds::kTimeoutS, r.cmd_timeout_s);
   if (n.Has("interface")) {
     const YamlNode v = n.Child("interface");
     if (!FromString(v.AsString(), &r.interface)) {
@@ -119,20 +139,31 @@ RobotConfig ParseRobot(const YamlNode& n) {
   return r;
 }
 
+std::string PresetName(const YamlNode& n) {
+  const std::string name = n.AsString();
+  std::string known;
+  for (const char* p : kPlannerPresetNames) {
+    if (name == p) return name;
+    known += (known.empty() ? "" : " or ") + std::string(p);
+  }
+  n.Fail("expected a planner preset (" + known + "), got " + n.Describe());
+}
+
 // haul-planner's online-loop keys.
 void ParseOnlineLoop(const YamlNode& n, PlannerSettings* p) {
-  p->start_timeout_s = n.PositiveNumberOr("start_timeout_s", p->start_timeout_s);
+  p->start_timeout_s = n.BoundedOr("start_timeout_s", bounds::kTimeoutS, p->start_timeout_s);
   if (n.Has("on_robot_loss")) {
     const YamlNode v = n.Child("on_robot_loss");
     if (!FromString(v.AsString(), &p->on_robot_loss)) {
       v.Fail("expected stop, replan or wait, got " + v.Describe());
     }
   }
-  p->heading_tolerance_rad = n.PositiveNumberOr("heading_tolerance_rad", p->heading_tolerance_rad);
-  p->heading_gain = n.NonNegativeNumberOr("heading_gain", p->heading_gain);
-  p->along_track_gain = n.NonNegativeNumberOr("along_track_gain", p->along_track_gain);
-  p->command_expiry_s = n.PositiveNumberOr("command_expiry_s", p->command_expiry_s);
-  p->goal_hold_s = n.NonNegativeNumberOr("goal_hold_s", p->goal_hold_s);
+  p->heading_tolerance_rad =
+      n.BoundedOr("heading_tolerance_rad", bounds::kHeadingToleranceRad, p->heading_tolerance_rad);
+  p->heading_gain = n.BoundedOr("heading_gain", bounds::kGainPerS, p->heading_gain);
+  p->along_track_gain = n.BoundedOr("along_track_gain", bounds::kGainPerS, p->along_track_gain);
+  p->command_expiry_s = n.BoundedOr("command_expiry_s", bounds::kTimeoutS, p->command_expiry_s);
+  p->goal_hold_s = n.BoundedOr("goal_hold_s", bounds::kShortTimeS, p->goal_hold_s);
 }
 
 PlannerSettings ParsePlanner(const YamlNode& n) {
@@ -142,7 +173,7 @@ PlannerSettings ParsePlanner(const YamlNode& n) {
                 "heading_tolerance_rad", "heading_gain", "along_track_gain", "command_expiry_s",
                 "goal_hold_s"});
   PlannerSettings p;
-  p.control_rate_hz = n.PositiveNumberOr("control_rate_hz", p.control_rate_hz);
+  p.control_rate_hz = n.BoundedOr("control_rate_hz", bounds::kPlannerRateHz, p.control_rate_hz);
   if (n.Has("steps")) {
     const YamlNode s = n.Child("steps");
     if (s.AsInteger() < 1 || s.AsInteger() > 100000) {
@@ -150,23 +181,26 @@ PlannerSettings ParsePlanner(const YamlNode& n) {
     }
     p.steps = static_cast<int>(s.AsInteger());
   }
-  p.step_time_s = n.PositiveNumberOr("step_time_s", p.step_time_s);
-  p.preset = n.StringOr("preset", p.preset);
-  const std::vector<double> g = n.Child("goal").AsNumbers(3);
-  p.goal = {g[0], g[1], WrapAngle(g[2])};
-  p.goal_tolerance_m = n.PositiveNumberOr("goal_tolerance_m", p.goal_tolerance_m);
-  p.system_radius_m = n.PositiveNumberOr("system_radius_m", p.system_radius_m);
-  p.safety_margin_m = n.NonNegativeNumberOr("safety_margin_m", p.safety_margin_m);
-  p.mocap_timeout_s = n.PositiveNumberOr("mocap_timeout_s", p.mocap_timeout_s);
-  p.formation_tolerance_m = n.PositiveNumberOr("formation_tolerance_m", p.formation_tolerance_m);
-  p.robot_status_timeout_s = n.PositiveNumberOr("robot_status_timeout_s", p.robot_status_timeout_s);
+  p.step_time_s = n.BoundedOr("step_time_s", bounds::kStepTimeS, p.step_time_s);
+  if (n.Has("preset")) p.preset = PresetName(n.Child("preset"));
+  const Pose2 goal = ReadPose(n.Child("goal"));
+  p.goal = {goal.x_m, goal.y_m, WrapAngle(goal.yaw_rad)};
+  p.goal_tolerance_m = n.BoundedOr("goal_tolerance_m", bounds::kToleranceM, p.goal_tolerance_m);
+  p.system_radius_m = n.BoundedOr("system_radius_m", bounds::kSystemRadiusM, p.system_radius_m);
+  p.safety_margin_m = n.BoundedOr("safety_margin_m", bounds::kMarginM, p.safety_margin_m);
+  p.mocap_timeout_s = n.BoundedOr("mocap_timeout_s", bounds::kTimeoutS, p.mocap_timeout_s);
+  p.formation_tolerance_m =
+      n.BoundedOr("formation_tolerance_m", bounds::kToleranceM, p.formation_tolerance_m);
+  p.robot_status_timeout_s =
+      n.BoundedOr("robot_status_timeout_s", bounds::kTimeoutS, p.robot_status_timeout_s);
   ParseOnlineLoop(n, &p);
   return p;
 }
 
 Obstacle ParseObstacle(const YamlNode& n) {
   n.ExpectKeys({"x_m", "y_m", "radius_m"});
-  return {n.Number("x_m"), n.Number("y_m"), n.NonNegativeNumberOr("radius_m", 0.0)};
+  return {n.Bounded("x_m", bounds::kPositionM), n.Bounded("y_m", bounds::kPositionM),
+          n.BoundedOr("radius_m", bounds::kRadiusM, 0.0)};
 }
 
 DdsSecuritySettings ParseSecurity(const YamlNode& n) {
@@ -276,8 +310,9 @@ MocapSettings ParseMocap(const YamlNode& n) {
   }
   ParseMocapNetwork(n, &m);
   if (n.Has("natnet_version")) m.natnet_version = NatNetVersionText(n.Child("natnet_version"));
-  m.stream_timeout_s = n.PositiveNumberOr("stream_timeout_s", m.stream_timeout_s);
-  m.keepalive_interval_s = n.PositiveNumberOr("keepalive_interval_s", m.keepalive_interval_s);
+  m.stream_timeout_s = n.BoundedOr("stream_timeout_s", bounds::kTimeoutS, m.stream_timeout_s);
+  m.keepalive_interval_s =
+      n.BoundedOr("keepalive_interval_s", bounds::kPeriodS, m.keepalive_interval_s);
   if (n.Has("input")) {
     const YamlNode v = n.Child("input");
     if (!FromString(v.AsString(), &m.input)) {
@@ -292,10 +327,10 @@ MocapSettings ParseMocap(const YamlNode& n) {
 // The agent's timing must hang together: checks between its own keys.
 void ValidateAgent(const TeamConfig& c, const std::string& at, const RobotConfig& r) {
   const AgentSettings& a = r.agent;
-  auto seconds = [](double v) { return std::to_string(v) + " s"; };
+  auto seconds = [](double v) { return ShortNumber(v) + " s"; };
   if (a.control_rate_hz < 10.0 || a.control_rate_hz > 1000.0) {
     Fail(c, at + ".agent.control_rate_hz",
-         "expected 10..1000 Hz, got " + std::to_string(a.control_rate_hz));
+         "expected 10..1000 Hz, got " + ShortNumber(a.control_rate_hz));
   }
   const double period_s = 1.0 / a.control_rate_hz;
   if (r.cmd_timeout_s < 2.0 * period_s) {
@@ -328,16 +363,16 @@ void ValidateOnlineLoop(const TeamConfig& c) {
   const double period_s = 1.0 / p.control_rate_hz;
   if (p.command_expiry_s < period_s) {
     Fail(c, "planner.command_expiry_s",
-         "expected at least one control period (" + std::to_string(period_s) + " s), got " +
-             std::to_string(p.command_expiry_s));
+         "expected at least one control period (" + ShortNumber(period_s) + " s), got " +
+             ShortNumber(p.command_expiry_s));
   }
   if (p.start_timeout_s > 600.0) {
     Fail(c, "planner.start_timeout_s",
-         "expected at most 600 s, got " + std::to_string(p.start_timeout_s));
+         "expected at most 600 s, got " + ShortNumber(p.start_timeout_s));
   }
   if (p.heading_tolerance_rad >= kPi / 2) {
     Fail(c, "planner.heading_tolerance_rad",
-         "expected less than pi/2, got " + std::to_string(p.heading_tolerance_rad));
+         "expected less than pi/2, got " + ShortNumber(p.heading_tolerance_rad));
   }
 }
 
@@ -348,7 +383,7 @@ void ValidateCanNodes(const TeamConfig& c, const std::string& at, const RobotCon
                       CanNodes* nodes) {
   for (auto [node, side] : {std::pair{r.can.left_node_id, ".can.left_node_id"},
                             std::pair{r.can.right_node_id, ".can.right_node_id"}}) {
-    const auto key = std::make_pair(r.can.interface, node);
+    const auto key = std::make_pair(CanonicalCanBus(r.can.interface), node);
     if (!nodes->emplace(key, at + side).second) {
       Fail(c, at + side,
            "CAN node id " + std::to_string(node) + " on " + r.can.interface +
@@ -481,6 +516,14 @@ bool FromString(const std::string& text, PoseSource* source) {
   return false;
 }
 
+std::string CanonicalCanBus(const std::string& spec) {
+  const size_t colon = spec.find(':');
+  const std::string transport = colon == std::string::npos ? "socketcan" : spec.substr(0, colon);
+  const std::string name = colon == std::string::npos ? spec : spec.substr(colon + 1);
+  if ((transport != "socketcan" && transport != "unixbus") || name.empty()) return "";
+  return transport + ":" + name;
+}
+
 const RobotConfig* TeamConfig::FindRobot(uint32_t id) const {
   for (const RobotConfig& r : robots) {
     if (r.id == id) return &r;
@@ -514,11 +557,7 @@ TeamConfig ParseTeamConfig(const std::string& yaml_text, const std::string& sour
 }
 
 TeamConfig LoadTeamConfig(const std::string& file_path) {
-  std::ifstream in(file_path);
-  if (!in) throw ConfigError(file_path + ": cannot open file (does it exist and is it readable?)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseTeamConfig(text.str(), file_path);
+  return ParseTeamConfig(ReadConfigFile(file_path), file_path);
 }
 
 void Validate(const TeamConfig& c) {
@@ -546,21 +585,27 @@ void Validate(const TeamConfig& c) {
     const double top_speed = r.max_wheel_speed_radps * r.wheel_radius_m;
     if (r.max_linear_mps > top_speed + 1e-9) {
       Fail(c, at + ".max_linear_mps",
-           "expected at most max_wheel_speed_radps * wheel_radius_m = " +
-               std::to_string(top_speed) + ", got " + std::to_string(r.max_linear_mps));
+           "expected at most max_wheel_speed_radps * wheel_radius_m = " + ShortNumber(top_speed) +
+               ", got " + ShortNumber(r.max_linear_mps));
+    }
+    const double motor_rev_s = r.max_wheel_speed_radps * r.gear_ratio / (2.0 * kPi);
+    if (motor_rev_s > bounds::kMotorSpeedRevS.max) {
+      Fail(c, at + ".max_wheel_speed_radps",
+           "expected at most " + ShortNumber(bounds::kMotorSpeedRevS.max) +
+               " rev/s at the motor (max_wheel_speed_radps * gear_ratio / 2 pi), got " +
+               ShortNumber(motor_rev_s) + " rev/s");
     }
     if (r.cmd_timeout_s > 2.0) {
       Fail(c, at + ".cmd_timeout_s",
            "expected at most 2 s (a robot must stop soon after commands stop), got " +
-               std::to_string(r.cmd_timeout_s));
+               ShortNumber(r.cmd_timeout_s));
     }
     ValidateAgent(c, at, r);
   }
   if (c.planner.mocap_timeout_s * c.planner.control_rate_hz < 1.0) {
     Fail(c, "planner.mocap_timeout_s",
-         "expected at least one control period (" +
-             std::to_string(1.0 / c.planner.control_rate_hz) + " s), got " +
-             std::to_string(c.planner.mocap_timeout_s));
+         "expected at least one control period (" + ShortNumber(1.0 / c.planner.control_rate_hz) +
+             " s), got " + ShortNumber(c.planner.mocap_timeout_s));
   }
   ValidateOnlineLoop(c);
   ValidateRos2Mocap(c, bodies);

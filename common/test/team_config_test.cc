@@ -97,12 +97,12 @@ TEST(TeamConfig, SecurityOnWithoutItsFilesIsNamed) {
 
 TEST(TeamConfig, NegativeWheelRadiusIsNamedWithItsValue) {
   EXPECT_EQ(ErrorOf(Replace(kGood, "wheel_radius_m: 0.035", "wheel_radius_m: -0.03")),
-            "team.yaml: robots[2].wheel_radius_m: expected a positive number, got -0.03");
+            "team.yaml: robots[2].wheel_radius_m: expected 0.001..1 m, got -0.03");
 }
 
 TEST(TeamConfig, NaNIsRejected) {
   EXPECT_EQ(ErrorOf(Replace(kGood, "x_m: -1", "x_m: .nan")),
-            "team.yaml: robots[2].formation.x_m: expected a finite number, got .nan");
+            "team.yaml: robots[2].formation.x_m: expected -100..100 m, got nan");
 }
 
 TEST(TeamConfig, UnknownKeyIsNamed) {
@@ -167,7 +167,7 @@ TEST(TeamConfig, MissingRequiredKeyAndNoRobotsAreNamed) {
 TEST(TeamConfig, UnsafeCommandTimeoutIsRejected) {
   EXPECT_EQ(ErrorOf(Replace(kGood, "wheel_radius_m: 0.035", "cmd_timeout_s: 5")),
             "team.yaml: robots[2].cmd_timeout_s: expected at most 2 s (a robot must stop soon "
-            "after commands stop), got 5.000000");
+            "after commands stop), got 5");
 }
 
 TEST(TeamConfig, AgentSettingsHaveDefaultsAndParse) {
@@ -208,18 +208,18 @@ TEST(TeamConfig, InconsistentAgentTimingIsNamed) {
   };
   EXPECT_EQ(with("idle_timeout_s: 0.4"),
             "team.yaml: robots[2].agent.idle_timeout_s: expected more than cmd_timeout_s + "
-            "agent.stop_ramp_s (0.500000 s), got 0.400000 s");
+            "agent.stop_ramp_s (0.5 s), got 0.4 s");
   EXPECT_EQ(with("control_rate_hz: 5"),
-            "team.yaml: robots[2].agent.control_rate_hz: expected 10..1000 Hz, got 5.000000");
+            "team.yaml: robots[2].agent.control_rate_hz: expected 10..1000 Hz, got 5");
   EXPECT_EQ(with("heartbeat_timeout_s: 0.01"),
             "team.yaml: robots[2].agent.heartbeat_timeout_s: expected two control periods "
-            "(0.040000 s) to 2 s, got 0.010000 s");
+            "(0.04 s) to 2 s, got 0.01 s");
   EXPECT_EQ(with("stop_ramp_s: -1"),
-            "team.yaml: robots[2].agent.stop_ramp_s: expected a non-negative number, got -1");
+            "team.yaml: robots[2].agent.stop_ramp_s: expected 0..60 s, got -1");
   EXPECT_EQ(ErrorOf(Replace(kGood, "wheel_radius_m: 0.035",
                             "cmd_timeout_s: 0.15, agent: {control_rate_hz: 10}")),
             "team.yaml: robots[2].cmd_timeout_s: expected at least two agent control periods "
-            "(0.200000 s), got 0.150000 s");
+            "(0.2 s), got 0.15 s");
 }
 
 TEST(TeamConfig, MocapSectionHasDefaultsAndIsParsed) {
@@ -264,7 +264,7 @@ TEST(TeamConfig, BadMocapValuesAreNamed) {
             "team.yaml: mocap.natnet_version: expected auto or a NatNet version 3.x / 4.x such "
             "as 4.1, got 2.9");
   EXPECT_EQ(error("stream_timeout_s: 0"),
-            "team.yaml: mocap.stream_timeout_s: expected a positive number, got 0");
+            "team.yaml: mocap.stream_timeout_s: expected 0.001..3600 s, got 0");
 }
 
 TEST(TeamConfig, OnlineLoopKeysHaveDefaultsAndParse) {
@@ -310,11 +310,11 @@ TEST(TeamConfig, BadOnlineLoopValuesAreNamed) {
             "team.yaml: planner.on_robot_loss: expected stop, replan or wait, got retry");
   EXPECT_EQ(error("command_expiry_s: 0.01"),
             "team.yaml: planner.command_expiry_s: expected at least one control period "
-            "(0.020000 s), got 0.010000");
+            "(0.02 s), got 0.01");
   EXPECT_EQ(error("heading_tolerance_rad: 2"),
-            "team.yaml: planner.heading_tolerance_rad: expected less than pi/2, got 2.000000");
+            "team.yaml: planner.heading_tolerance_rad: expected 1e-06..1.5 rad, got 2");
   EXPECT_EQ(error("start_timeout_s: 0"),
-            "team.yaml: planner.start_timeout_s: expected a positive number, got 0");
+            "team.yaml: planner.start_timeout_s: expected 0.001..3600 s, got 0");
 }
 
 TEST(TeamConfig, Ros2InterfaceAndPoseSourceParse) {
@@ -408,6 +408,86 @@ TEST(TeamConfig, Ros2RobotsAndPosesAreRefusedWithSecurityOn) {
             "driver holds no identity in haul's security folder (deploy/security/README.md); use "
             "haul-mocap-bridge");
   EXPECT_EQ(ErrorOf(secured), "(no error)");
+}
+
+// Issue 19, D1: every number has a physical bound, named with its unit, the value short.
+TEST(TeamConfigBounds, HugeTinyAndNonFiniteNumbersAreRefusedWithUnitAndShortValue) {
+  const std::string robot = "{id: 3, mocap_body: r3, formation: {x_m: -1, y_m: 0}, ";
+  auto robot_error = [&](const std::string& key_value) {
+    return ErrorOf(Replace(kGood, robot, robot + key_value + ", "));
+  };
+  EXPECT_EQ(robot_error("gear_ratio: 1e39"),
+            "team.yaml: robots[2].gear_ratio: expected 0.01..1000 (motor turns per wheel turn), "
+            "got 1e+39");
+  EXPECT_EQ(robot_error("max_wheel_speed_radps: 1e308"),
+            "team.yaml: robots[2].max_wheel_speed_radps: expected 0.01..1000 rad/s, got 1e+308");
+  EXPECT_EQ(robot_error("max_angular_radps: 1e308"),
+            "team.yaml: robots[2].max_angular_radps: expected 0.001..100 rad/s, got 1e+308");
+  EXPECT_EQ(ErrorOf(Replace(kGood, "wheel_radius_m: 0.035", "wheel_radius_m: 1e-9")),
+            "team.yaml: robots[2].wheel_radius_m: expected 0.001..1 m, got 1e-09");
+  EXPECT_EQ(robot_error("wheel_separation_m: .nan"),
+            "team.yaml: robots[2].wheel_separation_m: expected 0.01..10 m, got nan");
+  EXPECT_EQ(robot_error("max_linear_mps: -.inf"),
+            "team.yaml: robots[2].max_linear_mps: expected 0.001..20 m/s, got -inf");
+  EXPECT_EQ(robot_error("agent: {max_wheel_accel_radps2: 1e300}"),
+            "team.yaml: robots[2].agent.max_wheel_accel_radps2: expected 0.01..100000 rad/s^2, got "
+            "1e+300");
+  // A number written with 309 digits is shown short.
+  EXPECT_EQ(robot_error("gear_ratio: 1" + std::string(308, '0')),
+            "team.yaml: robots[2].gear_ratio: expected 0.01..1000 (motor turns per wheel turn), "
+            "got 1e+308");
+  EXPECT_EQ(ErrorOf(Replace(kGood, "x_m: 1, y_m: 2", "x_m: 1e308, y_m: 2")),
+            "team.yaml: obstacles[0].x_m: expected -1000..1000 m, got 1e+308");
+  EXPECT_EQ(ErrorOf(Replace(kGood, "goal: [5, 3, 0]", "goal: [5, 3e300, 0]")),
+            "team.yaml: planner.goal[1]: expected -1000..1000 m, got 3e+300");
+  EXPECT_EQ(ErrorOf(Replace(kGood, "formation: {x_m: 1, y_m: 1}", "formation: {x_m: 1, y_m: 1e9}")),
+            "team.yaml: robots[0].formation.y_m: expected -100..100 m, got 1e+09");
+}
+
+// Issue 19, D6: a planner rate with no bound overflowed the planner's clock.
+TEST(TeamConfigBounds, PlannerRateIsBounded) {
+  EXPECT_EQ(ErrorOf(Replace(kGood, "planner: {", "planner: {control_rate_hz: 1e-20, ")),
+            "team.yaml: planner.control_rate_hz: expected 0.1..1000 Hz, got 1e-20");
+  EXPECT_EQ(ErrorOf(Replace(kGood, "planner: {", "planner: {step_time_s: 1e30, ")),
+            "team.yaml: planner.step_time_s: expected 0.001..3600 s, got 1e+30");
+}
+
+// Issue 19, D4: "vcan0" and "socketcan:vcan0" are one bus.
+TEST(TeamConfigBounds, DuplicateNodeIdsAreFoundAcrossSpellingsOfOneBus) {
+  const std::string text =
+      Replace(Replace(kGood, "can: {left_node_id: 1, right_node_id: 2}",
+                      "can: {interface: vcan0, left_node_id: 1, right_node_id: 2}"),
+              "can: {left_node_id: 3, right_node_id: 4}",
+              "can: {interface: 'socketcan:vcan0', left_node_id: 2, right_node_id: 4}");
+  EXPECT_EQ(ErrorOf(text),
+            "team.yaml: robots[1].can.left_node_id: CAN node id 2 on socketcan:vcan0 is already "
+            "used by robots[0].can.right_node_id");
+  EXPECT_EQ(ErrorOf(Replace(kGood, "can: {left_node_id: 1,",
+                            "can: {interface: 'bogus:x', "
+                            "left_node_id: 1,")),
+            "team.yaml: robots[0].can.interface: expected a CAN bus IFACE, socketcan:IFACE or "
+            "unixbus:NAME, got bogus:x");
+  EXPECT_EQ(CanonicalCanBus("vcan0"), "socketcan:vcan0");
+  EXPECT_EQ(CanonicalCanBus("unixbus:b"), "unixbus:b");
+  EXPECT_EQ(CanonicalCanBus("unixbus:"), "");
+}
+
+// Issue 19, messages: the preset is checked at load, with its key.
+TEST(TeamConfigBounds, UnknownPresetIsNamedWithItsKey) {
+  EXPECT_EQ(ErrorOf(Replace(kGood, "planner: {", "planner: {preset: magic, ")),
+            "team.yaml: planner.preset: expected a planner preset (paper-table or "
+            "reference-code), got magic");
+}
+
+// Issue 19, messages: what is not a YAML file says so.
+TEST(TeamConfigBounds, ADirectoryIsNotCalledEmpty) {
+  try {
+    LoadTeamConfig(::testing::TempDir());
+    FAIL() << "a directory loaded";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              ::testing::TempDir() + ": is a directory, expected a YAML file");
+  }
 }
 
 }  // namespace

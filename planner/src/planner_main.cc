@@ -23,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "haul/common/bounds.h"
 #include "haul/common/clock.h"
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
@@ -61,8 +62,8 @@ double ParseNumber(const std::string& flag, const std::string& text, double lo, 
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || *end != '\0' || !(v >= lo && v <= hi)) {
-    UsageError(flag + ": expected a number in " + std::to_string(lo) + ".." + std::to_string(hi) +
-               ", got '" + text + "'");
+    UsageError(flag + ": expected a number in " + haul::ShortNumber(lo) + ".." +
+               haul::ShortNumber(hi) + ", got '" + text + "'");
   }
   return v;
 }
@@ -166,8 +167,15 @@ LoopStats RunLoop(const Args& args, double rate_hz, OnlineController* controller
   auto next = start;  // when the next tick is due
   auto last_tick = start - period;
   int64_t last_tick_mono_ns = 0;
+  // --max-duration-s holds however slow the loop: no wait goes past it.
+  const auto limit = args.max_duration_s > 0
+                         ? start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                       std::chrono::duration<double>(args.max_duration_s * 1.001))
+                         : std::chrono::steady_clock::time_point::max();
   while (!controller->done()) {
-    io.inputs.WaitForFrame(last_tick_mono_ns, std::max(next - half, last_tick + half), next + half);
+    io.inputs.WaitForFrame(last_tick_mono_ns,
+                           std::min(std::max(next - half, last_tick + half), limit),
+                           std::min(next + half, limit));
     const auto tick_start = std::chrono::steady_clock::now();
     last_tick = tick_start;
     last_tick_mono_ns = mono.NowNs();

@@ -1,6 +1,7 @@
 #include "haul/planner/problem.h"
 
 #include "detour.h"
+#include "haul/common/team_config.h"
 #include "haul/planner/checks.h"
 
 #include <algorithm>
@@ -18,8 +19,9 @@ bool CheckSigmas(const std::array<double, 3>& sigmas, const char* name, std::str
   return true;
 }
 
-constexpr NamedValue<Preset> kPresets[] = {{Preset::kPaperTable, "paper-table"},
-                                           {Preset::kReferenceCode, "reference-code"}};
+// The team file's spellings (haul/common/team_config.h), so that its loader checks the same names.
+constexpr NamedValue<Preset> kPresets[] = {{Preset::kPaperTable, kPlannerPresetNames[0]},
+                                           {Preset::kReferenceCode, kPlannerPresetNames[1]}};
 
 constexpr NamedValue<LinearSolver> kSolvers[] = {
     {LinearSolver::kSparseNormalCholeskySuiteSparse, "sparse_normal_cholesky"},

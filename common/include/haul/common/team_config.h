@@ -31,6 +31,11 @@ enum class PoseSource : uint32_t { kBridge = 0, kRos2 = 1 };
 const char* ToString(PoseSource source);
 bool FromString(const std::string& text, PoseSource* source);
 
+// A CAN bus named in one spelling, so that two names of one bus compare equal: "can0" and
+// "socketcan:can0" are both "socketcan:can0"; "unixbus:NAME" stays as it is. Empty when `spec`
+// names no known transport (socketcan, unixbus) or no bus.
+std::string CanonicalCanBus(const std::string& spec);
+
 struct CanConfig {
   // CAN bus: "can0" / "socketcan:can0" (SocketCAN, vcan0 in tests) or "unixbus:NAME" (the
   // userspace bus of robot_agent/include/haul/robot_agent/can_bus.h).
@@ -85,6 +90,10 @@ struct Obstacle {
 enum class RobotLossPolicy : uint32_t { kStop = 0, kReplan = 1, kWait = 2 };
 const char* ToString(RobotLossPolicy policy);  // "stop", "replan", "wait"
 bool FromString(const std::string& text, RobotLossPolicy* policy);  // false: no such policy
+
+// The planner's noise presets as the team file names them (planner.preset); the planner maps
+// them to its Preset values (planner/src/problem.cc), and the loader refuses any other name.
+inline constexpr const char* kPlannerPresetNames[] = {"paper-table", "reference-code"};
 
 struct PlannerSettings {
   double control_rate_hz = 50.0;
