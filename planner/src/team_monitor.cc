@@ -55,7 +55,7 @@ std::string FaultNames(uint32_t bits) {
       {msg::kFaultCommandStale, "cmd_stale"}, {msg::kFaultCanBus, "can_bus"},
       {msg::kFaultLeftMotor, "left_motor"},   {msg::kFaultRightMotor, "right_motor"},
       {msg::kFaultLeftSilent, "left_silent"}, {msg::kFaultRightSilent, "right_silent"},
-      {msg::kFaultBadCommand, "bad_command"},
+      {msg::kFaultBadCommand, "bad_command"}, {msg::kFaultUnsafeSetpoint, "unsafe_setpoint"},
   };
   std::string text;
   for (const auto& [bit, name] : kNames) {

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <utility>
 
+#include "haul/common/bounds.h"
+
 namespace haul::agent {
 namespace {
 
@@ -179,7 +181,11 @@ class Agent::State {
 
   bool ready() const { return ready_; }
   const std::string& start_error() const { return start_error_; }
-  const AgentCounters& counters() const { return counters_; }
+  AgentCounters counters() const {
+    AgentCounters c = counters_;
+    for (const auto& d : drivers_) c.nonfinite_inputs += d->feedback().nonfinite_dropped;
+    return c;
+  }
   std::vector<std::string> TakeLog() { return std::exchange(log_, {}); }
   void OnDeadlineMissed() { ++counters_.deadline_missed; }
 
@@ -187,7 +193,13 @@ class Agent::State {
     *error = CheckRange(twist);
     if (!error->empty()) return {};
     std::vector<can::CanFrame> out;
-    AppendVelocities(Target(twist), &out);
+    const WheelSpeeds w = Target(twist);
+    if (!SafeSetpoint(kLeft, w.left_radps) || !SafeSetpoint(kRight, w.right_radps)) {
+      *error = "the wheel setpoints " + Fixed(w.left_radps) + ", " + Fixed(w.right_radps) +
+               " rad/s are not finite or beyond max_wheel_speed_radps";
+      return {};
+    }
+    AppendVelocities(w, &out);
     return out;
   }
 
@@ -217,7 +229,7 @@ class Agent::State {
     const int64_t wall_now = wall_.NowNs();
     if (c.expires_ns <= wall_now) {
       *counter = &counters_.rejected_expired;
-      return "expired " + Fixed(S(wall_now - c.expires_ns) * 1e3, 1) + " ms ago";
+      return "expired " + Fixed(S(SaturatingSubNs(wall_now, c.expires_ns)) * 1e3, 1) + " ms ago";
     }
     // After a long silence (idle) or a lost planner the planner may have restarted and begun
     // its sequence again: a new session accepts any sequence.
@@ -298,7 +310,32 @@ class Agent::State {
         return;
       }
     }
-    AppendVelocities(setpoint_, out);
+    SendSetpoint(now, out);
+  }
+
+  // The last step before the Set_Input_Vel frames: a setpoint that is not finite or is beyond
+  // the wheel limit (a bug, or numbers no Validate saw) is refused, and the robot stops.
+  void SendSetpoint(int64_t now, std::vector<can::CanFrame>* out) {
+    if (SafeSetpoint(kLeft, setpoint_.left_radps) && SafeSetpoint(kRight, setpoint_.right_radps)) {
+      AppendVelocities(setpoint_, out);
+      return;
+    }
+    ++counters_.unsafe_setpoints;
+    const std::string why = "refused wheel setpoints " + ShortNumber(setpoint_.left_radps) + ", " +
+                            ShortNumber(setpoint_.right_radps) +
+                            " rad/s (not finite or beyond max_wheel_speed_radps " +
+                            ShortNumber(robot_.max_wheel_speed_radps) + ")";
+    EnterFault(msg::kFaultUnsafeSetpoint, why, now, out);
+    AppendVelocities({}, out);
+  }
+
+  // Finite, within the wheel limit, and within the motor-speed ceiling of the bounds table (so
+  // also within float32 on the bus).
+  bool SafeSetpoint(int side, double wheel_radps) const {
+    const double motor_rev_s = WheelToMotor(side, wheel_radps);
+    return std::isfinite(wheel_radps) && std::isfinite(motor_rev_s) &&
+           std::abs(motor_rev_s) <= bounds::kMotorSpeedRevS.max &&
+           std::abs(wheel_radps) <= robot_.max_wheel_speed_radps * (1.0 + 1e-9);
   }
 
   // Both wheels scaled by one factor falling linearly to zero over stop_ramp_s.

@@ -1,5 +1,7 @@
 // MotorDriver for ODrive CAN Simple.
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include "haul/robot_agent/motor_driver.h"
@@ -35,6 +37,10 @@ class OdriveDriver final : public MotorDriver {
       return true;
     }
     if (const auto enc = od::DecodeEncoderEstimates(frame)) {
+      if (!std::isfinite(enc->vel_rev_s) || !std::isfinite(enc->pos_rev)) {
+        ++feedback_.nonfinite_dropped;
+        return true;
+      }
       feedback_.last_encoder_ns = now_ns;
       feedback_.vel_rev_s = enc->vel_rev_s;
       feedback_.pos_rev = enc->pos_rev;
@@ -49,7 +55,11 @@ class OdriveDriver final : public MotorDriver {
     out->push_back(od::EncodeSetAxisState(node_id_, od::AxisState::kClosedLoopControl));
   }
   void Velocity(double motor_rev_s, std::vector<can::CanFrame>* out) override {
-    out->push_back(od::EncodeSetInputVel(node_id_, {static_cast<float>(motor_rev_s), 0.0f}));
+    // Beyond float32's range the conversion itself would be undefined.
+    const bool sendable =
+        std::isfinite(motor_rev_s) && std::abs(motor_rev_s) <= std::numeric_limits<float>::max();
+    const float vel = sendable ? static_cast<float>(motor_rev_s) : 0.0f;
+    out->push_back(od::EncodeSetInputVel(node_id_, {vel, 0.0f}));
   }
   void Disable(std::vector<can::CanFrame>* out) override {
     Velocity(0.0, out);

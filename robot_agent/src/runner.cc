@@ -249,6 +249,8 @@ class Process {
         std::to_string(c.frames_sent) + " sent, " + std::to_string(c.send_back_pressure) +
         " dropped (queue full), " + std::to_string(c.send_errors) + " send errors, " +
         std::to_string(c.bus_error_frames) + " error frames");
+    Say("safety: " + std::to_string(c.unsafe_setpoints) + " unsafe wheel setpoints refused, " +
+        std::to_string(c.nonfinite_inputs) + " non-finite CAN inputs dropped");
     if (!latencies_ns_.empty()) {
       char text[160];
       std::snprintf(text, sizeof(text),

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 #include "haul/robot_agent/odrive_axis_sim.h"
@@ -445,6 +446,71 @@ TEST_F(AgentTest, ErrorFramesAreFlaggedAndBusOffIsAFault) {
   EXPECT_EQ(Status().state, msg::AgentState::kFault);
   EXPECT_EQ(LastWheel(1), 0.0);
   EXPECT_EQ(agent_.counters().bus_error_frames, 2u);
+}
+
+// ---- issue 19: nothing unsafe reaches a wheel ----
+
+bool AllSetpointsFinite(const std::vector<Sent>& sent, float limit_rev_s) {
+  for (const Sent& s : sent) {
+    if (const auto v = od::DecodeSetInputVel(s.frame)) {
+      if (!std::isfinite(v->vel_rev_s) || std::abs(v->vel_rev_s) > limit_rev_s) return false;
+    }
+  }
+  return true;
+}
+
+RobotConfig HugeGearRobot() {
+  RobotConfig r = Robot();
+  r.gear_ratio = 1e39;  // what no Validate saw: the agent must still refuse the setpoint
+  return r;
+}
+
+class AgentWithUnvalidatedConfigTest : public AgentTest {
+ protected:
+  AgentWithUnvalidatedConfigTest() : AgentTest(HugeGearRobot()) {}
+};
+
+// D1: 0.16 m/s with gear_ratio 1e39 used to put +-inf Set_Input_Vel frames on the bus.
+TEST_F(AgentWithUnvalidatedConfigTest, NonFiniteSetpointIsRefusedStopsAndFaults) {
+  StartAndWaitReady();
+  Drive(0.16, 0.0, 0.2);
+  EXPECT_TRUE(AllSetpointsFinite(sent_, 0.0f)) << "only zero speed may reach the wheels";
+  EXPECT_EQ(Status().state, msg::AgentState::kFault);
+  EXPECT_NE(Status().fault_bits & msg::kFaultUnsafeSetpoint, 0u);
+  EXPECT_GE(agent_.counters().unsafe_setpoints, 1u);
+  EXPECT_NE(log_.find("FAULT: refused wheel setpoints"), std::string::npos) << log_;
+  std::string error;
+  EXPECT_TRUE(agent_.SteadyStateFrames({0.1, 0.0}, &error).empty());
+  EXPECT_NE(error.find("not finite or beyond max_wheel_speed_radps"), std::string::npos) << error;
+}
+
+// D2: one NaN Get_Encoder_Estimates latched the odometry to NaN for good.
+TEST_F(AgentTest, NonFiniteEncoderFrameIsDroppedCountedAndNeverLatched) {
+  StartAndWaitReady();
+  Drive(0.1, 0.0, 0.2);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  peer_bus_->Send(od::EncodeEncoderEstimates(1, {nan, 0.0f}));
+  peer_bus_->Send(od::EncodeEncoderEstimates(2, {0.0f, std::numeric_limits<float>::infinity()}));
+  Drive(0.1, 0.0, 0.2);
+  EXPECT_EQ(msg::CheckRobotStatus(Status()), "");
+  EXPECT_EQ(agent_.counters().nonfinite_inputs, 2u);
+  EXPECT_EQ(Status().state, msg::AgentState::kActive);
+  EXPECT_GT(Status().odom_pose.x_m, 0.0) << "odometry goes on from the finite frames";
+}
+
+// D3: created_at INT64_MIN, expiry INT64_MIN + 1 overflowed the "expired ... ago" arithmetic.
+TEST_F(AgentTest, CommandWithExtremeStampsIsRejectedAsExpiredWithoutOverflow) {
+  StartAndWaitReady();
+  msg::RobotCommand c = Command(1, 0.1, 0.0);
+  c.created_at_ns = std::numeric_limits<int64_t>::min();
+  c.expires_ns = c.created_at_ns + 1;
+  agent_.OnCommand(c, now_);
+  Tick();
+  EXPECT_EQ(agent_.counters().rejected_expired, 1u);
+  const size_t at = log_.find("rejected command 1: expired ");
+  ASSERT_NE(at, std::string::npos) << log_;
+  const double ms = std::strtod(log_.c_str() + at + 28, nullptr);
+  EXPECT_GT(ms, 1e12) << "expired about 1.1e13 ms ago, not a negative time: " << log_;
 }
 
 }  // namespace

@@ -6,6 +6,14 @@
 
 namespace haul {
 
+// a - b in ns, saturated at the int64 range instead of overflowing: for stamps from another
+// process or machine, which may be anything.
+inline int64_t SaturatingSubNs(int64_t a, int64_t b) {
+  int64_t out = 0;
+  if (!__builtin_sub_overflow(a, b, &out)) return out;
+  return b < 0 ? INT64_MAX : INT64_MIN;
+}
+
 class Clock {
  public:
   virtual ~Clock() = default;

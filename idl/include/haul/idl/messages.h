@@ -50,6 +50,7 @@ enum FaultBit : uint32_t {
   kFaultLeftSilent = 1u << 4,
   kFaultRightSilent = 1u << 5,
   kFaultBadCommand = 1u << 6,
+  kFaultUnsafeSetpoint = 1u << 7,
 };
 
 struct RobotStatus {

@@ -23,6 +23,12 @@
 // - A controller that stays silent for agent.heartbeat_timeout_s, reports an error or leaves
 //   closed-loop control is a fault: it gets an Estop, the other wheel is commanded to zero and
 //   idled after agent.idle_timeout_s. Faults latch until the agent restarts.
+// - Defence at the wheel, whatever came before: a wheel setpoint that is not finite (also as
+//   float32) or beyond max_wheel_speed_radps is never encoded. The agent sends zero on both
+//   wheels instead and faults (FAULT_UNSAFE_SETPOINT), counted in unsafe_setpoints. Feedback
+//   frames with a NaN or inf position or speed are dropped and counted (nonfinite_inputs);
+//   odometry and reported speeds keep the last finite values. Stamps from the network are
+//   subtracted without overflow.
 // Nothing here throws after construction. All methods are thread-safe.
 
 #include <cstdint>
@@ -53,7 +59,9 @@ struct AgentCounters {
   uint64_t send_errors = 0;
   uint64_t bus_error_frames = 0;
   uint64_t deadline_missed = 0;
-  uint64_t planner_lost = 0;  // liveliness losses of the command writer
+  uint64_t planner_lost = 0;      // liveliness losses of the command writer
+  uint64_t unsafe_setpoints = 0;  // non-finite or over-limit wheel setpoints refused (a fault)
+  uint64_t nonfinite_inputs = 0;  // CAN feedback frames dropped for a NaN or inf number
 };
 
 // What one Step did.

@@ -28,6 +28,8 @@ struct AxisFeedback {
   int64_t last_encoder_ns = -1;  // last speed/position frame; -1: none yet
   double vel_rev_s = 0.0;        // motor side, controller's sign
   double pos_rev = 0.0;
+  // Feedback frames dropped because a number in them was NaN or inf (never latched).
+  uint64_t nonfinite_dropped = 0;
 };
 
 class MotorDriver {
@@ -47,7 +49,9 @@ class MotorDriver {
   // Frames that put the axis into closed-loop velocity control (with the controller's own
   // velocity ramp); success shows later as feedback().enabled.
   virtual void Enable(std::vector<can::CanFrame>* out) = 0;
-  // The velocity setpoint, motor side, in rev/s; sent every control period.
+  // The velocity setpoint, motor side, in rev/s; sent every control period. The agent checks it
+  // is finite and within the robot's limit first; a non-finite value that still got here is
+  // sent as zero.
   virtual void Velocity(double motor_rev_s, std::vector<can::CanFrame>* out) = 0;
   // Zero speed, then the axis idle (motor unpowered).
   virtual void Disable(std::vector<can::CanFrame>* out) = 0;
