@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <stdexcept>
 
@@ -106,12 +107,13 @@ planner::PlanRequest NextRequest(const Scenario& s, const LoopState& state, cons
   return {X, step, to_waypoint};
 }
 
+// In double and clamped: a scenario built in code need not have passed the loader's bounds.
 int MaxReplans(const Scenario& s) {
-  const int per_step =
-      s.loop.mode == LoopMode::kStep
-          ? 1
-          : static_cast<int>(std::ceil(s.planner.problem.time_step_s / s.loop.tick_s - 1e-9));
-  return s.task.steps * per_step + s.loop.max_extra_steps;
+  const double per_step = s.loop.mode == LoopMode::kStep
+                              ? 1.0
+                              : std::ceil(s.planner.problem.time_step_s / s.loop.tick_s - 1e-9);
+  const double replans = s.task.steps * per_step + s.loop.max_extra_steps;
+  return replans >= static_cast<double>(INT_MAX) ? INT_MAX : static_cast<int>(replans);
 }
 
 }  // namespace

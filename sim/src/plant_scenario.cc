@@ -47,24 +47,12 @@ double ReadFraction(const YamlNode& parent, const char* key, double fallback, bo
   return v;
 }
 
-// A positive number at most `max`; required when `fallback` is empty.
-double PositiveAtMost(const YamlNode& parent, const char* key, std::optional<double> fallback,
-                      double max) {
-  if (fallback && !parent.Has(key)) return *fallback;
-  const YamlNode node = parent.Child(key);
-  const double v = node.AsPositiveNumber();
-  if (v > max)
-    node.Fail("expected a positive number at most " + planner::FormatValue(max) + ", got " +
-              node.Describe());
-  return v;
-}
-
 std::vector<Vec2> ReadFormation(const YamlNode& root, const TeamConfig& team) {
   std::vector<Vec2> formation;
   if (const auto list = root.OptionalChild("formation")) {
     for (const YamlNode& r : list->Elements()) {
       r.ExpectKeys({"x_m", "y_m"});
-      formation.push_back({r.Number("x_m"), r.Number("y_m")});
+      formation.push_back({r.Bounded("x_m", bounds::kOffsetM), r.Bounded("y_m", bounds::kOffsetM)});
     }
     if (formation.size() != team.robots.size()) {
       list->Fail("expected " + std::to_string(team.robots.size()) + " offsets (one per robot of " +
@@ -85,8 +73,11 @@ std::vector<Vec2> ReadFormation(const YamlNode& root, const TeamConfig& team) {
 std::vector<double> ReadStartYaws(const YamlNode& root, size_t robots, double fallback) {
   const auto node = root.OptionalChild("robot_start_yaw_rad");
   if (!node) return std::vector<double>(robots, fallback);
-  if (node->IsScalar()) return std::vector<double>(robots, node->AsNumber());
-  return node->AsNumbers(robots);
+  if (node->IsScalar()) return std::vector<double>(robots, node->AsBounded(bounds::kAngleRad));
+  node->AsNumbers(robots);  // shape first
+  std::vector<double> yaws;
+  for (const YamlNode& e : node->Elements()) yaws.push_back(e.AsBounded(bounds::kAngleRad));
+  return yaws;
 }
 
 std::vector<Obstacle> ReadObstacles(const YamlNode& root, const TeamConfig& team) {
@@ -96,7 +87,8 @@ std::vector<Obstacle> ReadObstacles(const YamlNode& root, const TeamConfig& team
   if (list->IsNull()) return obstacles;
   for (const YamlNode& o : list->Elements()) {
     o.ExpectKeys({"x_m", "y_m", "radius_m"});
-    obstacles.push_back({o.Number("x_m"), o.Number("y_m"), o.NonNegativeNumberOr("radius_m", 0)});
+    obstacles.push_back({o.Bounded("x_m", bounds::kPositionM), o.Bounded("y_m", bounds::kPositionM),
+                         o.BoundedOr("radius_m", bounds::kRadiusM, 0.0)});
   }
   return obstacles;
 }
@@ -108,13 +100,13 @@ PlantMocapOptions ReadMocap(const YamlNode& root) {
   node->ExpectKeys({"rate_hz", "position_noise_m", "yaw_noise_rad", "latency_s",
                     "dropout_probability", "up_axis", "natnet_version", "payload_height_m",
                     "robot_height_m"});
-  m.rate_hz = PositiveAtMost(*node, "rate_hz", m.rate_hz, 1000.0);
-  m.position_noise_m = node->NonNegativeNumberOr("position_noise_m", m.position_noise_m);
-  m.yaw_noise_rad = node->NonNegativeNumberOr("yaw_noise_rad", m.yaw_noise_rad);
-  m.latency_s = node->NonNegativeNumberOr("latency_s", m.latency_s);
+  m.rate_hz = node->BoundedOr("rate_hz", bounds::kMocapRateHz, m.rate_hz);
+  m.position_noise_m = node->BoundedOr("position_noise_m", bounds::kNoiseM, m.position_noise_m);
+  m.yaw_noise_rad = node->BoundedOr("yaw_noise_rad", bounds::kNoiseRad, m.yaw_noise_rad);
+  m.latency_s = node->BoundedOr("latency_s", bounds::kLatencyS, m.latency_s);
   m.dropout_probability = ReadFraction(*node, "dropout_probability", 0.0, false);
-  m.payload_height_m = node->NumberOr("payload_height_m", m.payload_height_m);
-  m.robot_height_m = node->NumberOr("robot_height_m", m.robot_height_m);
+  m.payload_height_m = node->BoundedOr("payload_height_m", bounds::kHeightM, m.payload_height_m);
+  m.robot_height_m = node->BoundedOr("robot_height_m", bounds::kHeightM, m.robot_height_m);
   if (const auto up = node->OptionalChild("up_axis")) {
     const std::string text = up->AsString();
     if (text != "y" && text != "z") up->Fail("expected y or z, got " + up->Describe());
@@ -135,14 +127,16 @@ PlantMotorOptions ReadMotors(const YamlNode& root) {
   if (!node) return m;
   node->ExpectKeys({"lag_s", "wheel_speed_noise_radps", "slip_fraction", "vel_ramp_rev_s2",
                     "watchdog_timeout_s", "heartbeat_period_s", "encoder_period_s"});
-  m.lag_s = node->NonNegativeNumberOr("lag_s", m.lag_s);
+  m.lag_s = node->BoundedOr("lag_s", bounds::kShortTimeS, m.lag_s);
   m.wheel_speed_noise_radps =
-      node->NonNegativeNumberOr("wheel_speed_noise_radps", m.wheel_speed_noise_radps);
+      node->BoundedOr("wheel_speed_noise_radps", bounds::kNoiseRadps, m.wheel_speed_noise_radps);
   m.slip_fraction = ReadFraction(*node, "slip_fraction", m.slip_fraction, false);
-  m.vel_ramp_rev_s2 = node->NonNegativeNumberOr("vel_ramp_rev_s2", m.vel_ramp_rev_s2);
-  m.watchdog_timeout_s = node->NonNegativeNumberOr("watchdog_timeout_s", m.watchdog_timeout_s);
-  m.heartbeat_period_s = node->PositiveNumberOr("heartbeat_period_s", m.heartbeat_period_s);
-  m.encoder_period_s = node->PositiveNumberOr("encoder_period_s", m.encoder_period_s);
+  m.vel_ramp_rev_s2 = node->BoundedOr("vel_ramp_rev_s2", bounds::kVelRampRevS2, m.vel_ramp_rev_s2);
+  m.watchdog_timeout_s =
+      node->BoundedOr("watchdog_timeout_s", bounds::kShortTimeS, m.watchdog_timeout_s);
+  m.heartbeat_period_s =
+      node->BoundedOr("heartbeat_period_s", bounds::kPeriodS, m.heartbeat_period_s);
+  m.encoder_period_s = node->BoundedOr("encoder_period_s", bounds::kPeriodS, m.encoder_period_s);
   return m;
 }
 
@@ -180,12 +174,13 @@ void ReadEventFields(const YamlNode& e, const TeamConfig& team, PlantEvent* ev) 
   switch (ev->type) {
     case PlantEventType::kPush:
       e.ExpectKeys({"time_s", "type", "dx_m", "dy_m"});
-      ev->push_W = {e.NumberOr("dx_m", 0.0), e.NumberOr("dy_m", 0.0)};
+      ev->push_W = {e.BoundedOr("dx_m", bounds::kOffsetM, 0.0),
+                    e.BoundedOr("dy_m", bounds::kOffsetM, 0.0)};
       break;
     case PlantEventType::kControllerSilent:
       e.ExpectKeys({"time_s", "type", "robot", "side", "duration_s"});
       ReadController(e, team, ev);
-      ev->duration_s = e.NonNegativeNumberOr("duration_s", 0.0);
+      ev->duration_s = e.BoundedOr("duration_s", bounds::kEventTimeS, 0.0);
       break;
     case PlantEventType::kControllerError: {
       e.ExpectKeys({"time_s", "type", "robot", "side", "axis_error"});
@@ -198,19 +193,19 @@ void ReadEventFields(const YamlNode& e, const TeamConfig& team, PlantEvent* ev) 
     }
     case PlantEventType::kMocapDropout:
       e.ExpectKeys({"time_s", "type", "duration_s"});
-      ev->duration_s = e.PositiveNumber("duration_s");
+      ev->duration_s = e.Bounded("duration_s", bounds::kDurationS);
       break;
     case PlantEventType::kCanFlood:
       e.ExpectKeys({"time_s", "type", "rate_hz", "duration_s", "can_id"});
-      ev->rate_hz = PositiveAtMost(e, "rate_hz", std::nullopt, 100000.0);
-      ev->duration_s = e.PositiveNumber("duration_s");
+      ev->rate_hz = e.Bounded("rate_hz", bounds::kFloodRateHz);
+      ev->duration_s = e.Bounded("duration_s", bounds::kDurationS);
       ev->can_id = ReadFloodId(e, team);
       break;
     case PlantEventType::kCanDrop:
       e.ExpectKeys({"time_s", "type", "fraction", "duration_s"});
       if (!e.Has("fraction")) e.Child("fraction");  // "missing required key"
       ev->fraction = ReadFraction(e, "fraction", 0.0, true);
-      ev->duration_s = e.PositiveNumber("duration_s");
+      ev->duration_s = e.Bounded("duration_s", bounds::kDurationS);
       break;
     case PlantEventType::kRobotRemoved:
       e.ExpectKeys({"time_s", "type", "robot"});
@@ -226,7 +221,7 @@ std::vector<PlantEvent> ReadEvents(const YamlNode& root, const TeamConfig& team)
   for (const YamlNode& e : list->Elements()) {
     e.ExpectMap();
     PlantEvent ev;
-    ev.time_s = e.Child("time_s").AsNonNegativeNumber();
+    ev.time_s = e.Bounded("time_s", bounds::kEventTimeS);
     ev.type = ParseNamed(e.Child("type"), PlantEventTypeFromName);
     ReadEventFields(e, team, &ev);
     events.push_back(ev);
@@ -241,8 +236,11 @@ PlantScenario Read(const YamlNode& root, const TeamConfig& team) {
                    "motors", "events", "tick_s"});
   PlantScenario s;
   s.source = root.source();
-  const std::vector<double> start = root.Child("start").AsNumbers(3);
-  s.start_W = {start[0], start[1], start[2]};
+  const YamlNode start = root.Child("start");
+  start.AsNumbers(3);  // shape first
+  const std::vector<YamlNode> e = start.Elements();
+  s.start_W = {e[0].AsBounded(bounds::kPositionM), e[1].AsBounded(bounds::kPositionM),
+               e[2].AsBounded(bounds::kAngleRad)};
   s.formation_P = ReadFormation(root, team);
   s.robot_start_yaw_rad = ReadStartYaws(root, team.robots.size(), s.start_W.yaw_rad);
   s.obstacles = ReadObstacles(root, team);

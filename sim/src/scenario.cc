@@ -13,8 +13,10 @@ constexpr planner::NamedValue<LoopMode> kLoopModes[] = {{LoopMode::kStep, "step"
                                                         {LoopMode::kContinuous, "continuous"}};
 
 Pose2 ReadPose(const YamlNode& node) {
-  const std::vector<double> v = node.AsNumbers(3);
-  return {v[0], v[1], v[2]};
+  node.AsNumbers(3);  // shape first: "expected a list of 3 numbers"
+  const std::vector<YamlNode> e = node.Elements();
+  return {e[0].AsBounded(bounds::kPositionM), e[1].AsBounded(bounds::kPositionM),
+          e[2].AsBounded(bounds::kAngleRad)};
 }
 
 std::array<double, 3> ReadSigmas(const YamlNode& parent, const char* key,
@@ -23,8 +25,8 @@ std::array<double, 3> ReadSigmas(const YamlNode& parent, const char* key,
   if (!child) return fallback;
   child->AsNumbers(3);  // shape first: "expected a list of 3 numbers"
   const std::vector<YamlNode> elements = child->Elements();
-  return {elements[0].AsPositiveNumber(), elements[1].AsPositiveNumber(),
-          elements[2].AsPositiveNumber()};
+  return {elements[0].AsBounded(bounds::kSigma), elements[1].AsBounded(bounds::kSigma),
+          elements[2].AsBounded(bounds::kSigma)};
 }
 
 int ReadPositiveInt(const YamlNode& parent, const char* key, int fallback) {
@@ -43,7 +45,8 @@ std::vector<planner::Obstacle> ReadObstacles(const YamlNode& root) {
   if (!list || list->IsNull()) return obstacles;
   for (const YamlNode& o : list->Elements()) {
     o.ExpectKeys({"x", "y", "radius"});
-    obstacles.push_back({{o.Number("x"), o.Number("y")}, o.NonNegativeNumberOr("radius", 0.0)});
+    obstacles.push_back({{o.Bounded("x", bounds::kPositionM), o.Bounded("y", bounds::kPositionM)},
+                         o.BoundedOr("radius", bounds::kRadiusM, 0.0)});
   }
   return obstacles;
 }
@@ -53,10 +56,12 @@ planner::RobotSpec ReadRobotDefaults(const YamlNode& root) {
   const auto robot = root.OptionalChild("robot");
   if (!robot) return spec;
   robot->ExpectKeys({"wheel_radius_m", "wheel_separation_m", "max_wheel_speed_radps"});
-  spec.wheel_radius_m = robot->PositiveNumberOr("wheel_radius_m", spec.wheel_radius_m);
-  spec.wheel_separation_m = robot->PositiveNumberOr("wheel_separation_m", spec.wheel_separation_m);
-  spec.max_wheel_speed_radps =
-      robot->PositiveNumberOr("max_wheel_speed_radps", spec.max_wheel_speed_radps);
+  spec.wheel_radius_m =
+      robot->BoundedOr("wheel_radius_m", bounds::kWheelRadiusM, spec.wheel_radius_m);
+  spec.wheel_separation_m =
+      robot->BoundedOr("wheel_separation_m", bounds::kWheelSeparationM, spec.wheel_separation_m);
+  spec.max_wheel_speed_radps = robot->BoundedOr("max_wheel_speed_radps", bounds::kWheelSpeedRadps,
+                                                spec.max_wheel_speed_radps);
   return spec;
 }
 
@@ -67,7 +72,7 @@ std::vector<planner::RobotSpec> ReadFormation(const YamlNode& root) {
   for (const YamlNode& r : list.Elements()) {
     r.ExpectKeys({"x", "y"});
     planner::RobotSpec spec = defaults;
-    spec.offset_P = {r.Number("x"), r.Number("y")};
+    spec.offset_P = {r.Bounded("x", bounds::kOffsetM), r.Bounded("y", bounds::kOffsetM)};
     robots.push_back(spec);
   }
   if (robots.empty()) list.Fail("expected at least one robot, got an empty list");
@@ -80,11 +85,16 @@ void ReadSolver(const YamlNode& root, planner::SolverOptions* s) {
   node->ExpectKeys({"max_iterations", "function_tolerance", "gradient_tolerance",
                     "parameter_tolerance", "linear_solver", "time_budget_s", "threads"});
   s->max_iterations = ReadPositiveInt(*node, "max_iterations", s->max_iterations);
-  s->function_tolerance = node->PositiveNumberOr("function_tolerance", s->function_tolerance);
-  s->gradient_tolerance = node->PositiveNumberOr("gradient_tolerance", s->gradient_tolerance);
-  s->parameter_tolerance = node->PositiveNumberOr("parameter_tolerance", s->parameter_tolerance);
-  s->time_budget_s = node->PositiveNumberOr("time_budget_s", s->time_budget_s);
-  s->num_threads = ReadPositiveInt(*node, "threads", s->num_threads);
+  s->function_tolerance =
+      node->BoundedOr("function_tolerance", bounds::kSolverTolerance, s->function_tolerance);
+  s->gradient_tolerance =
+      node->BoundedOr("gradient_tolerance", bounds::kSolverTolerance, s->gradient_tolerance);
+  s->parameter_tolerance =
+      node->BoundedOr("parameter_tolerance", bounds::kSolverTolerance, s->parameter_tolerance);
+  s->time_budget_s = node->BoundedOr("time_budget_s", bounds::kSolverBudgetS, s->time_budget_s);
+  if (node->Has("threads")) {
+    s->num_threads = static_cast<int>(node->Child("threads").AsBoundedInteger(bounds::kThreads));
+  }
   if (const auto solver = node->OptionalChild("linear_solver")) {
     try {
       s->linear_solver = planner::LinearSolverFromName(solver->AsString());
@@ -102,24 +112,25 @@ void ReadNoise(const YamlNode& root, planner::NoiseSigmas* n) {
   n->terminal = ReadSigmas(*node, "terminal", n->terminal);
   n->control = ReadSigmas(*node, "control", n->control);
   n->motion = ReadSigmas(*node, "motion", n->motion);
-  n->obstacle = node->PositiveNumberOr("obstacle", n->obstacle);
-  n->speed_limit = node->PositiveNumberOr("speed_limit", n->speed_limit);
+  n->obstacle = node->BoundedOr("obstacle", bounds::kSigma, n->obstacle);
+  n->speed_limit = node->BoundedOr("speed_limit", bounds::kSigma, n->speed_limit);
 }
 
 void ReadSim(const YamlNode& root, TeamSimOptions* s) {
   if (const auto d = root.OptionalChild("disturbance")) {
     d->ExpectKeys({"time_s", "dx", "dy"});
-    s->disturbance = Disturbance{d->Child("time_s").AsNonNegativeNumber(),
-                                 {d->NumberOr("dx", 0.0), d->NumberOr("dy", 0.0)}};
+    s->disturbance = Disturbance{
+        d->Bounded("time_s", bounds::kEventTimeS),
+        {d->BoundedOr("dx", bounds::kOffsetM, 0.0), d->BoundedOr("dy", bounds::kOffsetM, 0.0)}};
   }
   const auto node = root.OptionalChild("sim");
   if (!node) return;
   node->ExpectKeys({"dt_s", "motor_time_constant_s", "wheel_speed_noise_radps", "seed"});
-  s->dt_s = node->PositiveNumberOr("dt_s", s->dt_s);
+  s->dt_s = node->BoundedOr("dt_s", bounds::kSimDtS, s->dt_s);
   s->motor_time_constant_s =
-      node->NonNegativeNumberOr("motor_time_constant_s", s->motor_time_constant_s);
+      node->BoundedOr("motor_time_constant_s", bounds::kShortTimeS, s->motor_time_constant_s);
   s->wheel_speed_noise_radps =
-      node->NonNegativeNumberOr("wheel_speed_noise_radps", s->wheel_speed_noise_radps);
+      node->BoundedOr("wheel_speed_noise_radps", bounds::kNoiseRadps, s->wheel_speed_noise_radps);
   const int64_t seed = node->IntegerOr("seed", static_cast<int64_t>(s->seed));
   if (seed < 0) node->Child("seed").Fail("expected an integer >= 0, got " + std::to_string(seed));
   s->seed = static_cast<uint64_t>(seed);
@@ -136,12 +147,12 @@ void ReadLoop(const YamlNode& root, LoopOptions* l) {
       mode->Fail(e.what());
     }
   }
-  l->tick_s = node->PositiveNumberOr("tick_s", l->tick_s);
-  l->goal_tolerance_m = node->PositiveNumberOr("goal_tolerance_m", l->goal_tolerance_m);
-  l->max_extra_steps = static_cast<int>(node->IntegerOr("max_extra_steps", l->max_extra_steps));
-  if (l->max_extra_steps < 0) {
-    node->Child("max_extra_steps")
-        .Fail("expected an integer >= 0, got " + std::to_string(l->max_extra_steps));
+  l->tick_s = node->BoundedOr("tick_s", bounds::kLoopTickS, l->tick_s);
+  l->goal_tolerance_m =
+      node->BoundedOr("goal_tolerance_m", bounds::kToleranceM, l->goal_tolerance_m);
+  if (node->Has("max_extra_steps")) {
+    l->max_extra_steps =
+        static_cast<int>(node->Child("max_extra_steps").AsBoundedInteger(bounds::kExtraSteps));
   }
 }
 
@@ -161,10 +172,11 @@ void ReadPlanner(const YamlNode& root, Scenario* s) {
   s->planner.solver = planner::PresetSolverOptions(s->preset);
   ReadNoise(root, &p.noise);
   ReadSolver(root, &s->planner.solver);
-  p.time_step_s = root.PositiveNumberOr("time_step_s", p.time_step_s);
-  p.safety_margin_m = root.NonNegativeNumberOr("safety_margin_m", p.safety_margin_m);
-  s->system_radius_m = root.PositiveNumberOr("system_radius_m", s->system_radius_m);
-  s->robot_radius_m = root.NonNegativeNumberOr("robot_radius_m", s->robot_radius_m);
+  p.time_step_s = root.BoundedOr("time_step_s", bounds::kStepTimeS, p.time_step_s);
+  p.safety_margin_m = root.BoundedOr("safety_margin_m", bounds::kMarginM, p.safety_margin_m);
+  s->system_radius_m =
+      root.BoundedOr("system_radius_m", bounds::kSystemRadiusM, s->system_radius_m);
+  s->robot_radius_m = root.BoundedOr("robot_radius_m", bounds::kRadiusM, s->robot_radius_m);
   p.system_radius_m = BubbleRadius(s->system_radius_m, s->robot_radius_m, s->robots);
   p.max_speed_mps = planner::TeamMaxSpeed(s->robots);
   p.max_yaw_rate_radps = planner::TeamMaxYawRate(s->robots);
@@ -178,6 +190,29 @@ void ReadPlanner(const YamlNode& root, Scenario* s) {
   }
   std::string error;
   if (!s->planner.IsValid(&error)) root.Fail(error);
+}
+
+// A mission the offline run cannot finish in useful time is refused before it starts.
+void CheckCost(const YamlNode& root, const Scenario& s) {
+  const double mission_s = s.task.steps * s.planner.problem.time_step_s;
+  if (s.loop.mode == LoopMode::kContinuous) {
+    const double replans = mission_s / s.loop.tick_s + s.loop.max_extra_steps;
+    if (!InBound(replans, bounds::kReplans)) {
+      const YamlNode at = root.Has("loop") && root.Child("loop").Has("tick_s")
+                              ? root.Child("loop").Child("tick_s")
+                              : root.Child("steps");
+      at.Fail("the mission would take steps * time_step_s / loop.tick_s = " + ShortNumber(replans) +
+              " replans; expected " + DescribeBound(bounds::kReplans));
+    }
+  }
+  const double sim_steps = mission_s / s.sim.dt_s;
+  if (!InBound(sim_steps, bounds::kSimSteps)) {
+    const YamlNode at = root.Has("sim") && root.Child("sim").Has("dt_s")
+                            ? root.Child("sim").Child("dt_s")
+                            : root.Child("steps");
+    at.Fail("the mission would take steps * time_step_s / sim.dt_s = " + ShortNumber(sim_steps) +
+            " simulation steps; expected " + DescribeBound(bounds::kSimSteps));
+  }
 }
 
 Scenario Parse(const YamlNode& root) {
@@ -205,13 +240,13 @@ Scenario Parse(const YamlNode& root) {
   s.name = root.StringOr("name", root.source());
   s.task.start_W = ReadPose(root.Child("start"));
   s.task.goal_W = ReadPose(root.Child("goal"));
-  root.Child("steps");  // throws "missing required key" when absent
-  s.task.steps = ReadPositiveInt(root, "steps", 0);
+  s.task.steps = static_cast<int>(root.Child("steps").AsBoundedInteger(bounds::kSteps));
   s.task.obstacles = ReadObstacles(root);
   s.robots = ReadFormation(root);
   ReadPlanner(root, &s);
   ReadSim(root, &s.sim);
   ReadLoop(root, &s.loop);
+  CheckCost(root, s);
   return s;
 }
 

@@ -91,7 +91,7 @@ TEST(PlantScenario, RejectsBadFilesNamingTheField) {
   EXPECT_NE(ErrorOf("start: [0, 0, 0]\nmocap: {latency_s: -1}\n").find("mocap.latency_s"),
             std::string::npos);
   EXPECT_NE(ErrorOf("start: [0, 0, 0]\nmocap: {rate_hz: 2000}\n")
-                .find("mocap.rate_hz: expected a positive number at most 1000, got 2000"),
+                .find("mocap.rate_hz: expected 1..1000 Hz, got 2000"),
             std::string::npos);
   EXPECT_NE(
       ErrorOf("start: [0, 0, 0]\nmocap: {up_axis: x}\n").find("mocap.up_axis: expected y or z"),
@@ -127,6 +127,21 @@ TEST(PlantScenario, RejectsBadFilesNamingTheField) {
   EXPECT_NE(ErrorOf("start: [0, 0, 0]\nevents: [{time_s: 1, type: can_drop, duration_s: 1}]\n")
                 .find("events[0].fraction"),
             std::string::npos);
+}
+
+// Issue 19, D9: a latency of 1e10 s behaved as none; 1e308 for start, noise or push put inf into
+// the NatNet output.
+TEST(PlantScenario, ExtremeValuesAreRefusedWithUnitAndShortValue) {
+  EXPECT_EQ(ErrorOf("start: [0, 0, 0]\nmocap: {latency_s: 1e10}\n"),
+            "s.yaml: mocap.latency_s: expected 0..1 s, got 1e+10");
+  EXPECT_EQ(ErrorOf("start: [1e308, 0, 0]\n"),
+            "s.yaml: start[0]: expected -1000..1000 m, got 1e+308");
+  EXPECT_EQ(ErrorOf("start: [0, 0, 0]\nmocap: {position_noise_m: 1e308}\n"),
+            "s.yaml: mocap.position_noise_m: expected 0..10 m, got 1e+308");
+  EXPECT_EQ(ErrorOf("start: [0, 0, 0]\nevents: [{time_s: 1, type: push, dx_m: 1e308}]\n"),
+            "s.yaml: events[0].dx_m: expected -100..100 m, got 1e+308");
+  EXPECT_EQ(ErrorOf("start: [0, 0, 0]\nevents: [{time_s: .inf, type: push}]\n"),
+            "s.yaml: events[0].time_s: expected 0..86400 s, got inf");
 }
 
 TEST(PlantScenario, AutoFormationNeedsTheScenarioFormation) {

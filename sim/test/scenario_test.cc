@@ -101,7 +101,7 @@ TEST(Scenario, RejectsBadFilesNamingTheField) {
   const BadFile cases[] = {
       {WithLine("start", ""), "s.yaml: start: missing required key"},
       {WithLine("start", "start: [0, 0]"), "s.yaml: start: expected a list of 3 numbers"},
-      {WithLine("steps", "steps: 0"), "s.yaml: steps: expected an integer in [1, 1000000], got 0"},
+      {WithLine("steps", "steps: 0"), "s.yaml: steps: expected 1..100000 steps, got 0"},
       {WithLine("preset", "preset: paper"),
        "s.yaml: preset: unknown preset 'paper' (known: paper-table, reference-code)"},
       {WithLine("formation", "formation: []"),
@@ -109,25 +109,44 @@ TEST(Scenario, RejectsBadFilesNamingTheField) {
       {WithLine("formation", "formation: [{x: 0}]"),
        "s.yaml: formation[0].y: missing required key"},
       {base + "obstacles: [{x: 1, y: 2, radius: -1}]\n",
-       "s.yaml: obstacles[0].radius: expected a non-negative number, got -1"},
+       "s.yaml: obstacles[0].radius: expected 0..100 m, got -1"},
       {base + "disturbance: {dx: 0.4}\n", "s.yaml: disturbance.time_s: missing required key"},
-      {base + "time_step_s: 0\n", "s.yaml: time_step_s: expected a positive number, got 0"},
+      {base + "time_step_s: 0\n", "s.yaml: time_step_s: expected 0.001..3600 s, got 0"},
       {base + "solver: {linear_solver: cholmod}\n",
        "s.yaml: solver.linear_solver: unknown linear solver 'cholmod' (known: "
        "sparse_normal_cholesky, sparse_normal_cholesky_eigen, dense_normal_cholesky, dense_qr)"},
       {base + "noise: {motion: [1, 0, 1]}\n",
-       "s.yaml: noise.motion[1]: expected a positive number, got 0"},
+       "s.yaml: noise.motion[1]: expected 1e-09..1e+06, got 0"},
       {base + "loop: {mode: fast}\n",
        "s.yaml: loop.mode: unknown loop mode 'fast' (known: step, continuous)"},
       {base + "max_penalty_rounds: -1\n",
        "s.yaml: max_penalty_rounds: expected an integer in [0, 20], got -1"},
       {base + "robot: {wheel_radius_m: -0.03}\n",
-       "s.yaml: robot.wheel_radius_m: expected a positive number, got -0.03"},
+       "s.yaml: robot.wheel_radius_m: expected 0.001..1 m, got -0.03"},
   };
   for (const BadFile& c : cases) {
     const std::string error = ErrorOf(c.text);
     EXPECT_EQ(error.substr(0, c.expected_error.size()), c.expected_error) << c.text;
   }
+}
+
+// Issue 19, D5: values haul-bench could not finish (or overflowed on) are refused at load.
+TEST(Scenario, ExtremeValuesAreRefusedWithUnitAndShortValue) {
+  const std::string base = kMinimal;
+  EXPECT_EQ(ErrorOf(base + "sim: {dt_s: 1e-12}\n"),
+            "s.yaml: sim.dt_s: expected 0.0001..1 s, got 1e-12");
+  EXPECT_EQ(ErrorOf(base + "obstacles: [{x: 1e6, y: 0}]\n"),
+            "s.yaml: obstacles[0].x: expected -1000..1000 m, got 1e+06");
+  EXPECT_EQ(ErrorOf(base + "obstacles: [{x: 1e308, y: 0}]\n"),
+            "s.yaml: obstacles[0].x: expected -1000..1000 m, got 1e+308");
+  EXPECT_EQ(ErrorOf(base + "loop: {mode: continuous, tick_s: 1e-9}\n"),
+            "s.yaml: loop.tick_s: expected 0.0001..3600 s, got 1e-09");
+  EXPECT_EQ(ErrorOf(base + "time_step_s: 3600\nloop: {mode: continuous, tick_s: 0.001}\n"),
+            "s.yaml: loop.tick_s: the mission would take steps * time_step_s / loop.tick_s = "
+            "3.6e+07 replans; expected 1..1e+06 replans");
+  EXPECT_EQ(ErrorOf(base + "time_step_s: 3600\nsim: {dt_s: 0.0001}\n"),
+            "s.yaml: sim.dt_s: the mission would take steps * time_step_s / sim.dt_s = 3.6e+08 "
+            "simulation steps; expected 1..1e+08 (simulation steps)");
 }
 
 TEST(Scenario, LoopModeNamesRoundTrip) {
