@@ -69,6 +69,17 @@ uint16_t Ipv4Checksum(const uint8_t* header) {
   return static_cast<uint16_t>(~sum);
 }
 
+// The packet's time in ns since the epoch; false when the stamp is negative, its microseconds
+// are out of range or the sum would overflow.
+bool PacketTimeNs(const timeval& ts, int64_t* ns) {
+  constexpr int64_t kMaxSeconds = INT64_MAX / 1000000000 - 1;
+  if (ts.tv_sec < 0 || ts.tv_sec > kMaxSeconds || ts.tv_usec < 0 || ts.tv_usec >= 1000000) {
+    return false;
+  }
+  *ns = int64_t{ts.tv_sec} * 1000000000 + int64_t{ts.tv_usec} * 1000;
+  return true;
+}
+
 }  // namespace
 
 bool ParseIpv4(const std::string& text, uint32_t* address) {
@@ -181,8 +192,12 @@ bool PcapUdpReader::Next(UdpDatagram* out) {
       ++skipped_;
       continue;
     }
-    const int64_t time_ns =
-        int64_t{header->ts.tv_sec} * 1000000000 + int64_t{header->ts.tv_usec} * 1000;
+    int64_t time_ns = 0;
+    if (!PacketTimeNs(header->ts, &time_ns)) {
+      error_ = "packet time stamp " + std::to_string(header->ts.tv_sec) + " s " +
+               std::to_string(header->ts.tv_usec) + " us is not a time (a corrupted capture?)";
+      return false;
+    }
     if ((Be16(data + ip + 6) & 0x3FFF) != 0) ++fragments_;
     if (!impl_->Add(data + ip, total - ihl, &impl_->whole)) continue;
     const std::vector<uint8_t>& udp = impl_->whole;

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "haul/common/bounds.h"
 #include "haul/mocap_bridge/pcap_udp.h"
 #include "sources_internal.h"
 
@@ -33,7 +34,8 @@ class PcapSource final : public FrameSource {
         options_.log("dropped a packet: " + session_.last_error().message);
       }
     }
-    if (!reader_.error().empty() && options_.log) options_.log("capture: " + reader_.error());
+    // A capture that cannot be read to its end is a failure, not an end.
+    if (!reader_.error().empty()) throw std::runtime_error("capture: " + reader_.error());
     return Status::kEnd;
   }
 
@@ -149,6 +151,9 @@ std::vector<SourceFrame> ReadCsv(const std::string& file) {
       frames.emplace_back();
       frames.back().frame_number = static_cast<uint64_t>(number);
       frames.back().timestamp_s = row.Number(1, "timestamp_s");
+      const std::string bad = BoundError(frames.back().timestamp_s, bounds::kRecordedTimeS);
+      if (!bad.empty())
+        throw std::runtime_error(file + ":" + std::to_string(n) + ": timestamp_s: " + bad);
     }
     frames.back().bodies.push_back(ParseBody(row));
   }

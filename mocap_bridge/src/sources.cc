@@ -1,10 +1,13 @@
 #include "haul/mocap_bridge/sources.h"
 
+#include <algorithm>
 #include <chrono>
 #include <regex>
 #include <stdexcept>
 #include <thread>
 
+#include "haul/common/bounds.h"
+#include "haul/common/clock.h"
 #include "sources_internal.h"
 
 namespace haul::mocap {
@@ -101,12 +104,22 @@ bool ReplayPacer::WaitFor(int64_t recorded_ns) {
   if (!started_) {
     started_ = true;
     first_recorded_ns_ = recorded_ns;
+    last_recorded_ns_ = recorded_ns;
     start_mono_ns_ = MonoNowNs();
   }
+  const double gap_s = static_cast<double>(SaturatingSubNs(recorded_ns, last_recorded_ns_)) * 1e-9;
+  if (gap_s > kMaxGapS) {
+    throw std::runtime_error("the recorded time jumps " + ShortNumber(gap_s) +
+                             " s ahead between two packets (more than " + ShortNumber(kMaxGapS) +
+                             " s: a corrupted time stamp?)");
+  }
+  last_recorded_ns_ = std::max(last_recorded_ns_, recorded_ns);
   if (speed_ <= 0.0) return !(stop_requested_ && stop_requested_());
+  // Each gap is at most kMaxGapS, so the offset stays far from int64's limits.
   const int64_t due =
       start_mono_ns_ +
-      static_cast<int64_t>(static_cast<double>(recorded_ns - first_recorded_ns_) / speed_);
+      static_cast<int64_t>(
+          static_cast<double>(SaturatingSubNs(last_recorded_ns_, first_recorded_ns_)) / speed_);
   for (;;) {
     if (stop_requested_ && stop_requested_()) return false;
     const int64_t left = due - MonoNowNs();

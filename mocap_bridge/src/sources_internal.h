@@ -24,8 +24,11 @@ class ReplayPacer {
  public:
   ReplayPacer(double speed, std::function<bool()> stop_requested)
       : speed_(speed), stop_requested_(std::move(stop_requested)) {}
-  // Sleeps until `recorded_ns` is due; false when stopped first.
+  // Sleeps until `recorded_ns` is due; false when stopped first. Throws std::runtime_error when
+  // the recorded time jumps ahead by more than kMaxGapS from the packet before (a corrupted
+  // time stamp, which would otherwise be waited for).
   bool WaitFor(int64_t recorded_ns);
+  static constexpr double kMaxGapS = 3600.0;
 
  private:
   double speed_;
@@ -33,6 +36,7 @@ class ReplayPacer {
   bool started_ = false;
   int64_t first_recorded_ns_ = 0;
   int64_t start_mono_ns_ = 0;
+  int64_t last_recorded_ns_ = 0;
 };
 
 }  // namespace haul::mocap

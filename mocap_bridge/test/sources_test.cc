@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <thread>
 
 #include "haul/mocap_bridge/natnet_encoder.h"
@@ -221,6 +222,77 @@ TEST(PcapSource, ReadsPcapng) {
   EXPECT_EQ(source->frame().bodies[0].x, 1.25);
   std::remove(pcap.c_str());
   std::remove(pcapng.c_str());
+}
+
+// ---- issue 19, D7: a corrupted capture neither hangs the bridge nor ends as a success ----
+
+void WriteCaptureWithTimes(const std::string& path, const std::vector<int64_t>& frame_times_ns) {
+  PcapUdpWriter w(path);
+  ServerInfo info;
+  info.natnet_version = kV41;
+  w.Write({0, 1, 2, 1510, 1511, EncodeServerInfo(info)});
+  ModelDef names;
+  names.rigid_bodies = {{"payload", 1, -1, {}}};
+  w.Write({0, 1, 2, 1510, 1511, EncodeModelDef(names, kV41)});
+  int32_t number = 1;
+  for (int64_t t : frame_times_ns) {
+    w.Write({t, 1, 2, 1511, 1511, EncodeFrameOfData(Frame(number++, 0.5f), kV41)});
+  }
+}
+
+TEST(PcapSource, ATimeStampThatJumpsFarAheadIsAnErrorNotAWait) {
+  const std::string path = TempPath("jump.pcap");
+  WriteCaptureWithTimes(path, {1000000, 2000000, 2000000000000000000, 3000000});
+  std::atomic<bool> stop{false};
+  SourceOptions o;
+  o.replay_speed = 1.0;  // real time: the jump would be waited for, 63 years
+  o.stop_requested = [&stop] { return stop.load(); };
+  std::thread watchdog([&stop] {
+    std::this_thread::sleep_for(std::chrono::seconds(5));
+    stop = true;
+  });
+  auto source = MakeSource(ParseSourceSpec("pcap:" + path), o);
+  std::string error;
+  try {
+    while (source->Next(1.0) == FrameSource::Status::kFrame) {
+    }
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  stop = true;
+  watchdog.join();
+  EXPECT_EQ(error,
+            "the recorded time jumps 2e+09 s ahead between two packets (more than 3600 s: a "
+            "corrupted time stamp?)");
+  std::remove(path.c_str());
+}
+
+TEST(PcapSource, ANegativeTimeStampIsNamed) {
+  const std::string path = TempPath("negative.pcap");
+  WriteCaptureWithTimes(path, {1000000, -2000000000});
+  SourceOptions o;
+  o.replay_speed = 0.0;
+  auto source = MakeSource(ParseSourceSpec("pcap:" + path), o);
+  ASSERT_EQ(source->Next(1.0), FrameSource::Status::kFrame);
+  EXPECT_EQ(ErrorOf([&] { source->Next(1.0); }),
+            "capture: packet time stamp -2 s 0 us is not a time (a corrupted capture?)");
+  std::remove(path.c_str());
+}
+
+TEST(PcapSource, ACaptureCutMidPacketEndsInAnError) {
+  const std::string path = TempPath("cut.pcap");
+  WriteCaptureWithTimes(path, {1000000, 2000000, 3000000});
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() - 20);
+  SourceOptions o;
+  o.replay_speed = 0.0;
+  auto source = MakeSource(ParseSourceSpec("pcap:" + path), o);
+  ASSERT_EQ(source->Next(1.0), FrameSource::Status::kFrame);
+  ASSERT_EQ(source->Next(1.0), FrameSource::Status::kFrame);
+  EXPECT_EQ(ErrorOf([&] { source->Next(1.0); }).rfind("capture: ", 0), 0u)
+      << "the third frame is cut: the replay fails instead of ending";
+  std::remove(path.c_str());
 }
 
 TEST(CsvSource, GroupsRowsIntoFrames) {
