@@ -83,12 +83,12 @@ DrillCriteria ReadCriteria(const YamlNode& c) {
   if (c.Has("no_crash")) k.no_crash = c.Child("no_crash").AsBool();
   if (const auto w = c.OptionalChild("watchdog_stop")) {
     w->ExpectKeys({"robot", "max_s"});
-    k.watchdog_robot = static_cast<uint32_t>(w->Child("robot").AsInteger());
+    k.watchdog_robot = static_cast<uint32_t>(w->Child("robot").AsBoundedInteger(bounds::kRobotId));
     k.watchdog_max_s = ReadValue(w->Child("max_s"));
   }
   if (const auto r = c.OptionalChild("rearmed")) {
     r->ExpectKeys({"robot"});
-    k.rearmed_robot = static_cast<uint32_t>(r->Child("robot").AsInteger());
+    k.rearmed_robot = static_cast<uint32_t>(r->Child("robot").AsBoundedInteger(bounds::kRobotId));
   }
   if (const auto r = c.OptionalChild("rogue")) {
     r->ExpectKeys({"min_counted_fraction", "wheels_still_before_planner"});
@@ -137,21 +137,21 @@ DrillSpec LoadDrill(const std::string& path) {
   s.description = root.StringOr("description", "");
   s.team_file = ResolveRelativeTo(path, root.String("team"));
   s.scenario_file = ResolveRelativeTo(path, root.String("scenario"));
-  s.timeout_s = root.PositiveNumberOr("timeout_s", s.timeout_s);
-  s.planner_start_s = root.NonNegativeNumberOr("planner_start_s", 0.0);
+  s.timeout_s = root.BoundedOr("timeout_s", bounds::kDurationS, s.timeout_s);
+  s.planner_start_s = root.BoundedOr("planner_start_s", bounds::kEventTimeS, 0.0);
   s.team_overrides = ReadOverrides(root, "team_overrides");
   s.scenario_overrides = ReadOverrides(root, "scenario_overrides");
   if (const auto events = root.OptionalChild("sim_events")) {
     for (const YamlNode& e : events->Elements()) {
       e.ExpectMap();
-      e.Child("time_s").AsNonNegativeNumber();
+      e.Bounded("time_s", bounds::kEventTimeS);
       s.sim_event_types.push_back(e.String("type"));
     }
   }
   if (const auto list = root.OptionalChild("processes")) {
     for (const YamlNode& p : list->Elements()) {
       p.ExpectKeys({"time_s", "action", "process"});
-      DrillProcessAction a{p.Child("time_s").AsNonNegativeNumber(), p.String("action"),
+      DrillProcessAction a{p.Bounded("time_s", bounds::kEventTimeS), p.String("action"),
                            p.String("process")};
       if (a.action != "kill" && a.action != "restart") {
         p.Child("action").Fail("expected kill or restart, got " + p.Child("action").Describe());
@@ -167,12 +167,10 @@ DrillSpec LoadDrill(const std::string& path) {
   if (const auto r = root.OptionalChild("rogue")) {
     r->ExpectKeys({"robot", "time_s", "duration_s", "rate_hz"});
     DrillRogue rogue;
-    const int64_t id = r->Child("robot").AsInteger();
-    if (id < 1) r->Child("robot").Fail("expected a robot id >= 1, got " + r->Child("robot").Describe());
-    rogue.robot = static_cast<uint32_t>(id);
-    rogue.time_s = r->Child("time_s").AsNonNegativeNumber();
-    rogue.duration_s = r->PositiveNumber("duration_s");
-    rogue.rate_hz = r->PositiveNumberOr("rate_hz", rogue.rate_hz);
+    rogue.robot = static_cast<uint32_t>(r->Child("robot").AsBoundedInteger(bounds::kRobotId));
+    rogue.time_s = r->Bounded("time_s", bounds::kEventTimeS);
+    rogue.duration_s = r->Bounded("duration_s", bounds::kDurationS);
+    rogue.rate_hz = r->BoundedOr("rate_hz", bounds::kCommandRateHz, rogue.rate_hz);
     if (rogue.rate_hz > 1000) r->Child("rate_hz").Fail("expected at most 1000, got " + r->Child("rate_hz").Describe());
     s.rogue = rogue;
   }
@@ -202,10 +200,12 @@ DrillSpec LoadDrill(const std::string& path) {
     }
   }
   if (const auto robots = m.OptionalChild("safe_robots")) {
-    for (const YamlNode& r : robots->Elements()) s.safe_robots.push_back(static_cast<uint32_t>(r.AsInteger()));
+    for (const YamlNode& r : robots->Elements()) {
+      s.safe_robots.push_back(static_cast<uint32_t>(r.AsBoundedInteger(bounds::kRobotId)));
+    }
   }
   if (const auto w = m.OptionalChild("wheel_at_rest_radps")) {
-    s.wheel_at_rest_radps = {w->Describe(), w->AsPositiveNumber()};
+    s.wheel_at_rest_radps = {w->Describe(), w->AsBounded(bounds::kWheelAtRestRadps)};
   }
   s.criteria = ReadCriteria(root.Child("criteria"));
   // Robot ids named by the drill must exist in its (base) team.
