@@ -26,6 +26,7 @@ endif()
 # Each module's cross-process tests live in a folder of their own.
 add_subdirectory(agent)
 add_subdirectory(mocap)
+add_subdirectory(fuzz)  # after mocap: it finds clang++ and its libFuzzer
 add_subdirectory(planner)
 add_subdirectory(sim)
 add_subdirectory(ros2)
@@ -39,3 +40,12 @@ if(HAUL_BUILD_TESTS)
   set_tests_properties(deploy_install_test PROPERTIES TIMEOUT 60 LABELS "deploy;systemd")
 endif()
 add_subdirectory(drills)
+
+if(HAUL_BUILD_TESTS)
+  # The unit tests again, built with ASan + UBSan (preset asan, build/asan) and run there; run
+  # alone, since its build takes both cores (tests/asan/asan_unit_test.sh).
+  add_test(NAME asan_unit_tests
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/asan/asan_unit_test.sh ${PROJECT_SOURCE_DIR} 2)
+  set_tests_properties(asan_unit_tests PROPERTIES TIMEOUT 3000 RUN_SERIAL TRUE
+    LABELS "asan;sanitizer")
+endif()
