@@ -50,3 +50,7 @@ add_subdirectory(mocap_bridge)
 add_subdirectory(bench)
 add_subdirectory(tests)
 add_subdirectory(deploy)
+
+# Every unit test executable: what the asan preset builds (CMakePresets.json).
+get_property(haul_unit_tests GLOBAL PROPERTY HAUL_UNIT_TESTS)
+add_custom_target(haul_unit_tests DEPENDS ${haul_unit_tests})
