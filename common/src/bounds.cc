@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 namespace haul {
 
@@ -23,6 +24,18 @@ std::string DescribeBound(const Bound& bound) {
   // A symbol ("m", "rad/s^2") follows the number; a phrase goes in parentheses.
   const bool phrase = unit.find(' ') != std::string::npos;
   return range + (phrase ? " (" + unit + ")" : " " + unit);
+}
+
+bool ParseBounded(const std::string& text, const Bound& bound, double* value, std::string* error) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || std::isspace(static_cast<unsigned char>(text[0])) || *end != '\0' ||
+      !InBound(v, bound)) {
+    *error = "expected " + DescribeBound(bound) + ", got '" + text + "'";
+    return false;
+  }
+  *value = v;
+  return true;
 }
 
 std::string BoundError(double value, const Bound& bound) {

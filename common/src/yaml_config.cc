@@ -20,6 +20,14 @@ bool IsBlank(const std::string& text) {
   return true;
 }
 
+// Line ends that are a CR alone (classic Mac OS): yaml-cpp reads the whole file as one line.
+bool HasCrOnlyLineEnds(const std::string& text) {
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n')) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 std::string ResolveRelativeTo(const std::string& base_file, const std::string& path) {
@@ -32,10 +40,19 @@ YamlNode::YamlNode(std::shared_ptr<const YAML::Node> node, std::string source, s
     : node_(std::move(node)), source_(std::move(source)), key_path_(std::move(key_path)) {}
 
 YamlNode YamlNode::LoadString(const std::string& text, const std::string& source_name) {
+  if (HasCrOnlyLineEnds(text)) {
+    throw ConfigError(source_name +
+                      ": has line ends that are a carriage return alone (CR, classic Mac OS); "
+                      "save it with LF (or CRLF) line ends");
+  }
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
+    if (e.msg == "bad file") {  // what yaml-cpp says about nesting beyond its recursion limit
+      throw ConfigError(source_name +
+                        ": cannot be read as YAML: nested too deeply (yaml-cpp: bad file)");
+    }
     std::ostringstream msg;
     msg << source_name << ": YAML syntax error at line " << e.mark.line + 1 << ", column "
         << e.mark.column + 1 << ": " << e.msg;

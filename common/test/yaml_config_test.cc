@@ -82,5 +82,55 @@ TEST(YamlNode, TopLevelMustBeAMap) {
             "t.yaml: (top level): expected a map at the top level, got a sequence");
 }
 
+// ---- issue 19, messages ----
+
+TEST(YamlNode, ADirectoryIsNamedAsOne) {
+  const std::string dir = ::testing::TempDir();
+  EXPECT_EQ(ErrorOf([&] { YamlNode::LoadFile(dir); }),
+            dir + ": is a directory, expected a YAML file");
+}
+
+TEST(YamlNode, CrOnlyLineEndsAreNamedNotCalledEmpty) {
+  // A file saved with classic Mac line ends: its first line is a comment, so yaml-cpp saw
+  // nothing but that comment.
+  EXPECT_EQ(ErrorOf([] { YamlNode::LoadString("# team\rpayload: {mocap_body: p}\r", "a.yaml"); }),
+            "a.yaml: has line ends that are a carriage return alone (CR, classic Mac OS); save it "
+            "with LF (or CRLF) line ends");
+  EXPECT_EQ(ErrorOf([] { YamlNode::LoadString("a: 1\r\nb: 2\r\n", "a.yaml"); }), "(no error)");
+}
+
+TEST(YamlNode, DeepNestingIsNamed) {
+  EXPECT_EQ(ErrorOf([] { YamlNode::LoadString("a: " + std::string(20000, '['), "a.yaml"); }),
+            "a.yaml: cannot be read as YAML: nested too deeply (yaml-cpp: bad file)");
+}
+
+TEST(YamlNode, BoundedNumbersNameTheBoundUnitAndShortValue) {
+  const YamlNode root = YamlNode::LoadString(
+      "r: 1e39\nn: .nan\ns: abc\nk: 3\nlong: 1" + std::string(308, '0') + "\n", "b.yaml");
+  const Bound b{0.01, 1000.0, "m"};
+  EXPECT_EQ(ErrorOf([&] { root.Bounded("r", b); }), "b.yaml: r: expected 0.01..1000 m, got 1e+39");
+  EXPECT_EQ(ErrorOf([&] { root.Bounded("n", b); }), "b.yaml: n: expected 0.01..1000 m, got nan");
+  EXPECT_EQ(ErrorOf([&] { root.Bounded("s", b); }),
+            "b.yaml: s: expected a number in 0.01..1000 m, got abc");
+  EXPECT_EQ(ErrorOf([&] { root.Child("long").AsString(); }), "(no error)");
+  EXPECT_EQ(root.Child("long").Describe(), "1e+308");
+  EXPECT_DOUBLE_EQ(root.Bounded("k", b), 3.0);
+  EXPECT_DOUBLE_EQ(root.BoundedOr("missing", b, 7.0), 7.0);
+}
+
+TEST(Bounds, FlagValuesAreParsedWithinTheirBound) {
+  double v = 0.0;
+  std::string error;
+  EXPECT_FALSE(ParseBounded("1e-300", bounds::kCommandRateHz, &v, &error));
+  EXPECT_EQ(error, "expected 0.1..10000 Hz, got '1e-300'");
+  EXPECT_FALSE(ParseBounded("inf", bounds::kDurationS, &v, &error));
+  EXPECT_FALSE(ParseBounded("5x", bounds::kDurationS, &v, &error));
+  EXPECT_FALSE(ParseBounded("", bounds::kDurationS, &v, &error));
+  EXPECT_TRUE(ParseBounded("2.5", bounds::kDurationS, &v, &error));
+  EXPECT_DOUBLE_EQ(v, 2.5);
+  EXPECT_EQ(DescribeBound(bounds::kGearRatio), "0.01..1000 (motor turns per wheel turn)");
+  EXPECT_EQ(ShortNumber(1e308), "1e+308");
+}
+
 }  // namespace
 }  // namespace haul

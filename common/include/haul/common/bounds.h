@@ -34,6 +34,10 @@ std::string DescribeBound(const Bound& bound);
 // Empty when `value` is within `bound`; else "expected 0.01..1000 m, got 1e+39".
 std::string BoundError(double value, const Bound& bound);
 
+// A flag's value as a number within `bound`: the whole text must be a number. False, with
+// `error` set to "expected 0.1..10000 Hz, got '1e-300'", otherwise.
+bool ParseBounded(const std::string& text, const Bound& bound, double* value, std::string* error);
+
 namespace bounds {
 
 // ---- lengths and positions ----
@@ -87,7 +91,7 @@ inline constexpr Bound kNoiseRadps{0.0, 100.0, "rad/s"};
 inline constexpr Bound kWheelAtRestRadps{1e-6, 100.0, "rad/s"};
 
 // ---- counts ----
-inline constexpr Bound kRobots{1.0, 1000.0, "robots"};
+inline constexpr Bound kRobots{1.0, 256.0, "robots"};
 inline constexpr Bound kObstacles{0.0, 10000.0, "obstacles"};
 inline constexpr Bound kRuns{1.0, 100000.0, "runs"};
 inline constexpr Bound kThreads{1.0, 256.0, "threads"};
