@@ -23,6 +23,14 @@ if(HAUL_BUILD_TESTS)
   set_tests_properties(dds_profiles_test PROPERTIES TIMEOUT 90 LABELS "integration;dds")
 endif()
 
+if(HAUL_BUILD_TESTS)
+  # Issue 19: bad flags and files are refused with the flag or key, the value and exit 2.
+  add_test(NAME bad_input_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh ${CMAKE_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR})
+  set_tests_properties(bad_input_test PROPERTIES TIMEOUT 300 LABELS "integration;cli")
+endif()
+
 # Each module's cross-process tests live in a folder of their own.
 add_subdirectory(agent)
 add_subdirectory(mocap)

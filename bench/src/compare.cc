@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "flags.h"
+#include "haul/common/bounds.h"
 #include "haul/common/yaml_config.h"
 #include "haul/planner/methods.h"
 #include "json_writer.h"
@@ -61,7 +62,12 @@ void CheckMethods(const std::vector<std::string>& methods) {
   for (const std::string& m : methods) {
     bool ok = false;
     for (const std::string& k : known) ok = ok || k == m;
-    if (!ok) planner::MakePlanner(m, planner::FactorGraphOptions{});  // throws the message
+    if (ok) continue;
+    try {
+      planner::MakePlanner(m, planner::FactorGraphOptions{});  // throws the message
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--methods: ") + e.what());
+    }
   }
 }
 
@@ -270,6 +276,10 @@ int Scalability(const std::vector<std::string>& args, std::ostream& out, std::os
       {"--quiet"});
   const sim::Scenario base = LoadScenarioFlag(flags, "exp1_table1.yaml");
   const std::vector<int> robots = ParseCountList(flags, "--robots", {4, 8, 16, 32, 64, 128});
+  for (int count : robots) {  // a team of a million would never finish
+    const std::string error = BoundError(count, bounds::kRobots);
+    if (!error.empty()) throw UsageError("--robots: " + error);
+  }
   const std::vector<int> obstacles = ParseCountList(flags, "--obstacles", {1, 2, 3, 4, 5, 6, 7});
   const std::vector<std::string> methods =
       ParseNameList(flags, "--methods", {"fg", "mpc-c-g", "mpc-p-g"});

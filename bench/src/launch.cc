@@ -226,10 +226,15 @@ std::string ExeDir() {
 
 bool Executable(const std::string& path) { return access(path.c_str(), X_OK) == 0; }
 
-// --bin-dir, then the build tree next to this binary, then next to it (installed), then PATH.
+// --bin-dir alone when given; else the build tree next to this binary, then next to it
+// (installed), then PATH.
 std::string FindBinary(const Options& o, const std::string& name, const std::string& module) {
+  if (!o.bin_dir.empty()) {
+    const std::string path = o.bin_dir + "/" + name;
+    if (!Executable(path)) throw UsageError("--bin-dir: no executable " + path);
+    return path;
+  }
   std::vector<std::string> candidates;
-  if (!o.bin_dir.empty()) candidates.push_back(o.bin_dir + "/" + name);
   const std::string here = ExeDir();
   candidates.push_back(here + "/../" + module + "/" + name);
   candidates.push_back(here + "/" + name);
@@ -282,8 +287,16 @@ Options ParseOptions(const std::vector<std::string>& args) {
       o.out_dir = value();
     } else if (flag == "--bus") {
       o.bus = value();
+      if (o.bus != "auto" && CanonicalCanBus(o.bus).empty()) {
+        throw UsageError("--bus: expected auto, socketcan:IFACE or unixbus:NAME, got '" + o.bus +
+                         "'");
+      }
     } else if (flag == "--bin-dir") {
       o.bin_dir = value();
+      struct stat st {};
+      if (stat(o.bin_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
+        throw UsageError("--bin-dir: '" + o.bin_dir + "' is not a directory");
+      }
     } else if (flag == "--planner-arg") {
       o.planner_args.push_back(value());
     } else if (flag == "--timeout-s") {

@@ -16,6 +16,7 @@
 #include <string>
 #include <thread>
 
+#include "haul/common/bounds.h"
 #include "haul/common/clock.h"
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
@@ -48,18 +49,24 @@ int main(int argc, char** argv) {
     }
     if (i + 1 >= argc) return Usage(flag + " needs a value");
     const std::string value = argv[++i];
-    char* end = nullptr;
+    std::string error;
+    double number = 0.0;
     if (flag == "--config") {
       config = value;
     } else if (flag == "--robot") {
-      robot_id = std::strtol(value.c_str(), &end, 10);
-      if (*end != '\0' || robot_id < 1) return Usage("--robot expects an id >= 1, got " + value);
+      if (!haul::ParseBounded(value, haul::bounds::kRobotId, &number, &error) ||
+          number != static_cast<long>(number)) {
+        return Usage("--robot: expected a robot id in 1..65535, got '" + value + "'");
+      }
+      robot_id = static_cast<long>(number);
     } else if (flag == "--rate-hz") {
-      rate_hz = std::strtod(value.c_str(), &end);
-      if (*end != '\0' || !(rate_hz > 0 && rate_hz <= 1000)) return Usage("bad --rate-hz " + value);
+      if (!haul::ParseBounded(value, haul::bounds::kCommandRateHz, &rate_hz, &error)) {
+        return Usage("--rate-hz: " + error);
+      }
     } else if (flag == "--duration-s") {
-      duration_s = std::strtod(value.c_str(), &end);
-      if (*end != '\0' || !(duration_s > 0)) return Usage("bad --duration-s " + value);
+      if (!haul::ParseBounded(value, haul::bounds::kDurationS, &duration_s, &error)) {
+        return Usage("--duration-s: " + error);
+      }
     } else {
       return Usage("unknown flag '" + flag + "'");
     }

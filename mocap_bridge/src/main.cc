@@ -122,7 +122,11 @@ haul::TeamConfig LoadConfig(const Args& args, haul::mocap::SourceSpec* spec,
   haul::TeamConfig team;
   if (!args.config_file.empty()) team = haul::LoadTeamConfig(args.config_file);
   if (args.natnet_version) {
-    haul::mocap::ParseNatNetVersion(*args.natnet_version);  // throws when bad
+    try {
+      haul::mocap::ParseNatNetVersion(*args.natnet_version);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--natnet-version: ") + e.what());
+    }
     team.mocap.natnet_version = *args.natnet_version;
   }
   if (args.up_axis) team.mocap.up_axis = *args.up_axis;

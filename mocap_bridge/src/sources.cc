@@ -8,6 +8,7 @@
 
 #include "haul/common/bounds.h"
 #include "haul/common/clock.h"
+#include "haul/mocap_bridge/pcap_udp.h"
 #include "sources_internal.h"
 
 namespace haul::mocap {
@@ -22,6 +23,13 @@ SourceSpec ParseSourceSpec(const std::string& text) {
   } else if (text == "natnet:unicast" || starts("natnet:unicast:")) {
     s.kind = SourceSpec::Kind::kNatNetUnicast;
     if (text.size() > 15) s.argument = text.substr(15);
+    uint32_t address = 0;
+    if (!s.argument.empty() && !ParseIpv4(s.argument, &address)) {
+      throw std::invalid_argument(
+          "--source: natnet:unicast:HOST: expected an IPv4 address "
+          "(a.b.c.d), got '" +
+          s.argument + "'");
+    }
   } else if (starts("pcap:")) {
     s.kind = SourceSpec::Kind::kPcap;
     s.argument = text.substr(5);

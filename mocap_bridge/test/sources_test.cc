@@ -51,9 +51,12 @@ TEST(SourceSpec, ParsesEveryKindAndNamesBadText) {
   EXPECT_EQ(ParseSourceSpec("natnet:unicast:10.1.2.3").argument, "10.1.2.3");
   EXPECT_EQ(ParseSourceSpec("pcap:/tmp/a.pcapng").kind, SourceSpec::Kind::kPcap);
   EXPECT_EQ(ParseSourceSpec("csv:poses.csv").argument, "poses.csv");
-  for (const char* text : {"natnet:multicast", "natnet:unicast:h", "pcap:f", "csv:f"}) {
+  for (const char* text : {"natnet:multicast", "natnet:unicast:10.0.0.9", "pcap:f", "csv:f"}) {
     EXPECT_EQ(ToString(ParseSourceSpec(text)), text);
   }
+  // Issue 19, D8: a bad host was found only when the socket opened (exit 1).
+  EXPECT_EQ(ErrorOf([] { ParseSourceSpec("natnet:unicast:999.1.1.1"); }),
+            "--source: natnet:unicast:HOST: expected an IPv4 address (a.b.c.d), got '999.1.1.1'");
   EXPECT_EQ(ErrorOf([] { ParseSourceSpec("pcap:"); }),
             "--source: expected natnet:multicast, natnet:unicast[:HOST], pcap:FILE or csv:FILE, "
             "got 'pcap:'");

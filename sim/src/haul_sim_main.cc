@@ -20,6 +20,7 @@
 #include "haul/common/yaml_config.h"
 #include "haul/mocap_bridge/natnet_encoder.h"
 #include "haul/mocap_bridge/natnet_server.h"
+#include "haul/mocap_bridge/pcap_udp.h"
 #include "haul/robot_agent/can_bus.h"
 #include "haul/robot_agent/odrive_can_simple.h"
 #include "haul/sim/plant.h"
@@ -136,6 +137,20 @@ Args Parse(int argc, char** argv) {
   if (a.config.empty()) Usage("--config is required");
   if (a.scenario.empty()) Usage("--scenario is required");
   if (a.bus.empty()) Usage("--bus is required");
+  // Named now, with status 2, rather than when the bus or the socket is opened.
+  if (haul::CanonicalCanBus(a.bus).empty()) {
+    Usage("--bus: expected socketcan:IFACE or unixbus:NAME, got '" + a.bus + "'");
+  }
+  uint32_t address = 0;
+  if (!haul::mocap::ParseIpv4(a.natnet.bind_address, &address)) {
+    Usage("--natnet-address: expected an IPv4 address (a.b.c.d), got '" + a.natnet.bind_address +
+          "'");
+  }
+  if (!a.natnet.multicast_group.empty() &&
+      !haul::mocap::ParseIpv4(a.natnet.multicast_group, &address)) {
+    Usage("--natnet-multicast: expected an IPv4 address (a.b.c.d), got '" +
+          a.natnet.multicast_group + "'");
+  }
   return a;
 }
 
