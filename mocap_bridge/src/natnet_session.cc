@@ -3,6 +3,11 @@
 #include <numeric>
 
 namespace haul::mocap {
+namespace {
+
+constexpr double kMaxCaptureLatencyS = 10.0;
+
+}  // namespace
 
 NatNetSession::NatNetSession(const NatNetVersion& assumed_version) : version_(assumed_version) {}
 
@@ -45,7 +50,12 @@ void NatNetSession::TakeFrame() {
   frame_.capture_latency_ns = -1;
   if (hz > 0 && f.transmit_ticks >= f.camera_mid_exposure_ticks) {
     const double ticks = static_cast<double>(f.transmit_ticks - f.camera_mid_exposure_ticks);
-    frame_.capture_latency_ns = static_cast<int64_t>(ticks / static_cast<double>(hz) * 1e9);
+    const double latency_s = ticks / static_cast<double>(hz);
+    // The stamps come from the network: a latency beyond any mocap system's is unknown, and
+    // converting it to int64 ns could overflow.
+    if (latency_s <= kMaxCaptureLatencyS) {
+      frame_.capture_latency_ns = static_cast<int64_t>(latency_s * 1e9);
+    }
   }
   frame_.names_known = has_model_def_;
   if (f.tracked_models_changed()) needs_model_def_ = true;

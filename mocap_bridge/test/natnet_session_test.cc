@@ -52,6 +52,28 @@ TEST(NatNetSession, LearnsVersionClockAndNamesThenDecodesFrames) {
   EXPECT_EQ(s.frames(), 1u);
 }
 
+// Issue 19: the stamps come from the network; a latency of 1.8e13 s overflowed the int64 ns
+// conversion (undefined behaviour) and gave nonsense capture times.
+TEST(NatNetSession, AnImpossibleCaptureLatencyIsUnknown) {
+  NatNetSession s;
+  ServerInfo info;
+  info.natnet_version = kV41;
+  info.has_connection_info = true;
+  info.clock_frequency_hz = 1;
+  Feed(s, EncodeServerInfo(info));
+  ModelDef names;
+  names.rigid_bodies = {{"robot1", 3, -1, {}}};
+  Feed(s, EncodeModelDef(names, kV41));
+  FrameOfData f = Frame(2);
+  f.camera_mid_exposure_ticks = 0;
+  f.transmit_ticks = 18000000000000000000ull;
+  ASSERT_EQ(Feed(s, EncodeFrameOfData(f, kV41)), NatNetSession::Event::kFrame);
+  EXPECT_EQ(s.frame().capture_latency_ns, -1);
+  f.transmit_ticks = 2;  // 2 s at 1 Hz: plausible
+  ASSERT_EQ(Feed(s, EncodeFrameOfData(f, kV41)), NatNetSession::Event::kFrame);
+  EXPECT_EQ(s.frame().capture_latency_ns, 2000000000);
+}
+
 TEST(NatNetSession, AsksForNamesAgainWhenModelsChangeOrAnIdIsUnnamed) {
   NatNetSession s(kV41);
   ModelDef names;
