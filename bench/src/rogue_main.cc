@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -35,12 +36,40 @@ int Usage(const std::string& why) {
   return 2;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct RogueArgs {
   std::string config;
   long robot_id = -1;
-  double rate_hz = 30.0, duration_s = 5.0;
+  double rate_hz = 30.0;
+  double duration_s = 5.0;
+};
+
+// One flag and its value; an exit status when the command line is done with (help, bad value).
+std::optional<int> ParseFlag(const std::string& flag, const std::string& value, RogueArgs* a) {
+  std::string error;
+  double number = 0.0;
+  if (flag == "--config") {
+    a->config = value;
+  } else if (flag == "--robot") {
+    if (!haul::ParseBounded(value, haul::bounds::kRobotId, &number, &error) ||
+        number != static_cast<long>(number)) {
+      return Usage("--robot: expected a robot id in 1..65535, got '" + value + "'");
+    }
+    a->robot_id = static_cast<long>(number);
+  } else if (flag == "--rate-hz") {
+    if (!haul::ParseBounded(value, haul::bounds::kCommandRateHz, &a->rate_hz, &error)) {
+      return Usage("--rate-hz: " + error);
+    }
+  } else if (flag == "--duration-s") {
+    if (!haul::ParseBounded(value, haul::bounds::kDurationS, &a->duration_s, &error)) {
+      return Usage("--duration-s: " + error);
+    }
+  } else {
+    return Usage("unknown flag '" + flag + "'");
+  }
+  return std::nullopt;
+}
+
+std::optional<int> ParseArgs(int argc, char** argv, RogueArgs* a) {
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
     if (flag == "--help" || flag == "-h") {
@@ -48,30 +77,20 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (i + 1 >= argc) return Usage(flag + " needs a value");
-    const std::string value = argv[++i];
-    std::string error;
-    double number = 0.0;
-    if (flag == "--config") {
-      config = value;
-    } else if (flag == "--robot") {
-      if (!haul::ParseBounded(value, haul::bounds::kRobotId, &number, &error) ||
-          number != static_cast<long>(number)) {
-        return Usage("--robot: expected a robot id in 1..65535, got '" + value + "'");
-      }
-      robot_id = static_cast<long>(number);
-    } else if (flag == "--rate-hz") {
-      if (!haul::ParseBounded(value, haul::bounds::kCommandRateHz, &rate_hz, &error)) {
-        return Usage("--rate-hz: " + error);
-      }
-    } else if (flag == "--duration-s") {
-      if (!haul::ParseBounded(value, haul::bounds::kDurationS, &duration_s, &error)) {
-        return Usage("--duration-s: " + error);
-      }
-    } else {
-      return Usage("unknown flag '" + flag + "'");
-    }
+    if (const auto status = ParseFlag(flag, argv[++i], a)) return status;
   }
-  if (config.empty() || robot_id < 1) return Usage("--config and --robot are required");
+  if (a->config.empty() || a->robot_id < 1) return Usage("--config and --robot are required");
+  return std::nullopt;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  RogueArgs args;
+  if (const auto status = ParseArgs(argc, argv, &args)) return *status;
+  const std::string& config = args.config;
+  const long robot_id = args.robot_id;
+  const double rate_hz = args.rate_hz, duration_s = args.duration_s;
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   try {
