@@ -324,14 +324,45 @@ MocapSettings ParseMocap(const YamlNode& n) {
   return m;
 }
 
+// The bounds table again, for a config made in code rather than loaded: what the agent turns
+// into wheel speeds must be within it whatever its origin.
+void ValidateRobotBounds(const TeamConfig& c, const std::string& at, const RobotConfig& r) {
+  const struct {
+    const char* key;
+    double value;
+    Bound bound;
+  } kChecks[] = {
+      {".wheel_radius_m", r.wheel_radius_m, bounds::kWheelRadiusM},
+      {".wheel_separation_m", r.wheel_separation_m, bounds::kWheelSeparationM},
+      {".gear_ratio", r.gear_ratio, bounds::kGearRatio},
+      {".max_wheel_speed_radps", r.max_wheel_speed_radps, bounds::kWheelSpeedRadps},
+      {".max_linear_mps", r.max_linear_mps, bounds::kLinearSpeedMps},
+      {".max_angular_radps", r.max_angular_radps, bounds::kAngularSpeedRadps},
+      {".cmd_timeout_s", r.cmd_timeout_s, bounds::kTimeoutS},
+      {".agent.control_rate_hz", r.agent.control_rate_hz, bounds::kAgentRateHz},
+      {".agent.max_wheel_accel_radps2", r.agent.max_wheel_accel_radps2, bounds::kWheelAccelRadps2},
+      {".agent.stop_ramp_s", r.agent.stop_ramp_s, bounds::kShortTimeS},
+      {".agent.idle_timeout_s", r.agent.idle_timeout_s, bounds::kTimeoutS},
+      {".agent.heartbeat_timeout_s", r.agent.heartbeat_timeout_s, bounds::kTimeoutS},
+      {".agent.start_timeout_s", r.agent.start_timeout_s, bounds::kTimeoutS},
+  };
+  for (const auto& check : kChecks) {
+    const std::string error = BoundError(check.value, check.bound);
+    if (!error.empty()) Fail(c, at + check.key, error);
+  }
+  const double motor_rev_s = r.max_wheel_speed_radps * r.gear_ratio / (2.0 * kPi);
+  if (motor_rev_s > bounds::kMotorSpeedRevS.max) {
+    Fail(c, at + ".max_wheel_speed_radps",
+         "expected at most " + ShortNumber(bounds::kMotorSpeedRevS.max) +
+             " rev/s at the motor (max_wheel_speed_radps * gear_ratio / 2 pi), got " +
+             ShortNumber(motor_rev_s) + " rev/s");
+  }
+}
+
 // The agent's timing must hang together: checks between its own keys.
 void ValidateAgent(const TeamConfig& c, const std::string& at, const RobotConfig& r) {
   const AgentSettings& a = r.agent;
   auto seconds = [](double v) { return ShortNumber(v) + " s"; };
-  if (a.control_rate_hz < 10.0 || a.control_rate_hz > 1000.0) {
-    Fail(c, at + ".agent.control_rate_hz",
-         "expected 10..1000 Hz, got " + ShortNumber(a.control_rate_hz));
-  }
   const double period_s = 1.0 / a.control_rate_hz;
   if (r.cmd_timeout_s < 2.0 * period_s) {
     Fail(c, at + ".cmd_timeout_s",
@@ -578,6 +609,7 @@ void Validate(const TeamConfig& c) {
       Fail(c, at + ".mocap_body",
            "mocap body '" + r.mocap_body + "' is already used by " + bodies[r.mocap_body]);
     }
+    ValidateRobotBounds(c, at, r);
     // A ROS 2 robot's motors belong to its own base driver; its can keys, if any, only tell
     // haul-sim how to simulate them.
     if (r.interface == RobotInterface::kHaul) ValidateCanNodes(c, at, r, &nodes);
@@ -587,13 +619,6 @@ void Validate(const TeamConfig& c) {
       Fail(c, at + ".max_linear_mps",
            "expected at most max_wheel_speed_radps * wheel_radius_m = " + ShortNumber(top_speed) +
                ", got " + ShortNumber(r.max_linear_mps));
-    }
-    const double motor_rev_s = r.max_wheel_speed_radps * r.gear_ratio / (2.0 * kPi);
-    if (motor_rev_s > bounds::kMotorSpeedRevS.max) {
-      Fail(c, at + ".max_wheel_speed_radps",
-           "expected at most " + ShortNumber(bounds::kMotorSpeedRevS.max) +
-               " rev/s at the motor (max_wheel_speed_radps * gear_ratio / 2 pi), got " +
-               ShortNumber(motor_rev_s) + " rev/s");
     }
     if (r.cmd_timeout_s > 2.0) {
       Fail(c, at + ".cmd_timeout_s",

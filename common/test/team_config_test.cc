@@ -432,6 +432,9 @@ TEST(TeamConfigBounds, HugeTinyAndNonFiniteNumbersAreRefusedWithUnitAndShortValu
   EXPECT_EQ(robot_error("agent: {max_wheel_accel_radps2: 1e300}"),
             "team.yaml: robots[2].agent.max_wheel_accel_radps2: expected 0.01..100000 rad/s^2, got "
             "1e+300");
+  EXPECT_EQ(robot_error("gear_ratio: 500, max_wheel_speed_radps: 100"),
+            "team.yaml: robots[2].max_wheel_speed_radps: expected at most 2000 rev/s at the motor "
+            "(max_wheel_speed_radps * gear_ratio / 2 pi), got 7957.75 rev/s");
   // A number written with 309 digits is shown short.
   EXPECT_EQ(robot_error("gear_ratio: 1" + std::string(308, '0')),
             "team.yaml: robots[2].gear_ratio: expected 0.01..1000 (motor turns per wheel turn), "
@@ -442,6 +445,20 @@ TEST(TeamConfigBounds, HugeTinyAndNonFiniteNumbersAreRefusedWithUnitAndShortValu
             "team.yaml: planner.goal[1]: expected -1000..1000 m, got 3e+300");
   EXPECT_EQ(ErrorOf(Replace(kGood, "formation: {x_m: 1, y_m: 1}", "formation: {x_m: 1, y_m: 1e9}")),
             "team.yaml: robots[0].formation.y_m: expected -100..100 m, got 1e+09");
+}
+
+// Issue 19, D1: a config made in code meets the same bounds in Validate().
+TEST(TeamConfigBounds, ValidateHoldsAConfigMadeInCodeToTheBounds) {
+  TeamConfig c = ParseTeamConfig(kGood, "team.yaml");
+  c.robots[1].gear_ratio = 1e39;
+  try {
+    Validate(c);
+    FAIL() << "a gear ratio of 1e39 passed";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "team.yaml: robots[1].gear_ratio: expected 0.01..1000 (motor turns per wheel turn), "
+              "got 1e+39");
+  }
 }
 
 // Issue 19, D6: a planner rate with no bound overflowed the planner's clock.
