@@ -11,6 +11,7 @@
 
 #include "compare.h"
 #include "flags.h"
+#include "haul/common/bounds.h"
 #include "haul/common/yaml_config.h"
 #include "haul/planner/formation.h"
 #include "haul/planner/methods.h"
@@ -33,6 +34,8 @@ sim::Scenario ScenarioFromFlags(const ParsedFlags& flags) {
     throw UsageError(e.what());
   }
   scenario.task.steps = ParseCount(flags, "--steps", scenario.task.steps);
+  const std::string steps_error = BoundError(scenario.task.steps, bounds::kSteps);
+  if (!steps_error.empty()) throw UsageError("--steps: " + steps_error);
   if (const auto loop = flags.values.find("--loop"); loop != flags.values.end()) {
     try {
       scenario.loop.mode = sim::LoopModeFromName(loop->second);
@@ -40,6 +43,8 @@ sim::Scenario ScenarioFromFlags(const ParsedFlags& flags) {
       throw UsageError(std::string("--loop: ") + e.what());
     }
   }
+  const std::string cost_error = sim::MissionCostError(scenario);
+  if (!cost_error.empty()) throw UsageError("--steps, --loop: " + cost_error);
   return scenario;
 }
 

@@ -192,27 +192,18 @@ void ReadPlanner(const YamlNode& root, Scenario* s) {
   if (!s->planner.IsValid(&error)) root.Fail(error);
 }
 
-// A mission the offline run cannot finish in useful time is refused before it starts.
+// A mission the offline run cannot finish in useful time is refused before it starts, at the
+// key that makes it so.
 void CheckCost(const YamlNode& root, const Scenario& s) {
-  const double mission_s = s.task.steps * s.planner.problem.time_step_s;
-  if (s.loop.mode == LoopMode::kContinuous) {
-    const double replans = mission_s / s.loop.tick_s + s.loop.max_extra_steps;
-    if (!InBound(replans, bounds::kReplans)) {
-      const YamlNode at = root.Has("loop") && root.Child("loop").Has("tick_s")
-                              ? root.Child("loop").Child("tick_s")
-                              : root.Child("steps");
-      at.Fail("the mission would take steps * time_step_s / loop.tick_s = " + ShortNumber(replans) +
-              " replans; expected " + DescribeBound(bounds::kReplans));
-    }
-  }
-  const double sim_steps = mission_s / s.sim.dt_s;
-  if (!InBound(sim_steps, bounds::kSimSteps)) {
-    const YamlNode at = root.Has("sim") && root.Child("sim").Has("dt_s")
-                            ? root.Child("sim").Child("dt_s")
-                            : root.Child("steps");
-    at.Fail("the mission would take steps * time_step_s / sim.dt_s = " + ShortNumber(sim_steps) +
-            " simulation steps; expected " + DescribeBound(bounds::kSimSteps));
-  }
+  const std::string error = MissionCostError(s);
+  if (error.empty()) return;
+  const bool replans = error.find("loop.tick_s") != std::string::npos;
+  const char* section = replans ? "loop" : "sim";
+  const char* key = replans ? "tick_s" : "dt_s";
+  const YamlNode at = root.Has(section) && root.Child(section).Has(key)
+                          ? root.Child(section).Child(key)
+                          : root.Child("steps");
+  at.Fail(error);
 }
 
 Scenario Parse(const YamlNode& root) {
@@ -256,6 +247,23 @@ std::string_view LoopModeName(LoopMode mode) { return planner::NameOf(kLoopModes
 
 LoopMode LoopModeFromName(std::string_view name) {
   return planner::ValueOf(kLoopModes, name, "loop mode");
+}
+
+std::string MissionCostError(const Scenario& s) {
+  const double mission_s = s.task.steps * s.planner.problem.time_step_s;
+  const double replans = s.loop.mode == LoopMode::kContinuous
+                             ? mission_s / s.loop.tick_s + s.loop.max_extra_steps
+                             : s.task.steps + s.loop.max_extra_steps;
+  if (!InBound(replans, bounds::kReplans)) {
+    return "the mission would take steps * time_step_s / loop.tick_s = " + ShortNumber(replans) +
+           " replans; expected " + DescribeBound(bounds::kReplans);
+  }
+  const double sim_steps = mission_s / s.sim.dt_s;
+  if (!InBound(sim_steps, bounds::kSimSteps)) {
+    return "the mission would take steps * time_step_s / sim.dt_s = " + ShortNumber(sim_steps) +
+           " simulation steps; expected " + DescribeBound(bounds::kSimSteps);
+  }
+  return "";
 }
 
 double BubbleRadius(double system_radius_m, double robot_radius_m,

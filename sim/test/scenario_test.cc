@@ -101,7 +101,7 @@ TEST(Scenario, RejectsBadFilesNamingTheField) {
   const BadFile cases[] = {
       {WithLine("start", ""), "s.yaml: start: missing required key"},
       {WithLine("start", "start: [0, 0]"), "s.yaml: start: expected a list of 3 numbers"},
-      {WithLine("steps", "steps: 0"), "s.yaml: steps: expected 1..100000 steps, got 0"},
+      {WithLine("steps", "steps: 0"), "s.yaml: steps: expected 1..10000 steps, got 0"},
       {WithLine("preset", "preset: paper"),
        "s.yaml: preset: unknown preset 'paper' (known: paper-table, reference-code)"},
       {WithLine("formation", "formation: []"),

@@ -55,6 +55,9 @@ expect 2 "sim.dt_s: expected 0.0001..1 s, got 1e-12" \
 sed 's|sim: {dt_s: 1e-12}|obstacles: [{x: 1e308, y: 0}]|' "$work/dt.yaml" >"$work/far.yaml"
 expect 2 "obstacles[0].x: expected -1000..1000 m, got 1e+308" \
   "$bin/bench/haul-bench" run --scenario "$work/far.yaml" --quiet
+expect 2 "--steps: expected 1..10000 steps, got 1e+08" \
+  "$bin/bench/haul-bench" run --scenario "$src/bench/scenarios/exp1_paper_sim.yaml" \
+  --steps 100000000 --quiet
 expect 2 "--robots: expected 1..256 robots, got 1e+06" \
   "$bin/bench/haul-bench" scalability --robots 1000000 --quiet
 # D8: exit 1 for bad values, the wrong binaries, wrapped numbers, floods and endless runs.

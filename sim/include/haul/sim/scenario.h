@@ -50,6 +50,12 @@ double BubbleRadius(double system_radius_m, double robot_radius_m,
                     const std::vector<planner::RobotSpec>& robots);
 
 // Throws haul::ConfigError naming the file, the key path and the bad value.
+// Empty when an offline run of `scenario` can finish; else why not, e.g. "the mission would take
+// steps * time_step_s / loop.tick_s = 3.6e+07 replans; expected 1..1e+06 replans" (also for
+// more than 1e8 simulation steps). The loaders check it; so must whoever changes a loaded
+// scenario (haul-bench --steps, --loop).
+std::string MissionCostError(const Scenario& scenario);
+
 Scenario LoadScenario(const std::string& file_path);
 Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name);
 
