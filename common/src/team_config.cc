@@ -18,14 +18,6 @@ namespace {
   throw ConfigError(c.source + ": " + key + ": " + what);
 }
 
-// A world pose [x_m, y_m, yaw_rad] within the position and angle bounds.
-Pose2 ReadPose(const YamlNode& n) {
-  n.AsNumbers(3);  // shape first: "expected a list of 3 numbers"
-  const std::vector<YamlNode> e = n.Elements();
-  return {e[0].AsBounded(bounds::kPositionM), e[1].AsBounded(bounds::kPositionM),
-          e[2].AsBounded(bounds::kAngleRad)};
-}
-
 uint32_t NodeId(const YamlNode& n) {
   const int64_t id = n.AsInteger();
   if (id < 0 || id > 63) n.Fail("expected a CAN node id in 0..63, got " + n.Describe());
@@ -183,8 +175,9 @@ PlannerSettings ParsePlanner(const YamlNode& n) {
   }
   p.step_time_s = n.BoundedOr("step_time_s", bounds::kStepTimeS, p.step_time_s);
   if (n.Has("preset")) p.preset = PresetName(n.Child("preset"));
-  const Pose2 goal = ReadPose(n.Child("goal"));
-  p.goal = {goal.x_m, goal.y_m, WrapAngle(goal.yaw_rad)};
+  const std::vector<double> g =
+      n.Child("goal").AsBoundedNumbers({bounds::kPositionM, bounds::kPositionM, bounds::kAngleRad});
+  p.goal = {g[0], g[1], WrapAngle(g[2])};
   p.goal_tolerance_m = n.BoundedOr("goal_tolerance_m", bounds::kToleranceM, p.goal_tolerance_m);
   p.system_radius_m = n.BoundedOr("system_radius_m", bounds::kSystemRadiusM, p.system_radius_m);
   p.safety_margin_m = n.BoundedOr("safety_margin_m", bounds::kMarginM, p.safety_margin_m);

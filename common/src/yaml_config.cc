@@ -227,6 +227,14 @@ double YamlNode::AsBounded(const Bound& bound) const {
   return value;
 }
 
+std::vector<double> YamlNode::AsBoundedNumbers(std::initializer_list<Bound> per_element) const {
+  AsNumbers(per_element.size());  // the shape first
+  const std::vector<YamlNode> elements = Elements();
+  std::vector<double> out;
+  for (const Bound& bound : per_element) out.push_back(elements[out.size()].AsBounded(bound));
+  return out;
+}
+
 int64_t YamlNode::AsBoundedInteger(const Bound& bound) const {
   long long value = 0;
   if (!IsScalar() || !YAML::convert<long long>::decode(*node_, value)) {

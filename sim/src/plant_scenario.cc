@@ -236,11 +236,9 @@ PlantScenario Read(const YamlNode& root, const TeamConfig& team) {
                    "motors", "events", "tick_s"});
   PlantScenario s;
   s.source = root.source();
-  const YamlNode start = root.Child("start");
-  start.AsNumbers(3);  // shape first
-  const std::vector<YamlNode> e = start.Elements();
-  s.start_W = {e[0].AsBounded(bounds::kPositionM), e[1].AsBounded(bounds::kPositionM),
-               e[2].AsBounded(bounds::kAngleRad)};
+  const std::vector<double> start = root.Child("start").AsBoundedNumbers(
+      {bounds::kPositionM, bounds::kPositionM, bounds::kAngleRad});
+  s.start_W = {start[0], start[1], start[2]};
   s.formation_P = ReadFormation(root, team);
   s.robot_start_yaw_rad = ReadStartYaws(root, team.robots.size(), s.start_W.yaw_rad);
   s.obstacles = ReadObstacles(root, team);

@@ -13,20 +13,18 @@ constexpr planner::NamedValue<LoopMode> kLoopModes[] = {{LoopMode::kStep, "step"
                                                         {LoopMode::kContinuous, "continuous"}};
 
 Pose2 ReadPose(const YamlNode& node) {
-  node.AsNumbers(3);  // shape first: "expected a list of 3 numbers"
-  const std::vector<YamlNode> e = node.Elements();
-  return {e[0].AsBounded(bounds::kPositionM), e[1].AsBounded(bounds::kPositionM),
-          e[2].AsBounded(bounds::kAngleRad)};
+  const std::vector<double> v =
+      node.AsBoundedNumbers({bounds::kPositionM, bounds::kPositionM, bounds::kAngleRad});
+  return {v[0], v[1], v[2]};
 }
 
 std::array<double, 3> ReadSigmas(const YamlNode& parent, const char* key,
                                  const std::array<double, 3>& fallback) {
   const auto child = parent.OptionalChild(key);
   if (!child) return fallback;
-  child->AsNumbers(3);  // shape first: "expected a list of 3 numbers"
-  const std::vector<YamlNode> elements = child->Elements();
-  return {elements[0].AsBounded(bounds::kSigma), elements[1].AsBounded(bounds::kSigma),
-          elements[2].AsBounded(bounds::kSigma)};
+  const std::vector<double> v =
+      child->AsBoundedNumbers({bounds::kSigma, bounds::kSigma, bounds::kSigma});
+  return {v[0], v[1], v[2]};
 }
 
 int ReadPositiveInt(const YamlNode& parent, const char* key, int fallback) {

@@ -75,6 +75,9 @@ class YamlNode {
   std::vector<double> AsNumbers(size_t expected_count) const;
   // A number within `bound` (haul/common/bounds.h), else "expected 0.001..1 m, got 1e+39".
   double AsBounded(const Bound& bound) const;
+  // A list of numbers, each within its own bound ({kPositionM, kPositionM, kAngleRad} for a
+  // pose): "expected a list of 3 numbers" for another shape, else as AsBounded per element.
+  std::vector<double> AsBoundedNumbers(std::initializer_list<Bound> per_element) const;
   // An integer within `bound`, else "expected an integer in 1..1000 robots, got 1.5".
   int64_t AsBoundedInteger(const Bound& bound) const;
 
