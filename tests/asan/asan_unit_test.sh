@@ -7,15 +7,21 @@
 #   ASAN_OPTIONS=new_delete_type_mismatch=0
 # Fast DDS 2.9.1 (Debian 12) deletes its StatisticsReaderImpl through a base pointer of another
 # size when a DDS reader is deleted, which ASan reports as new-delete-type-mismatch inside
-# libfastrtps, not in haul's code; every ASan haul process that deletes a reader needs it.
+# libfastrtps, not in haul's code; every ASan haul process that deletes a reader needs it
+# (without it idl_topics_test stops at "new-delete-type-mismatch ... StatisticsReaderImpl").
 #   usage: asan_unit_test.sh SOURCE_DIR [JOBS]
 set -euo pipefail
 cd "$1"
 jobs=${2:-2}
 start=$(date +%s)
+log=$(mktemp)
+trap 'rm -f "$log"' EXIT
 cmake --preset asan >/dev/null
-cmake --build --preset asan -j "$jobs" 2>&1 | grep -E "error|Error|warning: unused" | head -40 || true
-cmake --build --preset asan -j "$jobs" >/dev/null
+if ! cmake --build --preset asan -j "$jobs" >"$log" 2>&1; then
+  grep -E "error" "$log" | head -40
+  echo "asan_unit_test: FAILED: the asan build failed"
+  exit 1
+fi
 echo "asan_unit_test: built in $(( $(date +%s) - start )) s"
 ctest --preset asan -j "$jobs" --timeout 300
 echo "asan_unit_test: PASSED in $(( $(date +%s) - start )) s"
