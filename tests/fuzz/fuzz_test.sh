@@ -4,8 +4,8 @@
 # broken check (abort) or a timeout. Prints libFuzzer's final figures.
 #   usage: fuzz_test.sh FUZZER SEED_CORPUS SECONDS MAX_LEN
 set -euo pipefail
-fuzzer=$1
-seeds=$2
+fuzzer=$(realpath "$1")
+seeds=$(realpath "$2")
 seconds=${3:-20}
 max_len=${4:-4096}
 name=$(basename "$fuzzer")
@@ -20,7 +20,8 @@ set +e
   -print_final_stats=1 -artifact_prefix="$work/" "$work/corpus" >"$work/log" 2>&1
 status=$?
 set -e
-grep -E "DONE|^stat::|broken|ERROR|runtime error|SUMMARY" "$work/log" | tail -20
+grep -E " cov: " "$work/log" | tail -1 || true  # the last coverage line
+grep -E "^Done|^stat::|broken|ERROR|runtime error|SUMMARY" "$work/log" | tail -20 || true
 echo "$name: corpus after the run: $(ls "$work/corpus" | wc -l) inputs"
 if ls "$work"/crash-* "$work"/leak-* "$work"/timeout-* "$work"/oom-* >/dev/null 2>&1; then
   tail -40 "$work/log"
