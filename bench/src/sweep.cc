@@ -64,9 +64,17 @@ std::vector<Axis> ReadAxes(const YamlNode& node, const std::string& method) {
     const auto child = node.OptionalChild(key);
     if (!child) continue;
     Axis axis{key, {}};
-    for (const YamlNode& v : child->Elements()) axis.second.push_back(v.AsPositiveNumber());
+    for (const YamlNode& v : child->Elements()) {
+      axis.second.push_back(v.AsBounded(bounds::kTuningValue));
+    }
     if (axis.second.empty()) child->Fail("expected at least one value, got an empty list");
     axes.push_back(axis);
+  }
+  double points = 1.0;  // the Cartesian product is run in full: it must be able to finish
+  for (const Axis& a : axes) points *= static_cast<double>(a.second.size());
+  if (!InBound(points, bounds::kSweepPoints)) {
+    node.Fail("the grid has " + ShortNumber(points) + " points; expected " +
+              DescribeBound(bounds::kSweepPoints));
   }
   return axes;
 }
@@ -120,9 +128,9 @@ SweepResult RunSweepFile(const std::string& grid_file, std::ostream* progress) {
   SweepCriteria criteria;
   if (const auto c = root.OptionalChild("criteria")) {
     c->ExpectKeys({"max_distance_to_goal_m", "max_time_ms", "require_collision_free"});
-    criteria.max_distance_to_goal_m =
-        c->PositiveNumberOr("max_distance_to_goal_m", criteria.max_distance_to_goal_m);
-    criteria.max_time_ms = c->PositiveNumberOr("max_time_ms", criteria.max_time_ms);
+    criteria.max_distance_to_goal_m = c->BoundedOr("max_distance_to_goal_m", bounds::kToleranceM,
+                                                   criteria.max_distance_to_goal_m);
+    criteria.max_time_ms = c->BoundedOr("max_time_ms", bounds::kSolveTimeMs, criteria.max_time_ms);
     criteria.require_collision_free =
         c->BoolOr("require_collision_free", criteria.require_collision_free);
   }

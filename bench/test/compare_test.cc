@@ -158,6 +158,27 @@ TEST(Sweep, BadGridNamesTheField) {
   }
 }
 
+// Issue 19, D5: a grid is run in full, so one that cannot finish is refused before it starts,
+// and its values are bounded like every number of a file.
+TEST(Sweep, GridsThatCannotFinishAndHugeValuesAreRefused) {
+  const std::string grid = ::testing::TempDir() + "/huge_grid.yaml";
+  auto error = [&](const std::string& fg) {
+    std::ofstream(grid) << "scenario: " << kTable1 << "\nmethods:\n  fg: " << fg << "\n";
+    try {
+      RunSweepFile(grid, nullptr);
+    } catch (const ConfigError& e) {
+      return std::string(e.what()).substr(grid.size());
+    }
+    return std::string("(no error)");
+  };
+  const std::string ten = "[1, 2, 3, 4, 5, 6, 7, 8, 9, 10]";
+  EXPECT_EQ(error("{state_sigma: " + ten + ", obstacle_sigma: " + ten + ", tolerance: " + ten +
+                  ", terminal_sigma: " + ten + ", control_sigma: [1, 2]}"),
+            ": methods.fg: the grid has 20000 points; expected 1..10000 (missions per method)");
+  EXPECT_EQ(error("{state_sigma: [1e308]}"),
+            ": methods.fg.state_sigma[0]: expected 1e-12..1e+12, got 1e+308");
+}
+
 TEST(SvgPlot, RejectsMismatchedSeriesAndNonPositiveLogValues) {
   PlotSpec spec;
   spec.title = "t";

@@ -85,6 +85,8 @@ inline constexpr Bound kCommandRateHz{0.1, 10000.0, "Hz"};  // a command writer'
 // ---- noise and solver numbers ----
 inline constexpr Bound kSigma{1e-9, 1e6, ""};  // factor-graph noise sigmas
 inline constexpr Bound kSolverTolerance{1e-30, 1.0, ""};
+inline constexpr Bound kTuningValue{1e-12, 1e12, ""};  // a sweep's sigmas, weights, tolerances
+inline constexpr Bound kSolveTimeMs{1e-6, 3.6e6, "ms"};
 inline constexpr Bound kNoiseM{0.0, 10.0, "m"};
 inline constexpr Bound kNoiseRad{0.0, 10.0, "rad"};
 inline constexpr Bound kNoiseRadps{0.0, 100.0, "rad/s"};
@@ -94,6 +96,7 @@ inline constexpr Bound kWheelAtRestRadps{1e-6, 100.0, "rad/s"};
 inline constexpr Bound kRobots{1.0, 256.0, "robots"};
 inline constexpr Bound kObstacles{0.0, 10000.0, "obstacles"};
 inline constexpr Bound kRuns{1.0, 100000.0, "runs"};
+inline constexpr Bound kSweepPoints{1.0, 10000.0, "missions per method"};
 inline constexpr Bound kThreads{1.0, 256.0, "threads"};
 inline constexpr Bound kRobotId{1.0, 65535.0, ""};
 inline constexpr Bound kSteps{1.0, 10000.0, "steps"};  // offline: 1000 steps solve in ~4 s
