@@ -29,7 +29,7 @@ expect 2 "haul-mocap-bridge: unknown flag '--bogus'" --bogus
 expect 2 "haul-mocap-bridge: --speed: expected a number in 0..1000, got 'fast'" --decode --speed fast
 expect 2 "haul-mocap-bridge: --source: expected natnet:multicast, natnet:unicast[:HOST], pcap:FILE or csv:FILE, got 'udp:1511'" --decode --source udp:1511
 expect 2 "haul-mocap-bridge: --up-axis: expected y or z, got 'x'" --decode --up-axis x
-expect 2 "haul-mocap-bridge: natnet version: expected auto or 3.x / 4.x (such as 4.1), got '2.9'" --decode --natnet-version 2.9
+expect 2 "haul-mocap-bridge: --natnet-version: natnet version: expected auto or 3.x / 4.x (such as 4.1), got '2.9'" --decode --natnet-version 2.9
 expect 2 "haul-mocap-bridge: --data-port: expected a number in 1..65535, got '0'" --decode --data-port 0
 expect 2 "haul-mocap-bridge: --command-port and --data-port: expected two different ports, both are 1511" --decode --command-port 1511
 expect 2 "haul-mocap-bridge: --config is required to publish (or --decode)" --source csv:x.csv
