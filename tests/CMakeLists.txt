@@ -41,9 +41,18 @@ if(HAUL_BUILD_TESTS)
   set_tests_properties(dds_rematch_test PROPERTIES TIMEOUT 240 LABELS "integration;dds;timing")
 endif()
 
+if(HAUL_BUILD_TESTS)
+  # Issue 19: bad flags and files are refused with the flag or key, the value and exit 2.
+  add_test(NAME bad_input_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh ${CMAKE_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR})
+  set_tests_properties(bad_input_test PROPERTIES TIMEOUT 300 LABELS "integration;cli")
+endif()
+
 # Each module's cross-process tests live in a folder of their own.
 add_subdirectory(agent)
 add_subdirectory(mocap)
+add_subdirectory(fuzz)  # after mocap: it finds clang++ and its libFuzzer
 add_subdirectory(planner)
 add_subdirectory(sim)
 add_subdirectory(ros2)
@@ -58,3 +67,12 @@ if(HAUL_BUILD_TESTS)
 endif()
 add_subdirectory(drills)
 add_subdirectory(load)
+
+if(HAUL_BUILD_TESTS)
+  # The unit tests again, built with ASan + UBSan (preset asan, build/asan) and run there; run
+  # alone, since its build takes both cores (tests/asan/asan_unit_test.sh).
+  add_test(NAME asan_unit_tests
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/asan/asan_unit_test.sh ${PROJECT_SOURCE_DIR} 2)
+  set_tests_properties(asan_unit_tests PROPERTIES TIMEOUT 3000 RUN_SERIAL TRUE
+    LABELS "asan;sanitizer")
+endif()

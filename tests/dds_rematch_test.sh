@@ -5,7 +5,8 @@
 # 1 s later (systemd's RestartSec=1), 20 times, on each participant profile a single host uses:
 #   haul_participant           (the default: multicast discovery, here on the loopback)
 #   haul_participant_loopback  (unicast discovery to 127.0.0.1 only)
-# Timed from the restarted process's start. Inside a private network namespace when it may.
+# Timed from the restarted participant being up (its process start-up beside). Inside a
+# private network namespace when it may.
 #   usage: dds_rematch_test.sh HAUL_DDS_REMATCH PROFILES_XML [RESTARTS]
 set -euo pipefail
 rematch=$1 profiles=$2 restarts=${3:-20}

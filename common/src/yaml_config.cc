@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -18,6 +20,14 @@ bool IsBlank(const std::string& text) {
   return true;
 }
 
+// Line ends that are a CR alone (classic Mac OS): yaml-cpp reads the whole file as one line.
+bool HasCrOnlyLineEnds(const std::string& text) {
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n')) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 std::string ResolveRelativeTo(const std::string& base_file, const std::string& path) {
@@ -30,10 +40,19 @@ YamlNode::YamlNode(std::shared_ptr<const YAML::Node> node, std::string source, s
     : node_(std::move(node)), source_(std::move(source)), key_path_(std::move(key_path)) {}
 
 YamlNode YamlNode::LoadString(const std::string& text, const std::string& source_name) {
+  if (HasCrOnlyLineEnds(text)) {
+    throw ConfigError(source_name +
+                      ": has line ends that are a carriage return alone (CR, classic Mac OS); "
+                      "save it with LF (or CRLF) line ends");
+  }
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
+    if (e.msg == "bad file") {  // what yaml-cpp says about nesting beyond its recursion limit
+      throw ConfigError(source_name +
+                        ": cannot be read as YAML: nested too deeply (yaml-cpp: bad file)");
+    }
     std::ostringstream msg;
     msg << source_name << ": YAML syntax error at line " << e.mark.line + 1 << ", column "
         << e.mark.column + 1 << ": " << e.msg;
@@ -45,12 +64,21 @@ YamlNode YamlNode::LoadString(const std::string& text, const std::string& source
   return node;
 }
 
-YamlNode YamlNode::LoadFile(const std::string& file_path) {
+std::string ReadConfigFile(const std::string& file_path) {
+  struct stat info {};
+  if (::stat(file_path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) {
+    throw ConfigError(file_path + ": is a directory, expected a YAML file");
+  }
   std::ifstream in(file_path);
   if (!in) throw ConfigError(file_path + ": cannot open file (does it exist and is it readable?)");
   std::ostringstream text;
   text << in.rdbuf();
-  return LoadString(text.str(), file_path);
+  if (in.bad()) throw ConfigError(file_path + ": cannot read file");
+  return text.str();
+}
+
+YamlNode YamlNode::LoadFile(const std::string& file_path) {
+  return LoadString(ReadConfigFile(file_path), file_path);
 }
 
 bool YamlNode::IsMap() const { return node_->IsMap(); }
@@ -76,7 +104,13 @@ std::string YamlNode::Describe() const {
   if (node_->IsMap()) return "a map";
   if (node_->IsSequence()) return "a sequence";
   const std::string& s = node_->Scalar();
-  return s.empty() ? "an empty string" : s;
+  if (s.empty()) return "an empty string";
+  // A number written with hundreds of digits is shown in short form ("1e+308").
+  double value = 0.0;
+  if (s.size() > 24 && YAML::convert<double>::decode(*node_, value)) return ShortNumber(value);
+  if (s.size() > 80)
+    return "'" + s.substr(0, 60) + "...' (" + std::to_string(s.size()) + " characters)";
+  return s;
 }
 
 void YamlNode::ExpectMap() const {
@@ -183,6 +217,34 @@ std::string YamlNode::AsString() const {
   return node_->Scalar();
 }
 
+double YamlNode::AsBounded(const Bound& bound) const {
+  double value = 0.0;
+  if (!IsScalar() || !YAML::convert<double>::decode(*node_, value)) {
+    Fail("expected a number in " + DescribeBound(bound) + ", got " + Describe());
+  }
+  const std::string error = BoundError(value, bound);
+  if (!error.empty()) Fail(error);
+  return value;
+}
+
+std::vector<double> YamlNode::AsBoundedNumbers(std::initializer_list<Bound> per_element) const {
+  AsNumbers(per_element.size());  // the shape first
+  const std::vector<YamlNode> elements = Elements();
+  std::vector<double> out;
+  for (const Bound& bound : per_element) out.push_back(elements[out.size()].AsBounded(bound));
+  return out;
+}
+
+int64_t YamlNode::AsBoundedInteger(const Bound& bound) const {
+  long long value = 0;
+  if (!IsScalar() || !YAML::convert<long long>::decode(*node_, value)) {
+    Fail("expected an integer in " + DescribeBound(bound) + ", got " + Describe());
+  }
+  const std::string error = BoundError(static_cast<double>(value), bound);
+  if (!error.empty()) Fail(error);
+  return static_cast<int64_t>(value);
+}
+
 std::vector<double> YamlNode::AsNumbers(size_t expected_count) const {
   if (!IsSequence() || node_->size() != expected_count) {
     Fail("expected a list of " + std::to_string(expected_count) + " numbers, got " + Describe() +
@@ -195,6 +257,9 @@ std::vector<double> YamlNode::AsNumbers(size_t expected_count) const {
 
 double YamlNode::NumberOr(const std::string& key, double fallback) const {
   return Has(key) ? Number(key) : fallback;
+}
+double YamlNode::BoundedOr(const std::string& key, const Bound& bound, double fallback) const {
+  return Has(key) ? Child(key).AsBounded(bound) : fallback;
 }
 double YamlNode::PositiveNumberOr(const std::string& key, double fallback) const {
   return Has(key) ? PositiveNumber(key) : fallback;

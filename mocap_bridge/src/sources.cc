@@ -1,10 +1,14 @@
 #include "haul/mocap_bridge/sources.h"
 
+#include <algorithm>
 #include <chrono>
 #include <regex>
 #include <stdexcept>
 #include <thread>
 
+#include "haul/common/bounds.h"
+#include "haul/common/clock.h"
+#include "haul/mocap_bridge/pcap_udp.h"
 #include "sources_internal.h"
 
 namespace haul::mocap {
@@ -19,6 +23,13 @@ SourceSpec ParseSourceSpec(const std::string& text) {
   } else if (text == "natnet:unicast" || starts("natnet:unicast:")) {
     s.kind = SourceSpec::Kind::kNatNetUnicast;
     if (text.size() > 15) s.argument = text.substr(15);
+    uint32_t address = 0;
+    if (!s.argument.empty() && !ParseIpv4(s.argument, &address)) {
+      throw std::invalid_argument(
+          "--source: natnet:unicast:HOST: expected an IPv4 address "
+          "(a.b.c.d), got '" +
+          s.argument + "'");
+    }
   } else if (starts("pcap:")) {
     s.kind = SourceSpec::Kind::kPcap;
     s.argument = text.substr(5);
@@ -101,12 +112,22 @@ bool ReplayPacer::WaitFor(int64_t recorded_ns) {
   if (!started_) {
     started_ = true;
     first_recorded_ns_ = recorded_ns;
+    last_recorded_ns_ = recorded_ns;
     start_mono_ns_ = MonoNowNs();
   }
+  const double gap_s = static_cast<double>(SaturatingSubNs(recorded_ns, last_recorded_ns_)) * 1e-9;
+  if (gap_s > kMaxGapS) {
+    throw std::runtime_error("the recorded time jumps " + ShortNumber(gap_s) +
+                             " s ahead between two packets (more than " + ShortNumber(kMaxGapS) +
+                             " s: a corrupted time stamp?)");
+  }
+  last_recorded_ns_ = std::max(last_recorded_ns_, recorded_ns);
   if (speed_ <= 0.0) return !(stop_requested_ && stop_requested_());
+  // Each gap is at most kMaxGapS, so the offset stays far from int64's limits.
   const int64_t due =
       start_mono_ns_ +
-      static_cast<int64_t>(static_cast<double>(recorded_ns - first_recorded_ns_) / speed_);
+      static_cast<int64_t>(
+          static_cast<double>(SaturatingSubNs(last_recorded_ns_, first_recorded_ns_)) / speed_);
   for (;;) {
     if (stop_requested_ && stop_requested_()) return false;
     const int64_t left = due - MonoNowNs();

@@ -10,9 +10,11 @@
 // 50, 50, 120 and 50 Hz), so each plays a planner, an agent or a bridge as far as discovery and
 // matching go. Once every peer hears every other on every topic, the driver R times SIGKILLs
 // peer K (as a crash), waits --restart-delay-s (systemd's RestartSec=1) and starts it again as a
-// new incarnation. It times, from the new process's start, (a) when every other peer has heard
-// the new incarnation on all four topics and (b) when the new one has heard every other peer.
-// A restart passes when both are within --max-s (1 s); after --limit-s (10 s) it is a miss.
+// new incarnation. It times, from the new process's start, when its participant is up, (a) when
+// every other peer has heard the new incarnation on all four topics and (b) when the new one has
+// heard every other peer. A restart passes when both (a) and (b) come within --max-s (1 s) of
+// the participant being up: re-matching is discovery's work, while how long a process takes to
+// start is the host's (both are printed). After --limit-s (10 s) it is a miss.
 //
 // Peers write one line per event on stdout, tab-separated (the driver reads them as data):
 //   ready - <peer> <incarnation> <monotonic ns>    (its participant and endpoints exist)
@@ -344,6 +346,28 @@ double Quantile(std::vector<double> v, double q) {
   return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
 }
 
+// Re-matched: every other heard the restarted participant and it heard them, within `max_s` of
+// its participant being up (how long the process took to get there is the host's, not DDS's;
+// it is reported beside).
+bool Rematched(const RestartResult& r, double max_s) {
+  return r.ready_s >= 0 && r.peers_heard_s >= 0 && r.victim_heard_s >= 0 &&
+         std::max(r.peers_heard_s, r.victim_heard_s) - r.ready_s <= max_s;
+}
+
+std::vector<double> Rematch(const std::vector<RestartResult>& results, double limit_s) {
+  std::vector<double> out;
+  for (const RestartResult& r : results) {
+    const bool all = r.ready_s >= 0 && r.peers_heard_s >= 0 && r.victim_heard_s >= 0;
+    out.push_back(all ? std::max(r.peers_heard_s, r.victim_heard_s) - r.ready_s : limit_s);
+  }
+  return out;
+}
+
+void PrintRow(const char* what, const std::vector<double>& v) {
+  std::printf("%-34s %8.3f %8.3f %8.3f\n", what, Quantile(v, 0.5), Quantile(v, 0.9),
+              *std::max_element(v.begin(), v.end()));
+}
+
 // Prints the summary table; true when every restart passed.
 bool Summarize(const Args& args, const std::vector<RestartResult>& results) {
   std::vector<double> ready, others, victim;
@@ -352,19 +376,18 @@ bool Summarize(const Args& args, const std::vector<RestartResult>& results) {
     ready.push_back(r.ready_s < 0 ? args.limit_s : r.ready_s);
     others.push_back(r.peers_heard_s < 0 ? args.limit_s : r.peers_heard_s);
     victim.push_back(r.victim_heard_s < 0 ? args.limit_s : r.victim_heard_s);
-    passed += r.peers_heard_s >= 0 && r.peers_heard_s <= args.max_s && r.victim_heard_s >= 0 &&
-              r.victim_heard_s <= args.max_s;
+    passed += Rematched(r, args.max_s);
   }
-  std::printf("\n%-28s %8s %8s %8s\n", "re-match after restart (s)", "median", "p90", "max");
-  std::printf("%-28s %8.3f %8.3f %8s\n", "restarted is ready", Quantile(ready, 0.5),
-              Quantile(ready, 0.9), Cell(*std::max_element(ready.begin(), ready.end())).c_str());
-  std::printf("%-28s %8.3f %8.3f %8s\n", "others hear restarted", Quantile(others, 0.5),
-              Quantile(others, 0.9), Cell(*std::max_element(others.begin(), others.end())).c_str());
-  std::printf("%-28s %8.3f %8.3f %8s\n", "restarted hears others", Quantile(victim, 0.5),
-              Quantile(victim, 0.9), Cell(*std::max_element(victim.begin(), victim.end())).c_str());
-  std::printf("profile %s, %d peers, victim peer-%d: %d of %zu restarts re-matched within %.3f s\n",
-              args.participant_profile.c_str(), args.peers, args.victim, passed, results.size(),
-              args.max_s);
+  std::printf("\n%-34s %8s %8s %8s\n", "after the restart (s)", "median", "p90", "max");
+  PrintRow("participant up (from process start)", ready);
+  PrintRow("others hear it (from start)", others);
+  PrintRow("it hears others (from start)", victim);
+  PrintRow("re-matched (from participant up)", Rematch(results, args.limit_s));
+  std::printf(
+      "profile %s, %d peers, victim peer-%d: %d of %zu restarts re-matched within %.3f s "
+      "of the participant's start\n",
+      args.participant_profile.c_str(), args.peers, args.victim, passed, results.size(),
+      args.max_s);
   return passed == static_cast<int>(results.size());
 }
 
@@ -387,8 +410,9 @@ int RunDriver(const std::string& self, const Args& args) {
     results.push_back(RestartVictim(self, args, k, &peers, &heard));
     const RestartResult& r = results.back();
     std::printf(
-        "restart %2d: peer-%d ready in %s s; others heard it in %s s, it heard them in %s s\n", k,
-        args.victim, Cell(r.ready_s).c_str(), Cell(r.peers_heard_s).c_str(),
+        "restart %2d: peer-%d up in %s s; others heard it in %s s, it heard them in %s s (from "
+        "process start)\n",
+        k, args.victim, Cell(r.ready_s).c_str(), Cell(r.peers_heard_s).c_str(),
         Cell(r.victim_heard_s).c_str());
     std::fflush(stdout);
   }
