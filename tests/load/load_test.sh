@@ -76,11 +76,16 @@ done
 work=$(mktemp -d /tmp/haul-load.XXXXXX)
 results=$work/results.tsv  # kind, name, passed (1/0), seconds, why
 : >"$results"
-pgids=()
+sessions=()
 cleanup() {
-  for g in "${pgids[@]}"; do kill -TERM -- "-$g" 2>/dev/null || true; done
+  for s in "${sessions[@]}"; do pkill -TERM -s "$s" 2>/dev/null || true; done
   sleep 1
-  for g in "${pgids[@]}"; do kill -KILL -- "-$g" 2>/dev/null || true; done
+  for s in "${sessions[@]}"; do pkill -KILL -s "$s" 2>/dev/null || true; done
+  local k s
+  for k in $(seq 50); do  # a traced user-mode Linux process takes a moment to go
+    for s in "${sessions[@]}"; do pgrep -s "$s" >/dev/null && pkill -KILL -s "$s" && continue 2; done
+    break
+  done
   if [[ -n $keep ]]; then mkdir -p "$keep" && cp -r "$work"/. "$keep"/; fi
   rm -rf "$work"
 }

@@ -1,6 +1,8 @@
 # Sourced by load_test.sh: the neighbours a busy host runs beside haul's timing-sensitive work.
-# start_neighbour NAME starts one in a process group of its own (its pgid goes to `pgids`, which
-# load_test.sh kills at the end); each runs until killed. Uses $build (the missions' binaries),
+# start_neighbour NAME starts one in a session of its own (its id goes to `sessions`, which
+# load_test.sh kills whole at the end: `timeout`, as run_in_vcan.sh uses it, puts its child in a
+# process group of its own, so killing the group alone left user-mode Linux running); each runs
+# until killed. Uses $build (the missions' binaries),
 # $tools (haul-dds-rematch and haul-secure-start: this tree's build), $source_dir and $work.
 
 neighbour_cpu() { stress-ng --cpu 2 --timeout 0 --quiet; }
@@ -52,7 +54,10 @@ start_neighbour() {
   [[ -z $need ]] || { echo "load_test: neighbour $1 needs $need" >&2; exit 2; }
   export -f "neighbour_$1"
   export build tools source_dir work here
-  setsid bash -c "neighbour_$1" >>"$work/neighbour-$1.log" 2>&1 &
-  pgids+=($!)
-  echo "load_test: neighbour $1 started (process group ${pgids[-1]})"
+  setsid bash -c 'echo $$ >"$work/session-$1"; exec bash -c "neighbour_$1"' _ "$1" \
+    >>"$work/neighbour-$1.log" 2>&1 &
+  local k
+  for k in $(seq 50); do [[ -s $work/session-$1 ]] && break; sleep 0.1; done
+  sessions+=("$(cat "$work/session-$1")")
+  echo "load_test: neighbour $1 started (session ${sessions[-1]})"
 }
