@@ -96,9 +96,12 @@ class Observer {
     const std::string state = s.detail.substr(0, s.detail.find(':'));
     std::lock_guard<std::mutex> lock(mutex_);
     if (!plan_states_.Take(s.planner_started_at_ns, state)) return;
-    // When the planner decided (its wall clock; the same host's), not when the drill heard it.
-    events_.push_back({s.created_at_ns, "planner", state});
-    events_.push_back({s.created_at_ns, "planner-detail", s.detail});
+    // When the planner entered the state (its wall clock; the same host's), not when the drill
+    // heard it: a restarted planner's first statuses may go out before the drill's reader has
+    // matched its writer, and the first one heard can be a second later than the state's start.
+    const int64_t at = s.state_since_ns > 0 ? s.state_since_ns : s.created_at_ns;
+    events_.push_back({at, "planner", state});
+    events_.push_back({at, "planner-detail", s.detail});
   }
   void OnCommand(const msg::RobotCommand& c) {
     const int64_t now = WallNs();

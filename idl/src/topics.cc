@@ -173,6 +173,7 @@ struct Traits<PlanStatus> {
     out.detail(m.detail);
     out.mocap_frame_number(m.mocap_frame_number);
     out.planner_started_at(ToWireStamp(m.planner_started_at_ns));
+    out.state_since(ToWireStamp(m.state_since_ns));
   }
   static PlanStatus FromWire(const Wire& in) {
     PlanStatus m;
@@ -190,6 +191,7 @@ struct Traits<PlanStatus> {
     m.detail = in.detail();
     m.mocap_frame_number = in.mocap_frame_number();
     m.planner_started_at_ns = in.planner_started_at().time_ns();
+    m.state_since_ns = in.state_since().time_ns();
     return m;
   }
 };

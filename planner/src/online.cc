@@ -130,6 +130,8 @@ struct OnlineController::Impl {
   int failed_solves = 0;
   int solves = 0;
   std::string reason;  // why the current state was entered
+  std::optional<OnlineState> stamped_state;  // the state state_since_ns belongs to
+  int64_t state_since_ns = 0;                // wall ns of the tick that entered it
   bool done = false;
   int exit_code = kExitFailure;
   std::string exit_message;
@@ -618,6 +620,11 @@ OnlineOutputs OnlineController::Tick(const OnlineTime& now, const OnlineInputs& 
   s.last_tick_ns = now.mono_ns;
   internal::FillStatus(s.state, s.reason, s.config.planner.steps, now.wall_ns, s.frame_number,
                        &out.status);
+  if (s.stamped_state != s.state) {
+    s.stamped_state = s.state;
+    s.state_since_ns = now.wall_ns;
+  }
+  out.status.state_since_ns = s.state_since_ns;
   out.status.tick_time_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   s.out = nullptr;

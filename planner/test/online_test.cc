@@ -410,6 +410,29 @@ TEST(OnlineController, RotatesThePayloadOnTheRobotsTangentsThenTranslates) {
   EXPECT_NEAR(loop.world().payload_W().yaw_rad, 0.6, 0.1);
 }
 
+TEST(OnlineController, StatusSaysWhenItsStateBegan) {
+  // A reader that matches the planner late hears a later status first; state_since still says
+  // when the state began: the tick that entered it, the same on every status of that state.
+  Loop loop(kTwoRobots);
+  const OnlineOutputs first = loop.Tick();
+  EXPECT_EQ(loop.controller().state(), OnlineState::kRunning);
+  EXPECT_EQ(first.status.state_since_ns, first.status.created_at_ns);
+  loop.RunFor(1.0);
+  const OnlineOutputs later = loop.Tick();
+  EXPECT_EQ(later.status.state_since_ns, first.status.created_at_ns);
+  EXPECT_GT(later.status.created_at_ns, first.status.created_at_ns + 900'000'000);
+  loop.hidden_bodies = {"r2"};
+  const OnlineOutputs hold = loop.Tick();
+  EXPECT_EQ(loop.controller().state(), OnlineState::kHold);
+  EXPECT_EQ(hold.status.state_since_ns, hold.status.created_at_ns);
+  EXPECT_EQ(loop.Tick().status.state_since_ns, hold.status.created_at_ns);
+  loop.hidden_bodies.clear();
+  const OnlineOutputs again = loop.Tick();
+  EXPECT_EQ(loop.controller().state(), OnlineState::kRunning);
+  EXPECT_EQ(again.status.state_since_ns, again.status.created_at_ns);
+  EXPECT_GT(again.status.state_since_ns, hold.status.created_at_ns);
+}
+
 TEST(OnlineController, ABodyLostMidMissionHoldsTheTeamNamingIt) {
   Loop loop(kTwoRobots);
   loop.RunFor(1.0);

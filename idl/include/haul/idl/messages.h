@@ -106,6 +106,8 @@ struct PlanStatus {
   uint64_t mocap_frame_number = 0;  // mocap frame the last plan started from
   // Wall ns when this haul-planner process started: a new value is a restarted planner.
   int64_t planner_started_at_ns = 0;
+  // Wall ns when the planner entered the state `detail` names (the tick that entered it).
+  int64_t state_since_ns = 0;
 };
 
 // Enum names, one table each, for logs and tools ("stop", "pivot", "drive", ...).
