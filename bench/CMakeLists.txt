@@ -10,6 +10,8 @@ add_library(haul_bench
   src/map_svg.cc
 )
 add_library(haul::bench ALIAS haul_bench)
+# Unity builds (the asan preset) would merge compare.cc and sweep.cc, whose file-local names clash.
+set_target_properties(haul_bench PROPERTIES UNITY_BUILD OFF)
 target_include_directories(haul_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(haul_bench PUBLIC haul::sim haul::planner haul::baselines haul::common)
 haul_warnings(haul_bench)
