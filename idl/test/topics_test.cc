@@ -117,6 +117,8 @@ TEST(Topics, MocapFrameAndPlanStatusCarryTheirSequences) {
   p.termination = PlanTermination::kConverged;
   p.detail = "ok";
   p.mocap_frame_number = 77;
+  p.planner_started_at_ns = 1'700'000'000'000'000'000;
+  p.state_since_ns = 1'700'000'001'500'000'000;
   // Best effort: publish until one arrives.
   for (int i = 0; i < 50 && frames.WaitFor(1, std::chrono::milliseconds(20)).empty(); ++i) {
     frame_pub.Publish(f);
@@ -136,6 +138,8 @@ TEST(Topics, MocapFrameAndPlanStatusCarryTheirSequences) {
   EXPECT_EQ(got_plans[0].termination, PlanTermination::kConverged);
   EXPECT_EQ(got_plans[0].detail, "ok");
   EXPECT_EQ(got_plans[0].mocap_frame_number, 77u);
+  EXPECT_EQ(got_plans[0].planner_started_at_ns, 1'700'000'000'000'000'000);
+  EXPECT_EQ(got_plans[0].state_since_ns, 1'700'000'001'500'000'000);
 }
 
 TEST(Topics, CommandsAndStatusesHaveOneTopicPerRobot) {

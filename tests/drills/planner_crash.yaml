@@ -4,6 +4,11 @@
 # the bound is the agent's contract, cmd_timeout_s + one agent period + stop_ramp_s, measured on
 # the CAN bus (every Set_Input_Vel zero). The restarted planner waits for the team, checks the
 # formation and plans from the measured poses.
+# Recovery (planner:running) is timed by the restarted planner's own PlanStatus::state_since, not
+# by when the drill heard it: the restarted planner runs about 0.1 s after its start and the
+# drill's reader can match its writer later than that on a loaded host; timed on arrival, the
+# wheels were already turning again before the "recovery" and safe_s read "not measured" (CI,
+# load_short_test, 2026-12-18).
 drill: planner_crash
 description: haul-planner SIGKILLed mid-run; every agent ramps its wheels to zero within its command timeout (plus its stop ramp); a restarted planner picks up from the measured poses and completes the mission
 team: ../../sim/scenarios/exp3_team.yaml
