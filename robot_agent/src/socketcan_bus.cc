@@ -51,13 +51,12 @@ class SocketCanBus final : public FdCanBus {
 
   // Frames come from the kernel in batches (one recvmmsg for all that wait, up to kBatch): a
   // batch shorter than kBatch emptied the queue, so once its last frame is returned the node
-  // has caught up as of the batch's read.
+  // has caught up as of that batch (TakeBatch).
   using CanBus::Receive;
   ReceiveResult Receive(CanFrame* frame, int timeout_ms, ReceiveInfo* info) override {
     *info = ReceiveInfo{};
     if (next_ == count_) {
       const ReceiveResult r = ReadBatch(timeout_ms);
-      if (r == ReceiveResult::kTimeout) caught_up_ns_ = MonotonicNowNs();
       if (r != ReceiveResult::kFrame) {
         TellCaughtUp(info);
         return r;
@@ -66,7 +65,7 @@ class SocketCanBus final : public FdCanBus {
     const size_t k = next_++;
     *frame = FromLinux(raw_[k]);
     info->arrival_ns = arrival_ns_[k];
-    if (next_ == count_ && batch_drained_) caught_up_ns_ = batch_read_ns_;
+    if (next_ == count_ && batch_drained_) caught_up_ns_ = batch_caught_up_ns_;
     TellCaughtUp(info);
     ++counters_.received;
     if (frame->error) ++counters_.error_frames;
@@ -100,40 +99,51 @@ class SocketCanBus final : public FdCanBus {
       messages[i].msg_hdr.msg_controllen = sizeof(control_[i]);
     }
     const int flags = MSG_WAITFORONE | (timeout_ms == 0 ? MSG_DONTWAIT : 0);
+    // Caught up as of a time read before the call, never after it: a reader preempted after
+    // the call returns must not vouch for frames that arrived meanwhile.
+    const int64_t before_ns = MonotonicNowNs();
     const int n = recvmmsg(fd_, messages, kBatch, flags, nullptr);
     if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) {
+      // Empty from the call on; a timeout (SO_RCVTIMEO) means empty for timeout_ms after it.
+      const bool waited = errno != EINTR && timeout_ms > 0;
+      caught_up_ns_ =
+          waited ? std::min<int64_t>(MonotonicNowNs(), before_ns + int64_t{timeout_ms} * 1000000)
+                 : before_ns;
       return ReceiveResult::kTimeout;
     }
     if (n <= 0) {
       last_error_ = ErrnoText(name_, "recvmmsg", n < 0 ? errno : EIO);
       return ReceiveResult::kError;
     }
-    return TakeBatch(messages, static_cast<size_t>(n));
+    return TakeBatch(messages, static_cast<size_t>(n), before_ns);
   }
 
   // Checks the records and turns the kernel's receive times (CLOCK_REALTIME) into monotonic.
-  ReceiveResult TakeBatch(struct mmsghdr* messages, size_t n) {
-    batch_read_ns_ = MonotonicNowNs();
+  // A batch shorter than kBatch emptied the queue when the call returned: after the call began
+  // and after its last frame arrived, both read before the return.
+  ReceiveResult TakeBatch(struct mmsghdr* messages, size_t n, int64_t before_ns) {
+    const int64_t read_ns = MonotonicNowNs();
     struct timespec real_now;
     clock_gettime(CLOCK_REALTIME, &real_now);
-    const int64_t real_minus_mono = ToNs(real_now) - batch_read_ns_;
+    const int64_t real_minus_mono = ToNs(real_now) - read_ns;
     for (size_t i = 0; i < n; ++i) {
       if (messages[i].msg_len != sizeof(raw_[i])) {
         last_error_ = name_ + ": recvmmsg: short record";
         return ReceiveResult::kError;
       }
-      arrival_ns_[i] = batch_read_ns_;
+      arrival_ns_[i] = read_ns;
       for (struct cmsghdr* c = CMSG_FIRSTHDR(&messages[i].msg_hdr); c != nullptr;
            c = CMSG_NXTHDR(&messages[i].msg_hdr, c)) {
         if (c->cmsg_level != SOL_SOCKET || c->cmsg_type != SCM_TIMESTAMPNS) continue;
         struct timespec stamp;
         std::memcpy(&stamp, CMSG_DATA(c), sizeof(stamp));
-        arrival_ns_[i] = std::min(batch_read_ns_, ToNs(stamp) - real_minus_mono);
+        arrival_ns_[i] = std::min(read_ns, ToNs(stamp) - real_minus_mono);
       }
     }
     count_ = n;
     next_ = 0;
     batch_drained_ = n < kBatch;
+    batch_caught_up_ns_ = std::max(before_ns, arrival_ns_[n - 1]);
     return ReceiveResult::kFrame;
   }
 
@@ -200,8 +210,8 @@ class SocketCanBus final : public FdCanBus {
   alignas(struct cmsghdr) char control_[kBatch][CMSG_SPACE(sizeof(struct timespec))];
   size_t count_ = 0, next_ = 0;  // the batch read, and the next frame of it to return
   bool batch_drained_ = false;
-  int64_t batch_read_ns_ = 0;
-  int64_t caught_up_ns_ = -1;  // ReceiveInfo::drained_ns
+  int64_t batch_caught_up_ns_ = 0;  // when the last drained batch's queue was empty
+  int64_t caught_up_ns_ = -1;       // ReceiveInfo::drained_ns
 };
 
 }  // namespace
