@@ -89,7 +89,7 @@ class ParticipantListener final : public fdds::DomainParticipantListener {
   }
 
   void onParticipantAuthentication(
-      fdds::DomainParticipant*,
+      fdds::DomainParticipant* participant,
       eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
     using Info = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo;
     const std::string prefix = PrefixText(info.guid.guidPrefix);
@@ -98,7 +98,11 @@ class ParticipantListener final : public fdds::DomainParticipantListener {
                              std::chrono::duration_cast<std::chrono::nanoseconds>(
                                  std::chrono::steady_clock::now().time_since_epoch())
                                  .count());
-    if (events_.on_authentication) Guard([&] { events_.on_authentication(prefix, authorized); });
+    if (events_.on_authentication) {
+      const std::string local =
+          participant != nullptr ? PrefixText(participant->guid().guidPrefix) : "";
+      Guard([&] { events_.on_authentication(prefix, authorized, local); });
+    }
   }
 
  private:
@@ -152,13 +156,25 @@ class Participant::Impl {
   }
 
   std::string GuidPrefix() const {
-    std::shared_lock<std::shared_mutex> lock(entities_);
+    const std::shared_lock<std::shared_mutex> lock = ShareEntities();
+    if (!lock.owns_lock()) return "";  // starting afresh: no prefix yet
     return PrefixText(participant_->guid().guidPrefix);
   }
   uint32_t restarts() const { return restarts_.load(); }
 
-  // Held shared by every use of an entity, exclusively while they are re-created.
+  // Held shared by every use of an entity, exclusively while they are created or re-created.
   std::shared_mutex& entities() { return entities_; }
+
+  // A shared hold on the entities, or none while the participant starts afresh: a caller on
+  // Fast DDS's threads must not wait for a re-creation that waits for its callbacks to end;
+  // every other wait (an endpoint being created) is brief and waited out, so no sample is lost.
+  std::shared_lock<std::shared_mutex> ShareEntities() const {
+    for (;;) {
+      std::shared_lock<std::shared_mutex> lock(entities_, std::try_to_lock);
+      if (lock.owns_lock() || restarting_.load()) return lock;
+      std::this_thread::sleep_for(std::chrono::microseconds(50));
+    }
+  }
 
   // Registers the type once and creates the topic on first use; the caller holds entities()
   // exclusively. The type support stays for re-creations.
@@ -285,6 +301,7 @@ class Participant::Impl {
     std::cerr << "haul: DDS Security: " << why << "; participant '" << qos_.name().to_string()
               << "' starts afresh (Fast DDS 2.9.1 leaves some handshakes unfinished; "
                  "deploy/security/README.md)\n";
+    restarting_.store(true);
     std::unique_lock<std::shared_mutex> lock(entities_);
     for (Endpoint* e : endpoints_) e->Drop();
     DeleteParticipant();
@@ -297,6 +314,7 @@ class Participant::Impl {
       std::abort();  // an agent's unit restarts it; no DDS at all would be worse
     }
     restarts_.fetch_add(1);
+    restarting_.store(false);
   }
 
   static int64_t NowNs() {
@@ -318,6 +336,7 @@ class Participant::Impl {
   std::map<std::string, TopicEntry> topics_;
   std::vector<Endpoint*> endpoints_;
   std::atomic<uint32_t> restarts_{0};
+  std::atomic<bool> restarting_{false};  // Restart() is (about to be) under way
   std::mutex stop_mutex_;
   std::condition_variable stop_cv_;
   bool stopping_ = false;
@@ -415,7 +434,7 @@ class RawWriter::Impl final : public Endpoint {
   // be on Fast DDS's threads, which must not wait for a re-creation that waits for them.
   template <class F, class R>
   R With(F&& f, R otherwise) {
-    std::shared_lock<std::shared_mutex> lock(participant_.impl().entities(), std::try_to_lock);
+    const std::shared_lock<std::shared_mutex> lock = participant_.impl().ShareEntities();
     if (!lock.owns_lock() || writer_ == nullptr) return otherwise;
     return f(writer_);
   }
@@ -530,7 +549,7 @@ class RawReader::Impl final : public fdds::DataReaderListener, public Endpoint {
   // As RawWriter::Impl::With.
   template <class F, class R>
   R With(F&& f, R otherwise) const {
-    std::shared_lock<std::shared_mutex> lock(participant_.impl().entities(), std::try_to_lock);
+    const std::shared_lock<std::shared_mutex> lock = participant_.impl().ShareEntities();
     if (!lock.owns_lock() || reader_ == nullptr) return otherwise;
     return f(reader_);
   }

@@ -49,6 +49,7 @@ namespace {
 
 namespace msg = haul::msg;
 using haul::testing::Child;
+using haul::testing::Quantile;
 
 volatile std::sig_atomic_t g_stop = 0;
 void OnSignal(int) { g_stop = 1; }
@@ -151,8 +152,9 @@ class Peer {
   int Run() {
     haul::dds::ParticipantOptions o =
         haul::ParticipantOptionsFor(team_, SecurityRole(), "haul-secure-start " + role_);
-    o.events.on_authentication = [this](const std::string& prefix, bool ok) {
-      Say("auth\t" + prefix + "\t" + (ok ? "1" : "0") + "\t" + Now());
+    o.events.on_authentication = [this](const std::string& prefix, bool ok,
+                                        const std::string& local) {
+      Say("auth\t" + prefix + "\t" + (ok ? "1" : "0") + "\t" + Now() + "\t" + local);
     };
     participant_ = std::make_unique<haul::dds::Participant>(o);
     std::string me = participant_->GuidPrefix();
@@ -285,18 +287,17 @@ class StartState {
 
   void OnLine(size_t peer, const std::string& text) {
     std::istringstream line(text);
-    std::string tag, a, b;
+    std::string tag, a, b, local;
     long long ns = 0;
     line >> tag >> a;
     // At start, and again when its participant starts afresh (a new prefix): what the old one
-    // heard no longer counts. The first events may come before the first "me".
-    if (tag == "me" && !prefix_[peer].empty() && prefix_[peer] != a) {
-      authorized_[peer].clear();
-      refused_[peer].clear();
-      heard_[peer].clear();
-    }
+    // heard no longer counts. The first events may come before the first "me": a handshake is
+    // kept by the pair of prefixes it joined, topics heard are said again after a "me".
+    if (tag == "me" && !prefix_[peer].empty() && prefix_[peer] != a) heard_[peer].clear();
     if (tag == "me") prefix_[peer] = a;
-    if (tag == "auth" && line >> b >> ns) (b == "1" ? authorized_ : refused_)[peer][a] = ns;
+    if (tag == "auth" && line >> b >> ns >> local) {
+      (b == "1" ? authorized_ : refused_)[peer][Pair(local, a)] = ns;
+    }
     if (tag == "heard" && line >> ns) heard_[peer][a] = ns;
   }
 
@@ -306,7 +307,7 @@ class StartState {
     for (size_t i = 0; i < roles_.size(); ++i) {
       for (size_t j = 0; j < roles_.size(); ++j) {
         if (i == j) continue;
-        const auto it = authorized_[i].find(prefix_[j]);
+        const auto it = authorized_[i].find(Pair(prefix_[i], prefix_[j]));
         if (prefix_[j].empty() || it == authorized_[i].end()) return -1;
         latest = std::max<int64_t>(latest, it->second);
       }
@@ -325,15 +326,19 @@ class StartState {
     auto add = [&out](const std::string& s) { out += (out.empty() ? "" : "; ") + s; };
     for (size_t i = 0; i < roles_.size(); ++i) {
       for (size_t j = i + 1; j < roles_.size(); ++j) {
-        const bool ij = authorized_[i].count(prefix_[j]) > 0;
-        const bool ji = authorized_[j].count(prefix_[i]) > 0;
+        const bool ij = authorized_[i].count(Pair(prefix_[i], prefix_[j])) > 0;
+        const bool ji = authorized_[j].count(Pair(prefix_[j], prefix_[i])) > 0;
         if (!ij || !ji) {
           add(roles_[i] + " <-> " + roles_[j] + " unauthenticated" +
               (ij || ji ? std::string(" on one side (") + (ij ? roles_[j] : roles_[i]) +
                               " has not authorized " + (ij ? roles_[i] : roles_[j]) + ")"
                         : "") +
-              (refused_[i].count(prefix_[j]) > 0 ? ", " + roles_[i] + " refused it" : "") +
-              (refused_[j].count(prefix_[i]) > 0 ? ", " + roles_[j] + " refused it" : ""));
+              (refused_[i].count(Pair(prefix_[i], prefix_[j])) > 0
+                   ? ", " + roles_[i] + " refused it"
+                   : "") +
+              (refused_[j].count(Pair(prefix_[j], prefix_[i])) > 0
+                   ? ", " + roles_[j] + " refused it"
+                   : ""));
         }
       }
       for (const std::string& topic : expected_[i]) {
@@ -347,8 +352,12 @@ class StartState {
   std::vector<std::string> roles_;
   std::vector<std::vector<std::string>> expected_;
   std::vector<std::string> prefix_;
-  std::vector<std::map<std::string, int64_t>> authorized_;  // by the other's prefix
-  std::vector<std::map<std::string, int64_t>> refused_;     // by the other's prefix
+  // The handshake between one's own prefix and the other's: Pair(own, other).
+  static std::string Pair(const std::string& own, const std::string& other) {
+    return own + "\t" + other;
+  }
+  std::vector<std::map<std::string, int64_t>> authorized_;  // by Pair(own, other)
+  std::vector<std::map<std::string, int64_t>> refused_;     // by Pair(own, other)
   std::vector<std::map<std::string, int64_t>> heard_;       // by topic
 };
 
@@ -374,11 +383,6 @@ double RunStart(const std::string& self, const Args& args, const haul::TeamConfi
   if (done < 0) *missing = state.Missing();
   for (Child& c : peers) haul::testing::StopChild(&c, SIGKILL);
   return done < 0 ? -1.0 : static_cast<double>(done - start) * 1e-9;
-}
-
-double Quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
 }
 
 int RunDriver(const std::string& self, const Args& args) {

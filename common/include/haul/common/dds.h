@@ -59,11 +59,14 @@ struct SecurityOptions {
 // named by its GUID prefix ("1.f.7f.1.8c.44.97.28.0.0.0.0").
 struct ParticipantEvents {
   // A remote participant was discovered (alive true) or is gone (alive false: removed, or its
-  // lease expired). With DDS Security on, Fast DDS reports discovery after authentication.
+  // lease expired). With DDS Security on, Fast DDS 2.9.1 reports discovery before authentication.
   std::function<void(const std::string& guid_prefix, const std::string& name, bool alive)>
       on_participant;
-  // DDS Security: a remote participant's handshake ended, authorized or not.
-  std::function<void(const std::string& guid_prefix, bool authorized)> on_authentication;
+  // DDS Security: a remote participant's handshake ended, authorized or not; local_prefix is
+  // this participant's own (a new one after it started afresh).
+  std::function<void(const std::string& guid_prefix, bool authorized,
+                     const std::string& local_prefix)>
+      on_authentication;
 };
 
 struct ParticipantOptions {
