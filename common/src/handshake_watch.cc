@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <iterator>
 
 namespace haul::dds::internal {
 namespace {
@@ -41,23 +42,28 @@ void HandshakeWatch::OnAuthentication(const std::string& guid_prefix, bool autho
   }
 }
 
-// The names of the remotes discovered, neither authorized nor refused lately.
-std::multiset<std::string> HandshakeWatch::Pending(int64_t now_ns) {
-  std::multiset<std::string> pending;
+// The remotes discovered, neither authorized nor refused lately (guid prefix -> name); each
+// one's wait is counted from the first Check that found it so, on its own: in a slow start
+// that keeps making progress, no single handshake waits long, though some always do.
+std::map<std::string, std::string> HandshakeWatch::Pending(int64_t now_ns) {
+  std::map<std::string, std::string> pending;
   for (const auto& [prefix, name] : known_) {
     if (name.rfind(options_.prefix, 0) != 0 || authorized_.count(prefix) > 0) continue;
     const auto refused = refused_.find(prefix);
     if (refused != refused_.end() && now_ns - refused->second < kRefusedForgetNs) continue;
-    pending.insert(name);
+    pending[prefix] = name;
   }
+  for (auto it = pending_since_.begin(); it != pending_since_.end();) {
+    it = pending.count(it->first) > 0 ? std::next(it) : pending_since_.erase(it);
+  }
+  for (const auto& [prefix, name] : pending) pending_since_.emplace(prefix, now_ns);
   return pending;
 }
 
 bool HandshakeWatch::Check(const std::string& own, int64_t now_ns, std::string* why) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const std::multiset<std::string> pending = Pending(now_ns);
+  const std::map<std::string, std::string> pending = Pending(now_ns);
   if (pending.empty()) {
-    stuck_since_ns_ = -1;
     if (last_stuck_ns_ >= 0 && now_ns - last_stuck_ns_ > Ns(options_.calm_s)) {
       wait_s_ = options_.stuck_s;
     }
@@ -65,15 +71,21 @@ bool HandshakeWatch::Check(const std::string& own, int64_t now_ns, std::string* 
   }
   last_stuck_ns_ = now_ns;
   if (restarts_in_a_row_ >= options_.max_restarts) return false;  // given up
-  if (stuck_since_ns_ < 0) stuck_since_ns_ = now_ns;
-  const bool first = own < *pending.begin();  // the side named first goes first
-  const double wait_s = first ? wait_s_ : wait_s_ + kSecondSideLagS;
-  if (now_ns - stuck_since_ns_ < Ns(wait_s)) return false;
+  std::multiset<std::string> stuck;
+  int64_t longest_ns = 0;
+  for (const auto& [prefix, name] : pending) {
+    const int64_t waited_ns = now_ns - pending_since_.at(prefix);
+    const bool first = own < name;  // of a pair, the side named first goes first
+    if (waited_ns < Ns(first ? wait_s_ : wait_s_ + kSecondSideLagS)) continue;
+    stuck.insert(name);
+    longest_ns = std::max(longest_ns, waited_ns);
+  }
+  if (stuck.empty()) return false;
   std::string list;
-  for (const std::string& name : pending) list += (list.empty() ? "" : ", ") + name;
+  for (const std::string& name : stuck) list += (list.empty() ? "" : ", ") + name;
   char text[32];
-  std::snprintf(text, sizeof(text), "%.1f", static_cast<double>(now_ns - stuck_since_ns_) * 1e-9);
-  *why = "no handshake ended with " + std::to_string(pending.size()) + " participant(s) (" + list +
+  std::snprintf(text, sizeof(text), "%.1f", static_cast<double>(longest_ns) * 1e-9);
+  *why = "no handshake ended with " + std::to_string(stuck.size()) + " participant(s) (" + list +
          ") in " + text + " s";
   return true;
 }
@@ -83,7 +95,7 @@ void HandshakeWatch::Restarted(int64_t now_ns) {
   known_.clear();
   authorized_.clear();
   refused_.clear();
-  stuck_since_ns_ = -1;
+  pending_since_.clear();
   last_stuck_ns_ = now_ns;
   wait_s_ = std::min(2.0 * wait_s_, options_.max_wait_s);
   ++restarts_in_a_row_;

@@ -6,7 +6,8 @@
 // ignores it; deploy/security/README.md). Such a remote participant has been discovered (Fast
 // DDS reports discovery before authentication) but is neither authorized nor refused. A new
 // participant (a new GUID) starts every handshake again. The watch follows discovery and
-// authentication and says when a remote has been waiting too long. The side whose name sorts
+// authentication and says when a remote has been waiting too long (each remote's wait on its
+// own: a slow start in which handshakes keep ending is not stuck). The side whose name sorts
 // first starts afresh first; the other waits 1.5 s longer, so where both sides wait usually
 // one restarts, and where only one side does (the other thinks the handshake ended) it does.
 // After a restart the next wait is twice as long, up to max_wait_s, and after max_restarts in
@@ -47,14 +48,14 @@ class HandshakeWatch {
   void Restarted(int64_t now_ns);
 
  private:
-  std::multiset<std::string> Pending(int64_t now_ns);
+  std::map<std::string, std::string> Pending(int64_t now_ns);
 
   const Options options_;
   std::mutex mutex_;
-  std::map<std::string, std::string> known_;  // guid prefix -> name, as discovered
-  std::set<std::string> authorized_;          // guid prefixes
-  std::map<std::string, int64_t> refused_;    // guid prefix -> last refusal
-  int64_t stuck_since_ns_ = -1;
+  std::map<std::string, std::string> known_;      // guid prefix -> name, as discovered
+  std::set<std::string> authorized_;              // guid prefixes
+  std::map<std::string, int64_t> refused_;        // guid prefix -> last refusal
+  std::map<std::string, int64_t> pending_since_;  // guid prefix -> first found pending
   int64_t last_stuck_ns_ = -1;
   double wait_s_;
   int restarts_in_a_row_ = 0;  // since a remote was last authorized

@@ -49,6 +49,22 @@ TEST(HandshakeWatch, ARemoteNeitherAuthorizedNorRefusedIsStuckAfterTheWait) {
   EXPECT_EQ(why, "no handshake ended with 1 participant(s) (haul-agent-2) in 4.0 s");
 }
 
+TEST(HandshakeWatch, ASlowStartWhoseHandshakesKeepEndingIsNotStuck) {
+  // Eight participants on a loaded host: someone is always waiting, but nobody for 4 s.
+  HandshakeWatch w(Options());
+  std::string why;
+  for (int k = 0; k < 8; ++k) {
+    const std::string prefix = "p" + std::to_string(k);
+    w.OnParticipant(prefix, "haul-agent-" + std::to_string(k + 1), true);
+    EXPECT_LT(FirstRestart(&w, "haul-agent-0", 1.5 * k, 1.5 * k + 1.25, &why), 0.0) << k;
+    if (k > 0) w.OnAuthentication("p" + std::to_string(k - 1), true, (1.5 * k + 1.5) * kS);
+  }
+  // p7, found at 10.5 s, is the last one waiting: stuck once it alone waited 4 s.
+  EXPECT_LT(FirstRestart(&w, "haul-agent-0", 12.0, 14.25, &why), 0.0);
+  EXPECT_DOUBLE_EQ(FirstRestart(&w, "haul-agent-0", 14.5, 20.0, &why), 14.5);
+  EXPECT_EQ(why, "no handshake ended with 1 participant(s) (haul-agent-8) in 4.0 s");
+}
+
 TEST(HandshakeWatch, TheSideNamedSecondWaitsLongerSoThatTheFirstGoesFirst) {
   HandshakeWatch w(Options());
   w.OnParticipant("p1", "haul-agent-1", true);
