@@ -139,6 +139,25 @@ Args Parse(int argc, char** argv) {
 
 // ---- peer -------------------------------------------------------------------------------------
 
+// Writes `me` on each kind's topic at the kind's rate until SIGTERM.
+void WriteUntilStopped(
+    const std::vector<std::unique_ptr<haul::msg::Publisher<haul::msg::PlanStatus>>>& writers,
+    const std::string& me) {
+  const haul::MonotonicClock mono;
+  haul::msg::PlanStatus sample;
+  sample.detail = me;
+  std::array<int64_t, kKinds.size()> next{};
+  while (!g_stop) {
+    const int64_t now = mono.NowNs();
+    for (size_t k = 0; k < kKinds.size(); ++k) {
+      if (now < next[k]) continue;
+      writers[k]->Publish(sample);
+      next[k] = now + static_cast<int64_t>(1e9 / kKinds[k].rate_hz);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+}
+
 // Writes "NAME INCARNATION" on every topic at its rate and reports the first sample of every
 // (kind, sender, incarnation) it hears. Runs until SIGTERM or SIGKILL.
 int RunPeer(const Args& args) {
@@ -179,24 +198,14 @@ int RunPeer(const Args& args) {
   std::printf("ready\t-\t%s\t%d\t%lld\n", args.peer.c_str(), args.incarnation,
               static_cast<long long>(mono.NowNs()));
   std::fflush(stdout);
-  haul::msg::PlanStatus sample;
-  sample.detail = me;
-  std::array<int64_t, kKinds.size()> next{};
-  while (!g_stop) {
-    const int64_t now = mono.NowNs();
-    for (size_t k = 0; k < kKinds.size(); ++k) {
-      if (now < next[k]) continue;
-      writers[k]->Publish(sample);
-      next[k] = now + static_cast<int64_t>(1e9 / kKinds[k].rate_hz);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
+  WriteUntilStopped(writers, me);
   return 0;
 }
 
 // ---- driver -----------------------------------------------------------------------------------
 
 using haul::testing::Child;
+using haul::testing::Quantile;
 using haul::testing::StopChild;
 
 // Starts `self --peer peer-<index> --incarnation K ...`.
@@ -341,11 +350,6 @@ std::string Cell(double s) {
   return text;
 }
 
-double Quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
-}
-
 // Re-matched: every other heard the restarted participant and it heard them, within `max_s` of
 // its participant being up (how long the process took to get there is the host's, not DDS's;
 // it is reported beside).
@@ -365,7 +369,7 @@ std::vector<double> Rematch(const std::vector<RestartResult>& results, double li
 
 void PrintRow(const char* what, const std::vector<double>& v) {
   std::printf("%-34s %8.3f %8.3f %8.3f\n", what, Quantile(v, 0.5), Quantile(v, 0.9),
-              *std::max_element(v.begin(), v.end()));
+              Quantile(v, 1.0));
 }
 
 // Prints the summary table; true when every restart passed.

@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -40,7 +42,7 @@ void StopChild(Child* c, int sig) {
   if (c->pid <= 0) return;
   kill(c->pid, sig);
   waitpid(c->pid, nullptr, 0);
-  close(c->out_fd);
+  if (c->out_fd >= 0) close(c->out_fd);
   c->pid = -1;
   c->out_fd = -1;
 }
@@ -54,8 +56,13 @@ void ReadLines(std::vector<Child>* children, int timeout_ms,
     if (fds[i].fd < 0 || (fds[i].revents & (POLLIN | POLLHUP)) == 0) continue;
     char chunk[4096];
     const ssize_t n = read(fds[i].fd, chunk, sizeof(chunk));
-    if (n <= 0) continue;
     Child& c = (*children)[i];
+    if (n == 0) {  // the child closed its output (it ended): poll would say POLLHUP for ever
+      close(c.out_fd);
+      c.out_fd = -1;
+      continue;
+    }
+    if (n < 0) continue;
     c.buffer.append(chunk, static_cast<size_t>(n));
     for (size_t eol; (eol = c.buffer.find('\n')) != std::string::npos;) {
       const std::string line = c.buffer.substr(0, eol);
@@ -70,6 +77,12 @@ std::string SelfPath(const char* argv0) {
   const ssize_t n = readlink("/proc/self/exe", path, sizeof(path) - 1);
   if (n <= 0) return argv0;
   return std::string(path, static_cast<size_t>(n));
+}
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
 }
 
 }  // namespace haul::testing

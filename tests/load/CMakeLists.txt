@@ -4,7 +4,7 @@ if(HAUL_BUILD_TESTS)
   # late, a restarted agent, a silent controller) and five secure starts, beside stress-ng
   # --cpu 2 and another team's missions. It brings its own load: alone.
   add_test(NAME load_short_test
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/load_test.sh --build ${CMAKE_BINARY_DIR}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/load_test.sh --build ${CMAKE_BINARY_DIR} --tools ${CMAKE_BINARY_DIR}
             --missions 1 --drills planner_crash,agent_crash_restart,motor_fault_silent
             --secure-starts 5 --neighbours cpu,team)
   set_tests_properties(load_short_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 600

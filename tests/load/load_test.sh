@@ -83,7 +83,9 @@ cleanup() {
   for s in "${sessions[@]}"; do pkill -KILL -s "$s" 2>/dev/null || true; done
   local k s
   for k in $(seq 50); do  # a traced user-mode Linux process takes a moment to go
-    for s in "${sessions[@]}"; do pgrep -s "$s" >/dev/null && pkill -KILL -s "$s" && continue 2; done
+    for s in "${sessions[@]}"; do
+      if pgrep -s "$s" >/dev/null; then pkill -KILL -s "$s" || true; sleep 0.1; continue 2; fi
+    done
     break
   done
   if [[ -n $keep ]]; then mkdir -p "$keep" && cp -r "$work"/. "$keep"/; fi
