@@ -96,7 +96,9 @@ class RingFile {
     if (fd < 0) throw CanError(ErrnoText(bus, "open " + path, errno));
     try {
       if (creator) {
-        fchmod(fd, 0666);  // every user of the host may join, whatever the umask
+        if (fchmod(fd, 0666) < 0) {  // every user of the host may join, whatever the umask
+          throw CanError(ErrnoText(bus, "fchmod " + path, errno));
+        }
         if (ftruncate(fd, static_cast<off_t>(FileSize())) < 0) {
           throw CanError(ErrnoText(bus, "ftruncate " + path, errno));
         }

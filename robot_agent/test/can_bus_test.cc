@@ -2,8 +2,12 @@
 // filters as SocketCAN's; names and errors say which bus failed.
 #include "haul/robot_agent/can_bus.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/mman.h>
 #include <unistd.h>
+
+#include <atomic>
 
 #include <chrono>
 #include <cstdlib>
@@ -110,11 +114,34 @@ TEST_F(UnixBusTest, FiltersApplyAndALateJoinerIsHeard) {
   EXPECT_EQ(got, Frame(0x7FF, 9));
 }
 
-TEST_F(UnixBusTest, ADeadNodeDoesNotBlockTheBus) {
-  auto a = OpenCanBus("unixbus:d");
-  auto b = OpenCanBus("unixbus:d");
-  b.reset();
-  EXPECT_EQ(a->Send(Frame(0x001, 0)), SendResult::kOk);
+// A sender killed between claiming a slot and committing it (as SIGKILL can do) is made by hand
+// in the ring file (layout version 1, unix_bus.cc: a 40-byte header, `claimed` at byte 16, then
+// 40-byte slots, `seq` first, all-ones while written). Readers wait for that slot at most
+// kStuckSlotNs (50 ms), count it lost and go on to the frames after it.
+TEST_F(UnixBusTest, ASenderKilledMidFrameCostsReadersOneFrameAndFiftyMs) {
+  auto sender = OpenCanBus("unixbus:d");
+  auto reader = OpenCanBus("unixbus:d");
+  const std::string path = dir_ + "/d/ring";
+  const int fd = open(path.c_str(), O_RDWR);
+  ASSERT_GE(fd, 0) << path;
+  const size_t size = 40 + kUnixBusCapacity * 40;
+  void* map = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+  close(fd);
+  ASSERT_NE(map, MAP_FAILED);
+  auto* words = static_cast<std::atomic<uint64_t>*>(map);
+  const uint64_t seq = words[2].fetch_add(1);                   // claimed
+  words[5 + 5 * (seq % kUnixBusCapacity)].store(~uint64_t{0});  // that slot's seq: being written
+  ASSERT_EQ(sender->Send(Frame(0x001, 7)), SendResult::kOk);
+  const auto t0 = std::chrono::steady_clock::now();
+  CanFrame got;
+  ASSERT_EQ(reader->Receive(&got, 1000), ReceiveResult::kFrame);
+  const double waited_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(got, Frame(0x001, 7));
+  EXPECT_GE(waited_s, 0.045);
+  EXPECT_LT(waited_s, 0.9);
+  EXPECT_EQ(reader->counters().receive_overruns, 1u);
+  munmap(map, size);
 }
 
 // What a starved reader would have had on CAN: no socket queue (net.unix.max_dgram_qlen is 10

@@ -159,9 +159,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   agent.Start(now);
   for (int ops = 0; !in.empty() && ops < 2000; ++ops) {
     const uint8_t op = in.U8();
-    switch (op % 5) {
+    switch (op % 6) {
       case 0:
         agent.OnFrame(FeedbackFrame(&in, robot), now);
+        break;
+      case 5:  // the reader caught up at some time: now, earlier, later, or going backwards
+        agent.OnBusDrained(now + static_cast<int8_t>(in.U8()) * 10000000LL);
         break;
       case 1:
         agent.OnCommand(Command(&in, wall, &seq), now);
