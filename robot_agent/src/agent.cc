@@ -21,7 +21,10 @@ constexpr int64_t kReaderStallMinNs = 1000000000;  // see ReaderStallNs
 int64_t Ns(double s) { return static_cast<int64_t>(s * 1e9); }
 double S(int64_t ns) { return static_cast<double>(ns) * 1e-9; }
 
+// Fixed-point for the numbers an agent meets; a huge or non-finite one in short form (1e+300),
+// never hundreds of digits.
 std::string Fixed(double v, int digits = 3) {
+  if (!(std::abs(v) < 1e9)) return ShortNumber(v);
   char text[48];
   std::snprintf(text, sizeof(text), "%.*f", digits, v);
   return text;

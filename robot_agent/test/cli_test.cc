@@ -89,6 +89,11 @@ TEST(AgentDryRun, RejectsATwistTheAgentWouldRejectAndAnUnknownRobot) {
   EXPECT_EQ(RunDryRun(DryRun("0.5,0"), out, err), 2);
   EXPECT_EQ(err.str(),
             "haul-agent: --twist: twist.linear_mps 0.500 is outside +-0.260 (max_linear_mps)\n");
+  std::ostringstream out1, err1;
+  EXPECT_EQ(RunDryRun(DryRun("0,1e300"), out1, err1), 2);
+  EXPECT_EQ(err1.str(),
+            "haul-agent: --twist: twist.angular_radps 1e+300 is outside +-1.820 "
+            "(max_angular_radps)\n");
   std::ostringstream out2, err2;
   EXPECT_EQ(RunDryRun(DryRun("0,0", 9), out2, err2), 2);
   EXPECT_EQ(err2.str(), std::string("haul-agent: --robot 9: no such robot in ") + HAUL_TEAM_FILE +
