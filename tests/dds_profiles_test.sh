@@ -15,7 +15,11 @@ source "$(dirname "$0")/lib/private_netns.sh"
 haul_private_netns dds_profiles_test "$@"
 
 work=$(mktemp -d)
-trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
+server=
+# `fastdds discovery` is a wrapper that starts fast-discovery-server: the server runs in its own
+# process group so that killing the group stops both, on every way out.
+stop_server() { [ -z "$server" ] || kill -- -"$server" 2>/dev/null || true; server=; }
+trap 'stop_server; kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
 domain=$((RANDOM % 200 + 1))
 fail() { echo "dds_profiles_test: FAILED: $*"; exit 1; }
 
@@ -37,11 +41,11 @@ exchange haul_participant_loopback 15 || fail "no exchange with the loopback pro
 
 ! exchange haul_participant_discovery_client 4 ||
   fail "the discovery-client profile discovered peers without a Discovery Server"
-fastdds discovery -i 0 -l 127.0.0.1 -p 11811 >"$work/server.log" 2>&1 &
+setsid fastdds discovery -i 0 -l 127.0.0.1 -p 11811 >"$work/server.log" 2>&1 &
 server=$!
 exchange haul_participant_discovery_client 15 ||
   { cat "$work/server.log"; fail "no exchange through the Discovery Server"; }
-kill "$server"
+stop_server
 
 # The participant lease of the default profile.
 sed -e "s|@DOMAIN@|$domain|" -e "s|@PROFILES@|$profiles|" "$template" >"$work/team.yaml"
