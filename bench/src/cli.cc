@@ -24,21 +24,44 @@
 namespace haul::bench {
 namespace {
 
-sim::Scenario ScenarioFromFlags(const ParsedFlags& flags) {
-  const auto file = flags.values.find("--scenario");
-  if (file == flags.values.end()) throw UsageError("run needs --scenario FILE");
+struct RunOptions {
+  std::string scenario;
+  std::string method = "fg";
+  std::string json;
+  int steps = 0;  // 0: the scenario's
+  std::string loop;
+  int repeat = 1;
+  bool quiet = false;
+};
+
+Flags RunFlags(RunOptions* o) {
+  Flags flags("haul-bench", "run --scenario FILE [--method NAME] [--json OUT] [--steps N]\n"
+                            "           [--loop MODE] [--repeat K] [--quiet]");
+  flags.Text("--scenario", "FILE", &o->scenario,
+             "scenario YAML (format in bench/scenarios/README.md)").Require()
+      .Text("--method", "NAME", &o->method,
+            "planning method: fg (default), mpc-c-g, mpc-c-gf, mpc-p-g, mpc-p-gf")
+      .Text("--json", "OUT", &o->json, "also write the metrics as one JSON object to OUT")
+      .Integer("--steps", "N", &o->steps, bounds::kSteps, "override the scenario's number of steps N")
+      .Text("--loop", "MODE", &o->loop, "override the loop: step (the paper's) or continuous")
+      .Integer("--repeat", "K", &o->repeat, kCount,
+               "run the mission K times in-process (warm caches); report the last run\n"
+               "and every run's solver total (default 1: one cold run)")
+      .Switch("--quiet", &o->quiet, "no progress on stderr");
+  return flags;
+}
+
+sim::Scenario ScenarioFromFlags(const RunOptions& o) {
   sim::Scenario scenario;
   try {
-    scenario = sim::LoadScenario(file->second);
+    scenario = sim::LoadScenario(o.scenario);
   } catch (const ConfigError& e) {
     throw UsageError(e.what());
   }
-  scenario.task.steps = ParseCount(flags, "--steps", scenario.task.steps);
-  const std::string steps_error = BoundError(scenario.task.steps, bounds::kSteps);
-  if (!steps_error.empty()) throw UsageError("--steps: " + steps_error);
-  if (const auto loop = flags.values.find("--loop"); loop != flags.values.end()) {
+  if (o.steps > 0) scenario.task.steps = o.steps;
+  if (!o.loop.empty()) {
     try {
-      scenario.loop.mode = sim::LoopModeFromName(loop->second);
+      scenario.loop.mode = sim::LoopModeFromName(o.loop);
     } catch (const std::invalid_argument& e) {
       throw UsageError(std::string("--loop: ") + e.what());
     }
@@ -57,18 +80,18 @@ std::string RepeatLine(const std::vector<double>& totals_ms) {
 }
 
 int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  const ParsedFlags flags = ParseFlags(
-      args, 1, {"--scenario", "--method", "--json", "--steps", "--loop", "--repeat"}, {"--quiet"});
-  const sim::Scenario scenario = ScenarioFromFlags(flags);
-  const auto method_it = flags.values.find("--method");
-  const std::string method = method_it == flags.values.end() ? "fg" : method_it->second;
+  RunOptions o;
+  Flags flags = RunFlags(&o);
+  ParseCommand(&flags, args);
+  const sim::Scenario scenario = ScenarioFromFlags(o);
+  const std::string& method = o.method;
   std::unique_ptr<planner::Planner> planner;
   try {
     planner = planner::MakePlanner(method, scenario.planner);
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--method: ") + e.what());
   }
-  const bool quiet = flags.switches.count("--quiet") != 0;
+  const bool quiet = o.quiet;
   const sim::ProgressFn progress = [&](int replans, const Pose2& X) {
     if (!quiet && replans % 10 == 0) {
       err << "  re-plan " << replans << ": centroid (" << X.x_m << ", " << X.y_m << ")\n";
@@ -76,7 +99,7 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   };
   // Repeats run the same mission again in the same process (warm caches, like a planner that
   // has been running); the report is the last run's, plus every run's solver total.
-  const int repeats = ParseCount(flags, "--repeat", 1);
+  const int repeats = o.repeat;
   std::vector<double> totals_ms;
   sim::MissionResult result;
   for (int r = 0; r < repeats; ++r) {
@@ -87,18 +110,24 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   const Report report{scenario, method, result, metrics};
   out << MetricsTable(report);
   if (repeats > 1) out << RepeatLine(totals_ms);
-  if (const auto json = flags.values.find("--json"); json != flags.values.end()) {
-    WriteTextFile("--json", json->second, MetricsJson(report));
-  }
+  if (!o.json.empty()) WriteTextFile("--json", o.json, MetricsJson(report));
   return kExitOk;
 }
 
 // Times the per-robot mapping of one rotation and one translation phase, plus the wheel speeds
 // and the team saturation, for a ring of robots.
+Flags MappingFlags(int* robots, int* repeats) {
+  Flags flags("haul-bench", "mapping [--robots N] [--repeats K]");
+  flags.Integer("--robots", "N", robots, kCount, "team size (default 128)")
+      .Integer("--repeats", "K", repeats, kCount, "repetitions to time (default 20000)");
+  return flags;
+}
+
 int Mapping(const std::vector<std::string>& args, std::ostream& out) {
-  const ParsedFlags flags = ParseFlags(args, 1, {"--robots", "--repeats"}, {});
-  const int robots = ParseCount(flags, "--robots", 128);
-  const int repeats = ParseCount(flags, "--repeats", 20000);
+  int robots = 128;
+  int repeats = 20000;
+  Flags flags = MappingFlags(&robots, &repeats);
+  ParseCommand(&flags, args);
   std::vector<planner::RobotSpec> team(robots);
   std::vector<double> headings(robots);
   for (int i = 0; i < robots; ++i) {
@@ -129,55 +158,21 @@ int Mapping(const std::vector<std::string>& args, std::ostream& out) {
 }  // namespace
 
 std::string UsageText() {
-  return R"(usage: haul-bench COMMAND [FLAGS]
-
-Commands:
-  run       run one offline mission and print its metrics
-  mapping   time the per-robot mapping (ns per robot)
-  table1    the paper's Table I: Experiment 1 with fg and the four MPC variants, interleaved
-  scalability  the paper's Fig. 4: time against robots and against obstacles (tables, SVG)
-  sweep     exhaustive parameter search over a YAML grid, best set per method
-
-run flags:
-  --scenario FILE   scenario YAML (required; format in bench/scenarios/README.md)
-  --method NAME     planning method: fg (default), mpc-c-g, mpc-c-gf, mpc-p-g, mpc-p-gf
-  --json OUT        also write the metrics as one JSON object to OUT
-  --steps N         override the scenario's number of steps N (whole number >= 1)
-  --loop MODE       override the loop: step (the paper's) or continuous
-  --repeat K        run the mission K times in-process (warm caches); report the last run
-                    and every run's solver total (default 1: one cold run)
-  --quiet           no progress on stderr
-
-table1 flags:
-  --scenario FILE   default bench/scenarios/exp1_table1.yaml (the paper's straight reference)
-  --repeat K        interleaved runs per method (default 5); times are medians
-  --json OUT        a list of objects with the run --json keys, one per method
-  --quiet           no progress on stderr
-
-scalability flags:
-  --scenario FILE   default bench/scenarios/exp1_table1.yaml
-  --robots LIST     robot counts (default 4,8,16,32,64,128; five obstacles)
-  --obstacles LIST  obstacle counts in 1..7 (default 1,...,7; the five paper obstacles in
-                    order, then (6, -0.4) and (1.5, 0.35); four robots)
-  --methods LIST    default fg,mpc-c-g,mpc-p-g (fg first: percentages are relative to it)
-  --repeat K        interleaved runs per cell (default 5); times are medians
-  --json OUT        one object per cell and method
-  --svg-dir DIR     write fig4_time_vs_robots.svg and fig4_time_vs_obstacles.svg there
-  --quiet           no progress on stderr
-
-sweep flags:
-  --grid FILE       the grid (format in bench/src/sweep.h and bench/scenarios/README.md)
-  --json OUT        best set per method as JSON
-  --quiet           no progress on stderr
-
-mapping flags:
-  --robots N        team size (default 128)
-  --repeats K       repetitions to time (default 20000)
-
-  --help, -h        this text
-
-Exit codes: 0 success, 1 run-time failure, 2 usage error (unknown flag, bad value, bad file).
-)";
+  RunOptions run;
+  int robots = 0, repeats = 0;
+  return "usage: haul-bench COMMAND [FLAGS]\n\n"
+         "Commands:\n"
+         "  run       run one offline mission and print its metrics\n"
+         "  mapping   time the per-robot mapping (ns per robot)\n"
+         "  table1    the paper's Table I: Experiment 1 with fg and the four MPC variants, "
+         "interleaved\n"
+         "  scalability  the paper's Fig. 4: time against robots and against obstacles (tables, "
+         "SVG)\n"
+         "  sweep     exhaustive parameter search over a YAML grid, best set per method\n\n" +
+         RunFlags(&run).Usage() + "\n" + Table1Usage() + "\n" + ScalabilityUsage() + "\n" +
+         SweepUsage() + "\n" + MappingFlags(&robots, &repeats).Usage() +
+         "\nExit codes: 0 success, 1 run-time failure, 2 usage error (unknown flag, bad value, bad "
+         "file).\n";
 }
 
 int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -208,7 +203,7 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
     return kExitUsage;
   } catch (const std::exception& e) {
     err << "haul-bench: " << e.what() << "\n";
-    return kExitFailure;
+    return kExitRuntime;
   }
 }
 

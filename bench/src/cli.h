@@ -13,11 +13,9 @@
 #include <string>
 #include <vector>
 
-namespace haul::bench {
+#include "haul/common/process.h"  // the exit codes
 
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;
-inline constexpr int kExitUsage = 2;
+namespace haul::bench {
 
 // `args` excludes the program name. Results go to `out`; errors and progress to `err`.
 int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);

@@ -46,14 +46,57 @@ std::string Pad(const std::string& s, size_t width) {
   return s.size() >= width ? s : std::string(width - s.size(), ' ') + s;
 }
 
-sim::Scenario LoadScenarioFlag(const ParsedFlags& flags, const std::string& fallback_name) {
+// The flags table1 and scalability share.
+struct CompareOptions {
+  std::string scenario;  // empty: bench/scenarios/exp1_table1.yaml
+  int repeat = 5;
+  std::string json;
+  bool quiet = false;
+  std::vector<int> robots = {4, 8, 16, 32, 64, 128};
+  std::vector<int> obstacles = {1, 2, 3, 4, 5, 6, 7};
+  std::vector<std::string> methods = {"fg", "mpc-c-g", "mpc-p-g"};
+  std::string svg_dir;
+};
+
+Flags Table1Flags(CompareOptions* o) {
+  Flags flags("haul-bench", "table1 [--scenario FILE] [--repeat K] [--json OUT] [--quiet]");
+  flags.Text("--scenario", "FILE", &o->scenario,
+             "default bench/scenarios/exp1_table1.yaml (the paper's straight reference)")
+      .Integer("--repeat", "K", &o->repeat, kCount,
+               "interleaved runs per method (default 5); times are medians")
+      .Text("--json", "OUT", &o->json, "a list of objects with the run --json keys, one per method")
+      .Switch("--quiet", &o->quiet, "no progress on stderr");
+  return flags;
+}
+
+Flags ScalabilityFlags(CompareOptions* o) {
+  Flags flags("haul-bench", "scalability [--scenario FILE] [--robots LIST] [--obstacles LIST]\n"
+                            "           [--methods LIST] [--repeat K] [--json OUT] [--svg-dir DIR] [--quiet]");
+  flags.Text("--scenario", "FILE", &o->scenario, "default bench/scenarios/exp1_table1.yaml")
+      .Custom("--robots", "LIST", CountList(&o->robots),
+              "robot counts (default 4,8,16,32,64,128; five obstacles)")
+      .Custom("--obstacles", "LIST", CountList(&o->obstacles),
+              "obstacle counts in 1..7 (default 1,...,7; the five paper obstacles in\n"
+              "order, then (6, -0.4) and (1.5, 0.35); four robots)")
+      .Custom("--methods", "LIST", NameList(&o->methods),
+              "default fg,mpc-c-g,mpc-p-g (fg first: percentages are relative to it)")
+      .Integer("--repeat", "K", &o->repeat, kCount,
+               "interleaved runs per cell (default 5); times are medians")
+      .Text("--json", "OUT", &o->json, "one object per cell and method")
+      .Text("--svg-dir", "DIR", &o->svg_dir,
+            "write fig4_time_vs_robots.svg and fig4_time_vs_obstacles.svg there")
+      .Switch("--quiet", &o->quiet, "no progress on stderr");
+  return flags;
+}
+
+sim::Scenario LoadScenarioFlag(const CompareOptions& o, const std::string& fallback_name) {
   const std::string path =
-      flags.ValueOr("--scenario", std::string(HAUL_SCENARIO_DIR) + "/" + fallback_name);
+      o.scenario.empty() ? std::string(HAUL_SCENARIO_DIR) + "/" + fallback_name : o.scenario;
   try {
     return sim::LoadScenario(path);
   } catch (const ConfigError& e) {
     throw UsageError(std::string(e.what()) +
-                     (flags.Has("--scenario") ? "" : " (give the scenario with --scenario FILE)"));
+                     (o.scenario.empty() ? " (give the scenario with --scenario FILE)" : ""));
   }
 }
 
@@ -155,12 +198,14 @@ sim::Scenario WithObstacleCount(const sim::Scenario& scenario, int count) {
 }
 
 int Table1(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  const ParsedFlags flags = ParseFlags(args, 1, {"--scenario", "--repeat", "--json"}, {"--quiet"});
-  const sim::Scenario scenario = LoadScenarioFlag(flags, "exp1_table1.yaml");
-  const int repeats = ParseCount(flags, "--repeat", 5);
+  CompareOptions o;
+  Flags flags = Table1Flags(&o);
+  ParseCommand(&flags, args);
+  const sim::Scenario scenario = LoadScenarioFlag(o, "exp1_table1.yaml");
+  const int repeats = o.repeat;
   const std::vector<std::string> methods = planner::PlannerMethods();
   const auto runs =
-      RunInterleaved(scenario, methods, repeats, Progress(flags.switches.count("--quiet"), err));
+      RunInterleaved(scenario, methods, repeats, Progress(o.quiet, err));
   out << "Table I: " << scenario.name << " (" << scenario.robots.size() << " robots, "
       << scenario.task.obstacles.size() << " obstacles, N = " << scenario.task.steps << ", "
       << repeats << " interleaved runs per method; time = median solver time of a whole mission)\n"
@@ -192,8 +237,7 @@ int Table1(const std::vector<std::string>& args, std::ostream& out, std::ostream
         << (ratio >= 1.0 ? Format("%.1fx faster", ratio) : Format("%.1fx slower", 1.0 / ratio))
         << ")\n";
   }
-  if (flags.Has("--json"))
-    WriteTextFile("--json", flags.values.at("--json"), JsonList(scenario, runs));
+  if (!o.json.empty()) WriteTextFile("--json", o.json, JsonList(scenario, runs));
   return 0;
 }
 
@@ -270,23 +314,21 @@ std::string SweepJson(const std::vector<Sweep>& sweeps, const std::vector<std::s
 }  // namespace
 
 int Scalability(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  const ParsedFlags flags = ParseFlags(
-      args, 1,
-      {"--scenario", "--robots", "--obstacles", "--methods", "--repeat", "--json", "--svg-dir"},
-      {"--quiet"});
-  const sim::Scenario base = LoadScenarioFlag(flags, "exp1_table1.yaml");
-  const std::vector<int> robots = ParseCountList(flags, "--robots", {4, 8, 16, 32, 64, 128});
+  CompareOptions o;
+  Flags flags = ScalabilityFlags(&o);
+  ParseCommand(&flags, args);
+  const sim::Scenario base = LoadScenarioFlag(o, "exp1_table1.yaml");
+  const std::vector<int>& robots = o.robots;
   for (int count : robots) {  // a team of a million would never finish
     const std::string error = BoundError(count, bounds::kRobots);
     if (!error.empty()) throw UsageError("--robots: " + error);
   }
-  const std::vector<int> obstacles = ParseCountList(flags, "--obstacles", {1, 2, 3, 4, 5, 6, 7});
-  const std::vector<std::string> methods =
-      ParseNameList(flags, "--methods", {"fg", "mpc-c-g", "mpc-p-g"});
+  const std::vector<int>& obstacles = o.obstacles;
+  const std::vector<std::string>& methods = o.methods;
   CheckMethods(methods);
   if (methods[0] != "fg") throw UsageError("--methods must start with fg (ratios are to fg)");
-  const int repeats = ParseCount(flags, "--repeat", 5);
-  const auto progress = Progress(flags.switches.count("--quiet"), err);
+  const int repeats = o.repeat;
+  const auto progress = Progress(o.quiet, err);
   std::vector<Sweep> sweeps = {{"robots", robots, {}}, {"obstacles", obstacles, {}}};
   for (Sweep& s : sweeps) {
     for (int count : s.counts) {
@@ -297,17 +339,25 @@ int Scalability(const std::vector<std::string>& args, std::ostream& out, std::os
     }
     PrintSweep(s, methods, out);
   }
-  if (flags.Has("--json")) {
-    WriteTextFile("--json", flags.values.at("--json"), SweepJson(sweeps, methods));
-  }
-  if (flags.Has("--svg-dir")) {
-    const std::string dir = flags.values.at("--svg-dir");
+  if (!o.json.empty()) WriteTextFile("--json", o.json, SweepJson(sweeps, methods));
+  if (!o.svg_dir.empty()) {
+    const std::string& dir = o.svg_dir;
     PlotSweep(sweeps[0], methods, dir + "/fig4_time_vs_robots.svg");
     PlotSweep(sweeps[1], methods, dir + "/fig4_time_vs_obstacles.svg");
     out << "plots: " << dir << "/fig4_time_vs_robots.svg, " << dir
         << "/fig4_time_vs_obstacles.svg\n";
   }
   return 0;
+}
+
+std::string Table1Usage() {
+  CompareOptions o;
+  return Table1Flags(&o).Usage();
+}
+
+std::string ScalabilityUsage() {
+  CompareOptions o;
+  return ScalabilityFlags(&o).Usage();
 }
 
 }  // namespace haul::bench

@@ -47,5 +47,8 @@ sim::Scenario WithObstacleCount(const sim::Scenario& scenario, int count);
 
 int Table1(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int Scalability(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+// Their flags, for haul-bench --help.
+std::string Table1Usage();
+std::string ScalabilityUsage();
 
 }  // namespace haul::bench

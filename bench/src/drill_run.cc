@@ -15,6 +15,7 @@
 
 #include "drill.h"
 #include "flags.h"
+#include "haul/common/process.h"
 #include "haul/common/yaml_config.h"
 #include "haul/idl/topics.h"
 #include "haul/robot_agent/can_bus.h"
@@ -220,51 +221,55 @@ struct Cli {
   std::string dir = HAUL_DRILL_DIR;
 };
 
-Cli ParseCli(const std::vector<std::string>& args) {
-  Cli c;
+// What the command line names before the drill files are found.
+struct CliRequest {
+  Cli cli;
   bool all = false;
   std::vector<std::string> names;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& flag = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw UsageError(flag + " needs a value");
-      return args[++i];
-    };
-    if (flag == "--all") {
-      all = true;
-    } else if (flag == "--list") {
-      c.list = true;
-    } else if (flag == "--drill") {
-      names.push_back(value());
-    } else if (flag == "--dir") {
-      c.dir = value();
-    } else if (flag == "--out") {
-      c.out_dir = value();
-    } else if (flag == "--json") {
-      c.json_file = value();
-    } else if (flag == "--bus") {
-      c.bus = value();
-    } else if (flag == "--team") {
-      c.team_file = value();
-    } else if (flag == "--scenario") {
-      c.scenario_file = value();
-    } else if (flag == "--bin-dir") {
-      c.bin_dir = value();
-    } else {
-      throw UsageError("unknown flag '" + flag + "'");
-    }
-  }
-  if (c.list || all) {
+};
+
+Flags DrillFlags(CliRequest* r) {
+  Cli& c = r->cli;
+  Flags flags("haul-drill", "(--all | --drill NAME ... | --list) [options]");
+  flags.Switch("--all", &r->all, "every drill in the drill folder")
+      .Texts("--drill", "NAME", &r->names,
+             "one drill (a name in the folder, or a path to a drill file); repeatable")
+      .Switch("--list", &c.list, "list the drills and what each does, run nothing")
+      .Text("--dir", "DIR", &c.dir, "the drill folder (default: the source tree's tests/drills)")
+      .Text("--out", "DIR", &c.out_dir,
+            "reports: DIR/<drill>/ with the launcher's report (metrics.json, paths.svg,\n"
+            "logs/), the run's team.yaml and scenario.yaml, timeline.log and drill.json\n"
+            "(default: /tmp/haul-drill-<pid>)")
+      .Text("--json", "FILE", &c.json_file,
+            "write the results as a JSON list of objects: drill, passed, missed,\n"
+            "detect_s, safe_s, recover_s, distance_to_goal_m, min_clearance_m,\n"
+            "max_inter_robot_error_m, and more figures (null: not measured)")
+      .Text("--bus", "SPEC", &c.bus,
+            "the CAN bus: unixbus:NAME (default: a fresh userspace bus per drill) or\n"
+            "socketcan:IFACE (e.g. socketcan:vcan0)")
+      .Text("--team", "FILE", &c.team_file, "run every drill on this team file instead of its own ...")
+      .Text("--scenario", "FILE", &c.scenario_file,
+            "... with this scenario (e.g. the rate-reduced user-mode Linux pair); the\n"
+            "drills' overrides, events and criteria apply on top")
+      .Text("--bin-dir", "DIR", &c.bin_dir,
+            "where the haul binaries are (default: the build tree, then PATH)");
+  return flags;
+}
+
+// The drill files the request names, and the checks between flags.
+Cli ResolveDrills(CliRequest r) {
+  Cli& c = r.cli;
+  if (c.list || r.all) {
     c.drills = ListDrillFiles(c.dir);
     if (c.drills.empty()) throw UsageError("no drill files (*.yaml) in " + c.dir);
   }
-  for (const std::string& n : names) {
+  for (const std::string& n : r.names) {
     const bool path = n.find('/') != std::string::npos || n.find(".yaml") != std::string::npos;
     const std::string file = path ? n : c.dir + "/" + n + ".yaml";
     if (access(file.c_str(), R_OK) != 0) {
       throw UsageError("--drill " + n + ": no drill file " + file + " (haul-drill --list)");
     }
-    if (!all) c.drills.push_back(file);
+    if (!r.all) c.drills.push_back(file);
   }
   if (c.drills.empty()) throw UsageError("say which drills: --all, --drill NAME or --list");
   if (!c.team_file.empty() && c.scenario_file.empty()) {
@@ -404,96 +409,93 @@ DrillReport RunDrill(const Cli& cli, DrillSpec spec, const std::string& bus, std
 }  // namespace
 
 std::string DrillUsage() {
-  return R"(usage: haul-drill (--all | --drill NAME ... | --list) [options]
-
-Failure-injection drills: each drill file (tests/drills/*.yaml) names a team and scenario, a
-fault (simulator events, process kills and restarts, a rogue DDS writer) and pass criteria.
-haul-drill runs each one end to end through the real processes (haul-launch's run: haul-sim,
-one haul-agent per robot, haul-mocap-bridge, haul-planner), one after the other, watches DDS and
-the CAN bus, measures from the simulator's ground truth and logs, and prints a table: drill,
-verdict, time to detect, to the safe state, to recover, final distance to the goal, minimum
-obstacle clearance, maximum inter-robot error. A failing drill names the criteria it missed.
-
-  --all              every drill in the drill folder
-  --drill NAME       one drill (a name in the folder, or a path to a drill file); repeatable
-  --list             list the drills and what each does, run nothing
-  --dir DIR          the drill folder (default: the source tree's tests/drills)
-  --out DIR          reports: DIR/<drill>/ with the launcher's report (metrics.json, paths.svg,
-                     logs/), the run's team.yaml and scenario.yaml, timeline.log and drill.json
-                     (default: /tmp/haul-drill-<pid>)
-  --json FILE        write the results as a JSON list of objects: drill, passed, missed,
-                     detect_s, safe_s, recover_s, distance_to_goal_m, min_clearance_m,
-                     max_inter_robot_error_m, and more figures (null: not measured)
-  --bus SPEC         the CAN bus: unixbus:NAME (default: a fresh userspace bus per drill) or
-                     socketcan:IFACE (e.g. socketcan:vcan0)
-  --team FILE        run every drill on this team file instead of its own ...
-  --scenario FILE    ... with this scenario (e.g. the rate-reduced user-mode Linux pair); the
-                     drills' overrides, events and criteria apply on top
-  --bin-dir DIR      where the haul binaries are (default: the build tree, then PATH)
-  --help             this text
-
-Exit status: 0 when every drill run passed, 1 when one failed, 2 for bad arguments or a bad
-drill file (the message names the file, the key and the value).
-)";
+  CliRequest r;
+  return DrillFlags(&r)
+      .Footer("\nFailure-injection drills: each drill file (tests/drills/*.yaml) names a team and\n"
+              "scenario, a fault (simulator events, process kills and restarts, a rogue DDS writer)\n"
+              "and pass criteria. haul-drill runs each one end to end through the real processes\n"
+              "(haul-launch's run: haul-sim, one haul-agent per robot, haul-mocap-bridge,\n"
+              "haul-planner), one after the other, watches DDS and the CAN bus, measures from the\n"
+              "simulator's ground truth and logs, and prints a table: drill, verdict, time to\n"
+              "detect, to the safe state, to recover, final distance to the goal, minimum obstacle\n"
+              "clearance, maximum inter-robot error. A failing drill names the criteria it missed.\n"
+              "\nExit status: 0 when every drill run passed, 1 when one failed, 2 for bad arguments\n"
+              "or a bad drill file (the message names the file, the key and the value).\n")
+      .Usage();
 }
 
-int DrillMain(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  for (const std::string& a : args) {
-    if (a == "--help" || a == "-h") {
-      out << DrillUsage();
-      return 0;
-    }
+namespace {
+
+// Runs specs[k] and prints its progress lines. A drill file the run finds bad throws
+// ConfigError or UsageError (naming the file); a run that fails is a failed report.
+DrillReport RunListed(const Cli& cli, const std::vector<DrillSpec>& specs, size_t k,
+                      std::ostream& out, std::ostream& err) {
+  const std::string bus = !cli.bus.empty() ? cli.bus
+                                           : "unixbus:haul-drill-" + std::to_string(getpid()) +
+                                                 "-" + std::to_string(k + 1);
+  out << "[" << k + 1 << "/" << specs.size() << "] " << specs[k].name << ": "
+      << specs[k].description << "\n";
+  out.flush();
+  DrillReport r;
+  try {
+    r = RunDrill(cli, specs[k], bus, err);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const UsageError& e) {
+    throw UsageError(specs[k].file + ": " + e.what());
+  } catch (const std::exception& e) {
+    r.drill = specs[k].name;
+    r.verdict.missed.push_back(std::string("run: ") + e.what());
   }
+  out << "[" << k + 1 << "/" << specs.size() << "] " << r.drill << ": "
+      << (r.verdict.passed ? "PASS" : "FAIL") << " in " << static_cast<int>(r.wall_s) << " s ("
+      << r.out_dir << ")\n";
+  for (const std::string& n : r.measures.notes) out << "    " << n << "\n";
+  for (const std::string& m : r.verdict.missed) out << "    missed " << m << "\n";
+  out.flush();
+  return r;
+}
+
+// The drills the command line names, loaded; false after --help.
+bool LoadRequest(const std::vector<std::string>& args, Cli* cli, std::vector<DrillSpec>* specs,
+                 std::ostream& out) {
+  CliRequest request;
+  Flags flags = DrillFlags(&request);
+  if (!flags.Parse(args)) {
+    out << DrillUsage();
+    return false;
+  }
+  *cli = ResolveDrills(request);
+  for (const std::string& f : cli->drills) specs->push_back(LoadDrill(f));
+  return true;
+}
+
+}  // namespace
+
+int DrillMain(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   Cli cli;
   std::vector<DrillSpec> specs;
+  std::vector<DrillReport> reports;
+  int status = kExitOk;
   try {
-    cli = ParseCli(args);
-    for (const std::string& f : cli.drills) specs.push_back(LoadDrill(f));
+    if (!LoadRequest(args, &cli, &specs, out)) return kExitOk;
+    if (cli.list) {
+      for (const DrillSpec& s : specs) {
+        out << s.name << "  (" << s.file << ")\n    " << s.description << "\n";
+      }
+      return kExitOk;
+    }
+    if (cli.out_dir.empty()) cli.out_dir = "/tmp/haul-drill-" + std::to_string(getpid());
+    for (size_t k = 0; k < specs.size(); ++k) {
+      reports.push_back(RunListed(cli, specs, k, out, err));
+      if (!reports.back().verdict.passed) status = kExitRuntime;
+    }
   } catch (const UsageError& e) {
     err << "haul-drill: " << e.what() << "\n(see haul-drill --help)\n";
-    return 2;
-  } catch (const std::exception& e) {
+    return kExitUsage;
+  } catch (const std::exception& e) {  // a bad drill file (ConfigError) and the like
     err << "haul-drill: " << e.what() << "\n";
-    return 2;
-  }
-  if (cli.list) {
-    for (const DrillSpec& s : specs) {
-      out << s.name << "  (" << s.file << ")\n    " << s.description << "\n";
-    }
-    return 0;
-  }
-  if (cli.out_dir.empty()) cli.out_dir = "/tmp/haul-drill-" + std::to_string(getpid());
-  std::vector<DrillReport> reports;
-  int status = 0;
-  for (size_t k = 0; k < specs.size(); ++k) {
-    const std::string bus = !cli.bus.empty() ? cli.bus
-                                             : "unixbus:haul-drill-" + std::to_string(getpid()) +
-                                                   "-" + std::to_string(k + 1);
-    out << "[" << k + 1 << "/" << specs.size() << "] " << specs[k].name << ": "
-        << specs[k].description << "\n";
-    out.flush();
-    try {
-      reports.push_back(RunDrill(cli, specs[k], bus, err));
-    } catch (const ConfigError& e) {
-      err << "haul-drill: " << e.what() << "\n";
-      return 2;
-    } catch (const UsageError& e) {
-      err << "haul-drill: " << specs[k].file << ": " << e.what() << "\n";
-      return 2;
-    } catch (const std::exception& e) {
-      DrillReport failed;
-      failed.drill = specs[k].name;
-      failed.verdict.missed.push_back(std::string("run: ") + e.what());
-      reports.push_back(failed);
-    }
-    const DrillReport& r = reports.back();
-    if (!r.verdict.passed) status = 1;
-    out << "[" << k + 1 << "/" << specs.size() << "] " << r.drill << ": "
-        << (r.verdict.passed ? "PASS" : "FAIL") << " in " << static_cast<int>(r.wall_s) << " s ("
-        << r.out_dir << ")\n";
-    for (const std::string& n : r.measures.notes) out << "    " << n << "\n";
-    for (const std::string& m : r.verdict.missed) out << "    missed " << m << "\n";
-    out.flush();
+    return kExitUsage;
   }
   out << "\n" << DrillTable(reports);
   if (!cli.json_file.empty()) WriteTextFile("--json", cli.json_file, DrillJson(reports));

@@ -1,45 +1,33 @@
 #pragma once
-// Command-line flag parsing shared by haul-bench's commands.
+// What haul-bench's commands add to the flag table (haul/common/flags.h): lists of counts and
+// names, and the files they write.
 
-#include <map>
-#include <set>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "haul/common/bounds.h"
+#include "haul/common/flags.h"
+
 namespace haul::bench {
 
-// A usage error: reported with the usage hint and exit code 2.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// A whole number of runs, repeats, steps or robots: >= 1 and small enough to finish.
+inline constexpr Bound kCount{1.0, 1e8, ""};
 
-struct ParsedFlags {
-  std::map<std::string, std::string> values;
-  std::set<std::string> switches;
+// Reads a comma-separated list of whole numbers in kCount ("4,8,16") into `out`.
+Flags::Reader CountList(std::vector<int>* out);
 
-  bool Has(const std::string& flag) const { return values.count(flag) != 0; }
-  std::string ValueOr(const std::string& flag, const std::string& fallback) const;
-};
-
-// Accepts "--flag value" for `valued` flags and "--flag" for `switches`, from args[first] on.
-// Throws UsageError for an unknown flag or a missing value.
-ParsedFlags ParseFlags(const std::vector<std::string>& args, size_t first,
-                       const std::set<std::string>& valued, const std::set<std::string>& switches);
-
-// A whole number >= 1 (<= 1e8); `fallback` when the flag is absent. Throws UsageError.
-int ParseCount(const ParsedFlags& flags, const std::string& flag, int fallback);
-
-// A comma-separated list of whole numbers >= 1 ("4,8,16"); `fallback` when absent.
-std::vector<int> ParseCountList(const ParsedFlags& flags, const std::string& flag,
-                                const std::vector<int>& fallback);
-
-// A comma-separated list of names ("fg,mpc-c-g"); `fallback` when absent.
-std::vector<std::string> ParseNameList(const ParsedFlags& flags, const std::string& flag,
-                                       const std::vector<std::string>& fallback);
+// Reads a comma-separated list of names ("fg,mpc-c-g") into `out`.
+Flags::Reader NameList(std::vector<std::string>* out);
 
 // Writes `text` to `path`; throws std::runtime_error naming the flag and the file.
 void WriteTextFile(const std::string& flag, const std::string& path, const std::string& text);
+
+}  // namespace haul::bench
+
+namespace haul::bench {
+
+// Reads a command's flags: `args` is the command line after the program name, args[0] the
+// command ("run"). --help was answered before. Throws UsageError.
+void ParseCommand(Flags* flags, const std::vector<std::string>& args);
 
 }  // namespace haul::bench

@@ -25,6 +25,8 @@
 #include <unordered_map>
 
 #include "flags.h"
+#include "haul/common/process.h"
+#include "haul/common/stats.h"
 #include "haul/common/yaml_config.h"
 #include "haul/idl/topics.h"
 #include "haul/planner/problem.h"
@@ -271,49 +273,35 @@ void MakeDirs(const std::string& dir) {
   }
 }
 
-Options ParseOptions(const std::vector<std::string>& args) {
-  Options o;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& flag = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw UsageError(flag + " needs a value");
-      return args[++i];
-    };
-    if (flag == "--config") {
-      o.team_file = value();
-    } else if (flag == "--scenario") {
-      o.scenario_file = value();
-    } else if (flag == "--out") {
-      o.out_dir = value();
-    } else if (flag == "--bus") {
-      o.bus = value();
-      if (o.bus != "auto" && CanonicalCanBus(o.bus).empty()) {
-        throw UsageError("--bus: expected auto, socketcan:IFACE or unixbus:NAME, got '" + o.bus +
-                         "'");
-      }
-    } else if (flag == "--bin-dir") {
-      o.bin_dir = value();
-      struct stat st {};
-      if (stat(o.bin_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
-        throw UsageError("--bin-dir: '" + o.bin_dir + "' is not a directory");
-      }
-    } else if (flag == "--planner-arg") {
-      o.planner_args.push_back(value());
-    } else if (flag == "--timeout-s") {
-      const std::string v = value();
-      char* end = nullptr;
-      o.timeout_s = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !(o.timeout_s > 0.0) || o.timeout_s > 86400.0) {
-        throw UsageError("--timeout-s expects seconds in (0, 86400], got '" + v + "'");
-      }
-    } else {
-      throw UsageError("unknown flag '" + flag + "'");
-    }
-  }
-  if (o.team_file.empty()) throw UsageError("--config TEAM.yaml is required");
-  if (o.scenario_file.empty()) throw UsageError("--scenario SIM.yaml is required");
-  if (o.out_dir.empty()) throw UsageError("--out DIR is required");
-  return o;
+std::string CheckBus(const std::string& bus) {
+  if (bus == "auto" || !CanonicalCanBus(bus).empty()) return "";
+  return "expected auto, socketcan:IFACE or unixbus:NAME, got '" + bus + "'";
+}
+
+std::string CheckDirectory(const std::string& dir) {
+  struct stat st {};
+  if (stat(dir.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) return "";
+  return "'" + dir + "' is not a directory";
+}
+
+constexpr Bound kLaunchTimeoutS{1e-6, 86400.0, "s"};
+
+Flags LaunchFlags(Options* o) {
+  Flags flags("haul-launch", "--config TEAM.yaml --scenario SIM.yaml --out DIR [options]");
+  flags.Text("--config", "TEAM.yaml", &o->team_file,
+             "team file (robots, CAN node ids, goal, obstacles, DDS domain)").Require()
+      .Text("--scenario", "SIM.yaml", &o->scenario_file,
+            "haul-sim scenario (start poses, noise, events; sim/scenarios/README.md)").Require()
+      .Text("--out", "DIR", &o->out_dir, "report directory (created)").Require()
+      .Custom("--bus", "SPEC", [o](const std::string& v) { o->bus = v; return CheckBus(v); },
+              "auto (default: socketcan:vcan0 when the host has vcan0, else a userspace\n"
+              "unixbus), or any haul::can bus: socketcan:IFACE, unixbus:NAME")
+      .Number("--timeout-s", "S", &o->timeout_s, kLaunchTimeoutS,
+              "give up (and fail) when the mission has not ended after S s (default 150)")
+      .Custom("--bin-dir", "DIR", [o](const std::string& v) { o->bin_dir = v; return CheckDirectory(v); },
+              "where the haul binaries are (default: the build tree, then PATH)")
+      .Texts("--planner-arg", "ARG", &o->planner_args, "pass ARG to haul-planner (repeatable)");
+  return flags;
 }
 
 // ---- plan status ---------------------------------------------------------------------
@@ -454,17 +442,10 @@ std::vector<double> EndToEndLatenciesMs(const std::string& mocap_trace,
 
 namespace {
 
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const size_t rank = static_cast<size_t>(std::ceil(p * static_cast<double>(v.size())));
-  return v[std::min(v.size() - 1, rank == 0 ? 0 : rank - 1)];
-}
-
 void WriteStats(JsonWriter* w, const char* key, const std::vector<double>& v) {
   const sim::TimeStats t = sim::Summarize(v);
   w->Key(key).BeginObject().Key("median").Number(v.empty() ? NAN : t.median_ms);
-  w->Key("p90").Number(v.empty() ? NAN : t.p90_ms).Key("p99").Number(Percentile(v, 0.99));
+  w->Key("p90").Number(v.empty() ? NAN : t.p90_ms).Key("p99").Number(Quantile(v, 0.99));
   w->Key("max").Number(v.empty() ? NAN : t.max_ms).Key("total").Number(t.total_ms).EndObject();
 }
 
@@ -559,8 +540,8 @@ std::string SummaryTable(const RunOutcome& r) {
                 r.scenario.c_str(), r.bus.c_str(), m.reached_goal ? "yes" : "no",
                 m.distance_to_goal_m, m.avg_deviation_m, m.max_inter_robot_error_m, m.path_length_m,
                 m.min_clearance_m, m.collision_free ? "yes" : "no", m.duration_s,
-                Percentile(r.solve_ms, 0.5), Percentile(r.solve_ms, 0.99), r.solve_ms.size(),
-                Percentile(r.e2e_ms, 0.5), Percentile(r.e2e_ms, 0.99), r.e2e_ms.size(),
+                Quantile(r.solve_ms, 0.5), Quantile(r.solve_ms, 0.99), r.solve_ms.size(),
+                Quantile(r.e2e_ms, 0.5), Quantile(r.e2e_ms, 0.99), r.e2e_ms.size(),
                 r.planner_exit);
   std::string t = b;
   for (const Child& c : r.processes) {
@@ -577,27 +558,16 @@ std::string Stem(const std::string& path) {
 }  // namespace
 
 std::string LaunchUsage() {
-  return R"(usage: haul-launch --config TEAM.yaml --scenario SIM.yaml --out DIR [options]
-
-Runs the simulated team through the real processes (haul-sim, one haul-agent per robot,
-haul-mocap-bridge, haul-planner), waits for the planner to end the mission, stops everything
-and writes DIR/metrics.json, DIR/paths.svg and DIR/logs/. The last line is "report: DIR".
-A robot with interface ros2 gets haul-ros2-base (its ROS 2 base driver, on Cyclone DDS)
-instead of a haul-agent.
-
-  --config FILE      team file (robots, CAN node ids, goal, obstacles, DDS domain)
-  --scenario FILE    haul-sim scenario (start poses, noise, events; sim/scenarios/README.md)
-  --out DIR          report directory (created)
-  --bus SPEC         auto (default: socketcan:vcan0 when the host has vcan0, else a userspace
-                     unixbus), or any haul::can bus: socketcan:IFACE, unixbus:NAME
-  --timeout-s S      give up (and fail) when the mission has not ended after S s (default 150)
-  --bin-dir DIR      where the haul binaries are (default: the build tree, then PATH)
-  --planner-arg ARG  pass ARG to haul-planner (repeatable)
-  --help             this text
-
-Exit status: 0 when the goal was reached and no process crashed, 1 otherwise, 2 on bad
-arguments or a bad team file.
-)";
+  Options o;
+  return LaunchFlags(&o)
+      .Footer("\nRuns the simulated team through the real processes (haul-sim, one haul-agent per\n"
+              "robot, haul-mocap-bridge, haul-planner), waits for the planner to end the mission,\n"
+              "stops everything and writes DIR/metrics.json, DIR/paths.svg and DIR/logs/. The last\n"
+              "line is \"report: DIR\". A robot with interface ros2 gets haul-ros2-base (its ROS 2\n"
+              "base driver, on Cyclone DDS) instead of a haul-agent.\n\n"
+              "Exit status: 0 when the goal was reached and no process crashed, 1 otherwise, 2 on bad\n"
+              "arguments or a bad team file.\n")
+      .Usage();
 }
 
 namespace {
@@ -890,20 +860,20 @@ int RunLaunch(const Options& o, std::ostream& out, std::ostream& err) {
 }  // namespace
 
 int Launch(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  for (const std::string& a : args) {
-    if (a == "--help" || a == "-h") {
-      out << LaunchUsage();
-      return 0;
-    }
-  }
+  Options o;
+  Flags flags = LaunchFlags(&o);
   try {
-    return RunLaunch(ParseOptions(args), out, err);
+    if (!flags.Parse(args)) {
+      out << LaunchUsage();
+      return kExitOk;
+    }
+    return RunLaunch(o, out, err);
   } catch (const UsageError& e) {
     err << "haul-launch: " << e.what() << "\n(see haul-launch --help)\n";
-    return 2;
+    return kExitUsage;
   } catch (const std::exception& e) {
     err << "haul-launch: " << e.what() << "\n";
-    return 1;
+    return kExitRuntime;
   }
 }
 

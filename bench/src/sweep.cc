@@ -182,13 +182,37 @@ SweepResult RunSweepFile(const std::string& grid_file, std::ostream* progress) {
   return result;
 }
 
+namespace {
+
+struct SweepOptions {
+  std::string grid;
+  std::string json;
+  bool quiet = false;
+};
+
+Flags SweepFlags(SweepOptions* o) {
+  Flags flags("haul-bench", "sweep --grid FILE [--json OUT] [--quiet]");
+  flags.Text("--grid", "FILE", &o->grid,
+             "the grid (format in bench/src/sweep.h and bench/scenarios/README.md)").Require()
+      .Text("--json", "OUT", &o->json, "best set per method as JSON")
+      .Switch("--quiet", &o->quiet, "no progress on stderr");
+  return flags;
+}
+
+}  // namespace
+
+std::string SweepUsage() {
+  SweepOptions o;
+  return SweepFlags(&o).Usage();
+}
+
 int Sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  const ParsedFlags flags = ParseFlags(args, 1, {"--grid", "--json"}, {"--quiet"});
-  if (!flags.Has("--grid")) throw UsageError("sweep needs --grid FILE");
+  SweepOptions o;
+  Flags flags = SweepFlags(&o);
+  ParseCommand(&flags, args);
   SweepResult result;
   try {
-    result =
-        RunSweepFile(flags.values.at("--grid"), flags.switches.count("--quiet") ? nullptr : &err);
+    result = RunSweepFile(o.grid, o.quiet ? nullptr : &err);
   } catch (const ConfigError& e) {
     throw UsageError(e.what());
   }
@@ -229,7 +253,7 @@ int Sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     w.EndObject();
   }
   w.EndArray();
-  if (flags.Has("--json")) WriteTextFile("--json", flags.values.at("--json"), w.str() + "\n");
+  if (!o.json.empty()) WriteTextFile("--json", o.json, w.str() + "\n");
   return 0;
 }
 

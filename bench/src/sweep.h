@@ -53,5 +53,6 @@ struct SweepResult {
 SweepResult RunSweepFile(const std::string& grid_file, std::ostream* progress);
 
 int Sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+std::string SweepUsage();  // its flags, for haul-bench --help
 
 }  // namespace haul::bench

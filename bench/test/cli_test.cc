@@ -55,13 +55,13 @@ TEST(Cli, UnknownFlagsAndBadValuesExitWithTwo) {
   EXPECT_NE(o.err.find("--method: unknown method 'mpc' (known: fg, mpc-c-g, mpc-c-gf, mpc-p-g, mpc-p-gf)"), std::string::npos) << o.err;
   o = Cli({"run", "--scenario", kExp2, "--steps", "ten"});
   EXPECT_EQ(o.code, kExitUsage);
-  EXPECT_NE(o.err.find("--steps expects a whole number >= 1, got 'ten'"), std::string::npos);
+  EXPECT_NE(o.err.find("--steps: expected a whole number in 1..10000 steps, got 'ten'"), std::string::npos);
   o = Cli({"run", "--scenario"});
   EXPECT_EQ(o.code, kExitUsage);
-  EXPECT_NE(o.err.find("--scenario needs a value"), std::string::npos);
+  EXPECT_NE(o.err.find("--scenario: missing value (FILE)"), std::string::npos);
   o = Cli({"run"});
   EXPECT_EQ(o.code, kExitUsage);
-  EXPECT_NE(o.err.find("run needs --scenario FILE"), std::string::npos);
+  EXPECT_NE(o.err.find("--scenario FILE is required"), std::string::npos);
   o = Cli({"fly"});
   EXPECT_EQ(o.code, kExitUsage);
   EXPECT_NE(o.err.find("unknown command 'fly'"), std::string::npos);

@@ -113,7 +113,7 @@ TEST(ScalabilityCli, WritesTablesJsonAndBothPlots) {
   EXPECT_NE(svg.find(">obstacles</text>"), std::string::npos);
   std::ostringstream out2, err2;
   EXPECT_EQ(RunCli({"scalability", "--obstacles", "0"}, out2, err2), 2);
-  EXPECT_NE(err2.str().find("--obstacles expects a whole number >= 1, got '0'"), std::string::npos)
+  EXPECT_NE(err2.str().find("--obstacles: expected a whole number in 1..1e+08, got '0'"), std::string::npos)
       << err2.str();
 }
 

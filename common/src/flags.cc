@@ -57,8 +57,8 @@ Flags& Flags::Number(const std::string& name, const std::string& meta, double* o
                      const Bound& bound, const std::string& help) {
   return Custom(name, meta, [out, bound](const std::string& v) {
     std::string error;
-    ParseBounded(v, bound, out, &error);
-    return error;
+    if (ParseBounded(v, bound, out, &error)) return error;
+    return "expected a number in " + DescribeBound(bound) + ", got '" + v + "'";
   }, help);
 }
 

@@ -62,9 +62,9 @@ TEST(Flags, ErrorsNameTheFlagAndTheValue) {
   EXPECT_EQ(ErrorOf({"--config", "t", "--domain", "99999999999999999999"}),
             "--domain: expected a whole number in 0..232, got '99999999999999999999'");
   EXPECT_EQ(ErrorOf({"--config", "t", "--max-duration-s", "nan"}),
-            "--max-duration-s: expected 0.001..1e+06 s, got 'nan'");
+            "--max-duration-s: expected a number in 0.001..1e+06 s, got 'nan'");
   EXPECT_EQ(ErrorOf({"--config", "t", "--max-duration-s", "1e400"}),
-            "--max-duration-s: expected 0.001..1e+06 s, got '1e400'");
+            "--max-duration-s: expected a number in 0.001..1e+06 s, got '1e400'");
   EXPECT_EQ(ErrorOf({"--config", "t", "--bogus"}), "unknown flag '--bogus'");
   EXPECT_EQ(ErrorOf({"--config"}), "--config: missing value (FILE)");
   EXPECT_EQ(ErrorOf({"--config", ""}), "--config: expected FILE, got ''");

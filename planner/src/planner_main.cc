@@ -16,7 +16,6 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -25,6 +24,9 @@
 
 #include "haul/common/bounds.h"
 #include "haul/common/clock.h"
+#include "haul/common/flags.h"
+#include "haul/common/process.h"
+#include "haul/common/stats.h"
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
 #include "haul/idl/topics.h"
@@ -36,67 +38,24 @@ namespace {
 using haul::planner::InputStore;
 using haul::planner::OnlineController;
 
-volatile std::sig_atomic_t g_stop_signal = 0;
-void OnSignal(int signal) { g_stop_signal = signal; }
-
 struct Args {
   std::string config;
   double max_duration_s = 0.0;  // 0: no limit
   int domain_id = -1;           // -1: the team file's
 };
 
-constexpr const char* kUsage =
-    "usage: haul-planner --config FILE [--max-duration-s S] [--domain ID]\n"
-    "  --config FILE       team file (deploy/config/team.yaml)\n"
-    "  --max-duration-s S  stop the team and exit 1 after S seconds (default: no limit)\n"
-    "  --domain ID         DDS domain 0..232 (default: dds.domain_id of the team file)\n"
-    "exit: 0 goal reached, 3 stopped by a fault, 2 usage/config/formation error, 1 other\n";
+constexpr haul::Bound kMaxDurationS{0.001, 1e6, "s"};
+constexpr haul::Bound kDomainId{0, 232, ""};
 
-[[noreturn]] void UsageError(const std::string& error) {
-  std::fprintf(stderr, "haul-planner: %s\n%s", error.c_str(), kUsage);
-  std::fprintf(stderr, "haul-planner: exit 2: %s\n", error.c_str());
-  std::exit(haul::planner::kExitConfig);
-}
-
-double ParseNumber(const std::string& flag, const std::string& text, double lo, double hi) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !(v >= lo && v <= hi)) {
-    UsageError(flag + ": expected a number in " + haul::ShortNumber(lo) + ".." +
-               haul::ShortNumber(hi) + ", got '" + text + "'");
-  }
-  return v;
-}
-
-Args Parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--help" || flag == "-h") {
-      std::printf("%s", kUsage);
-      std::exit(0);
-    }
-    if (flag != "--config" && flag != "--max-duration-s" && flag != "--domain") {
-      UsageError("unknown flag '" + flag + "'");
-    }
-    if (i + 1 >= argc) UsageError(flag + ": missing value");
-    const std::string value = argv[++i];
-    if (flag == "--config") a.config = value;
-    if (flag == "--max-duration-s") a.max_duration_s = ParseNumber(flag, value, 0.001, 1e6);
-    if (flag == "--domain") a.domain_id = static_cast<int>(ParseNumber(flag, value, 0, 232));
-    if (flag == "--domain" && value.find('.') != std::string::npos) {
-      UsageError("--domain: expected an integer, got '" + value + "'");
-    }
-  }
-  if (a.config.empty()) UsageError("--config FILE is required");
-  return a;
-}
-
-double Percentile(std::vector<double> values, double fraction) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const size_t at = static_cast<size_t>(fraction * static_cast<double>(values.size() - 1) + 0.5);
-  return values[std::min(at, values.size() - 1)];
+haul::Flags MakeFlags(Args* a) {
+  haul::Flags flags("haul-planner", "--config FILE [--max-duration-s S] [--domain ID]");
+  flags.Text("--config", "FILE", &a->config, "team file (deploy/config/team.yaml)").Require()
+      .Number("--max-duration-s", "S", &a->max_duration_s, kMaxDurationS,
+              "stop the team and exit 1 after S seconds (default: no limit)")
+      .Integer("--domain", "ID", &a->domain_id, kDomainId,
+               "DDS domain 0..232 (default: dds.domain_id of the team file)")
+      .Footer("exit: 0 goal reached, 3 stopped by a fault, 2 usage/config/formation error, 1 other\n");
+  return flags;
 }
 
 double CpuSeconds() {
@@ -118,9 +77,9 @@ struct LoopStats {
                  "haul-planner: summary: %zu ticks in %.1f s, tick median %.3f ms p99 %.3f ms "
                  "max %.3f ms, %d solves, solve median %.3f ms p99 %.3f ms, %d overruns, CPU "
                  "%.1f %% of one core\n",
-                 tick_ms.size(), wall_s, Percentile(tick_ms, 0.5), Percentile(tick_ms, 0.99),
-                 Percentile(tick_ms, 1.0), solves, Percentile(solve_ms, 0.5),
-                 Percentile(solve_ms, 0.99), overruns, wall_s > 0 ? 100.0 * cpu_s / wall_s : 0.0);
+                 tick_ms.size(), wall_s, haul::Quantile(tick_ms, 0.5), haul::Quantile(tick_ms, 0.99),
+                 haul::Quantile(tick_ms, 1.0), solves, haul::Quantile(solve_ms, 0.5),
+                 haul::Quantile(solve_ms, 0.99), overruns, wall_s > 0 ? 100.0 * cpu_s / wall_s : 0.0);
   }
 };
 
@@ -129,6 +88,7 @@ struct Io {
   haul::msg::Publisher<haul::msg::PlanStatus>& status;
   const InputStore& inputs;
   int64_t started_at_ns;  // wall clock: stamps every PlanStatus as this planner's
+  const haul::StopSignal& stop;
 };
 
 std::string Seconds(double s) {
@@ -138,11 +98,12 @@ std::string Seconds(double s) {
 }
 
 // Checks the stopping tests that come from outside the controller.
-void CheckOutsideStops(const Args& args, double elapsed_s, OnlineController* controller) {
-  if (g_stop_signal != 0) {
+void CheckOutsideStops(const Args& args, const haul::StopSignal& stop, double elapsed_s,
+                       OnlineController* controller) {
+  if (stop.Requested()) {
     controller->Abort(haul::planner::kExitFailure,
                       std::string("stopped by ") +
-                          (g_stop_signal == SIGINT ? "SIGINT" : "SIGTERM") + " before the goal");
+                          (stop.Received() == SIGINT ? "SIGINT" : "SIGTERM") + " before the goal");
   }
   if (args.max_duration_s > 0 && elapsed_s > args.max_duration_s) {
     controller->Abort(
@@ -180,7 +141,8 @@ LoopStats RunLoop(const Args& args, double rate_hz, OnlineController* controller
     const auto tick_start = std::chrono::steady_clock::now();
     last_tick = tick_start;
     last_tick_mono_ns = mono.NowNs();
-    CheckOutsideStops(args, std::chrono::duration<double>(tick_start - start).count(), controller);
+    CheckOutsideStops(args, io.stop, std::chrono::duration<double>(tick_start - start).count(),
+                      controller);
     haul::planner::OnlineOutputs out =
         controller->Tick({last_tick_mono_ns, wall.NowNs()}, io.inputs.Snapshot());
     io.links.Send(out.commands);
@@ -218,7 +180,8 @@ void PrintRejected(const InputStore::Counts& c, uint64_t misaddressed) {
   }
 }
 
-int Run(const Args& args, const haul::TeamConfig& config, OnlineController& controller) {
+haul::Outcome Run(const Args& args, const haul::TeamConfig& config, OnlineController& controller,
+                  const haul::StopSignal& stop) {
   haul::dds::ParticipantOptions po = haul::ParticipantOptionsFor(
       config, haul::dds::kPlannerRole, "haul-planner " + config.team_name);
   if (args.domain_id >= 0) po.domain_id = static_cast<uint32_t>(args.domain_id);
@@ -237,38 +200,29 @@ int Run(const Args& args, const haul::TeamConfig& config, OnlineController& cont
   }
   std::fprintf(stderr, "haul-planner: warm-up solves took %.1f ms\n", controller.WarmUp());
   const LoopStats stats = RunLoop(args, config.planner.control_rate_hz, &controller,
-                                  {links, status, store, haul::WallClock().NowNs()});
+                                  {links, status, store, haul::WallClock().NowNs(), stop});
   stats.Print(controller.solves());
   PrintRejected(store.counts(), links.MisaddressedStatuses());
-  std::fprintf(stderr, "haul-planner: exit %d: %s\n", controller.exit_code(),
-               controller.exit_message().c_str());
-  return controller.exit_code();
+  return {controller.exit_code(), controller.exit_message()};
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Args args = Parse(argc, argv);
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  haul::TeamConfig config;
-  std::unique_ptr<OnlineController> controller;
-  try {
-    config = haul::LoadTeamConfig(args.config);
-    controller = std::make_unique<OnlineController>(config);
-  } catch (const haul::ConfigError& e) {
-    std::fprintf(stderr, "haul-planner: exit 2: %s\n", e.what());
-    return haul::planner::kExitConfig;
-  } catch (const std::invalid_argument& e) {  // a planner option the team file cannot make
-    std::fprintf(stderr, "haul-planner: exit 2: %s: %s\n", args.config.c_str(), e.what());
-    return haul::planner::kExitConfig;
-  }
-  try {
-    return Run(args, config, *controller);
-  } catch (const haul::dds::DdsError& e) {
-    std::fprintf(stderr, "haul-planner: exit 1: DDS: %s\n", e.what());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "haul-planner: exit 1: %s\n", e.what());
-  }
-  return haul::planner::kExitFailure;
+  Args args;
+  haul::Flags flags = MakeFlags(&args);
+  return haul::RunMain(flags, argc, argv, [&args](const haul::StopSignal& stop) -> haul::Outcome {
+    const haul::TeamConfig config = haul::LoadTeamConfig(args.config);
+    std::unique_ptr<OnlineController> controller;
+    try {
+      controller = std::make_unique<OnlineController>(config);
+    } catch (const std::invalid_argument& e) {  // a planner option the team file cannot make
+      return {haul::kExitUsage, args.config + ": " + e.what()};
+    }
+    try {
+      return Run(args, config, *controller, stop);
+    } catch (const haul::dds::DdsError& e) {
+      return {haul::kExitRuntime, std::string("DDS: ") + e.what()};
+    }
+  });
 }

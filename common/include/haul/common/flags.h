@@ -45,7 +45,7 @@ class Flags {
   // A text that may be given more than once; every value in order.
   Flags& Texts(const std::string& name, const std::string& meta, std::vector<std::string>* out,
                const std::string& help);
-  // A finite number within `bound`.
+  // A finite number within `bound` ("expected a number in 0.001..1e+06 s, got 'x'").
   Flags& Number(const std::string& name, const std::string& meta, double* out, const Bound& bound,
                 const std::string& help);
   // A whole number (digits, optional sign; no '.', no exponent) within `bound`.
