@@ -11,6 +11,7 @@ add_library(haul_common
   src/flags.cc
   src/process.cc
   src/stats.cc
+  src/schema.cc
 )
 add_library(haul::common ALIAS haul_common)
 target_include_directories(haul_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -20,6 +21,7 @@ haul_warnings(haul_common)
 haul_add_test(common_handshake_watch_test SOURCES test/handshake_watch_test.cc LIBS haul::common)
 target_include_directories(common_handshake_watch_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 haul_add_test(common_flags_test SOURCES test/flags_test.cc LIBS haul::common)
+haul_add_test(common_schema_test SOURCES test/schema_test.cc LIBS haul::common)
 haul_add_test(common_process_test SOURCES test/process_test.cc LIBS haul::common)
 haul_add_test(common_se2_test SOURCES test/se2_test.cc LIBS haul::common)
 haul_add_test(common_clock_test SOURCES test/clock_test.cc LIBS haul::common)

@@ -6,10 +6,19 @@
 #include <utility>
 
 namespace haul {
+namespace {
+
+// A value as an error message shows it: quoted, and cut when it is long (a 309-digit number).
+std::string Quoted(const std::string& text) {
+  if (text.size() <= 40) return "'" + text + "'";
+  return "'" + text.substr(0, 32) + "...' (" + std::to_string(text.size()) + " characters)";
+}
+
+}  // namespace
 
 bool ParseWhole(const std::string& text, const Bound& bound, long long* value, std::string* error) {
-  const std::string want = "expected a whole number in " + DescribeBound(bound) + ", got '" +
-                           text + "'";
+  const std::string want =
+      "expected a whole number in " + DescribeBound(bound) + ", got " + Quoted(text);
   size_t digits = (!text.empty() && (text[0] == '-' || text[0] == '+')) ? 1 : 0;
   bool only_digits = text.size() > digits;
   for (size_t i = digits; i < text.size(); ++i) {
@@ -58,7 +67,7 @@ Flags& Flags::Number(const std::string& name, const std::string& meta, double* o
   return Custom(name, meta, [out, bound](const std::string& v) {
     std::string error;
     if (ParseBounded(v, bound, out, &error)) return error;
-    return "expected a number in " + DescribeBound(bound) + ", got '" + v + "'";
+    return "expected a number in " + DescribeBound(bound) + ", got " + Quoted(v);
   }, help);
 }
 
@@ -109,7 +118,7 @@ Flags::Flag* Flags::Find(const std::string& name) {
 
 void Flags::ReadOne(Flag* flag, const std::string& value) const {
   if (flag->given && !flag->repeatable) {
-    throw UsageError(flag->name + ": given twice (the second time '" + value + "')");
+    throw UsageError(flag->name + ": given twice (the second time " + Quoted(value) + ")");
   }
   flag->given = true;
   const std::string error = flag->read(value);

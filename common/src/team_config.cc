@@ -9,6 +9,7 @@
 
 #include "haul/common/bounds.h"
 #include "haul/common/dds_security.h"
+#include "haul/common/schema.h"
 #include "haul/common/yaml_config.h"
 
 namespace haul {
@@ -18,56 +19,70 @@ namespace {
   throw ConfigError(c.source + ": " + key + ": " + what);
 }
 
-uint32_t NodeId(const YamlNode& n) {
-  const int64_t id = n.AsInteger();
-  if (id < 0 || id > 63) n.Fail("expected a CAN node id in 0..63, got " + n.Describe());
-  return static_cast<uint32_t>(id);
+constexpr Bound kCanNodeId{0, 63, ""};
+constexpr Bound kDomainId{0, 232, ""};
+constexpr Bound kUdpPort{1, 65535, ""};
+constexpr Bound kPlannerSteps{1, 100000, "steps"};
+
+template <class T>
+using Member = std::string T::*;
+
+// A text member whose value `check` accepts ("" when good, else what was expected).
+template <class T>
+typename Schema<T>::Reader CheckedText(Member<T> m, std::string (*check)(const std::string&)) {
+  return [m, check](const YamlNode& n, T* t) {
+    const std::string what = check(n.AsString());
+    if (!what.empty()) n.Fail("expected " + what + ", got " + n.Describe());
+    t->*m = n.AsString();
+  };
 }
 
-int Direction(const YamlNode& n) {
-  const int64_t d = n.AsInteger();
-  if (d != 1 && d != -1) n.Fail("expected 1 or -1, got " + n.Describe());
-  return static_cast<int>(d);
+std::string CheckCanBus(const std::string& v) {
+  return CanonicalCanBus(v).empty() ? "a CAN bus IFACE, socketcan:IFACE or unixbus:NAME" : "";
 }
 
-CanConfig ParseCan(const YamlNode& n) {
-  n.ExpectKeys({"interface", "left_node_id", "right_node_id", "protocol"});
-  CanConfig c;
-  if (n.Has("interface")) {
-    const YamlNode i = n.Child("interface");
-    c.interface = i.AsString();
-    if (CanonicalCanBus(c.interface).empty()) {
-      i.Fail("expected a CAN bus IFACE, socketcan:IFACE or unixbus:NAME, got " + i.Describe());
-    }
-  }
-  if (n.Has("left_node_id")) c.left_node_id = NodeId(n.Child("left_node_id"));
-  if (n.Has("right_node_id")) c.right_node_id = NodeId(n.Child("right_node_id"));
-  if (n.Has("protocol")) {
-    const YamlNode p = n.Child("protocol");
-    if (!FromString(p.AsString(), &c.protocol)) {
-      p.Fail("expected a motor-controller protocol (odrive_cansimple), got " + p.Describe());
-    }
-  }
-  return c;
+// +1 or -1, into an int member.
+template <class T>
+typename Schema<T>::Reader Direction(int T::*m) {
+  return [m](const YamlNode& n, T* t) {
+    const int64_t d = n.AsInteger();
+    if (d != 1 && d != -1) n.Fail("expected 1 or -1, got " + n.Describe());
+    t->*m = static_cast<int>(d);
+  };
 }
 
-AgentSettings ParseAgent(const YamlNode& n) {
-  n.ExpectKeys({"control_rate_hz", "max_wheel_accel_radps2", "stop_ramp_s", "idle_timeout_s",
-                "heartbeat_timeout_s", "start_timeout_s", "realtime_priority", "lock_memory"});
-  AgentSettings a;
-  a.control_rate_hz = n.BoundedOr("control_rate_hz", bounds::kAgentRateHz, a.control_rate_hz);
-  a.max_wheel_accel_radps2 =
-      n.BoundedOr("max_wheel_accel_radps2", bounds::kWheelAccelRadps2, a.max_wheel_accel_radps2);
-  a.stop_ramp_s = n.BoundedOr("stop_ramp_s", bounds::kShortTimeS, a.stop_ramp_s);
-  a.idle_timeout_s = n.BoundedOr("idle_timeout_s", bounds::kTimeoutS, a.idle_timeout_s);
-  a.heartbeat_timeout_s =
-      n.BoundedOr("heartbeat_timeout_s", bounds::kTimeoutS, a.heartbeat_timeout_s);
-  a.start_timeout_s = n.BoundedOr("start_timeout_s", bounds::kTimeoutS, a.start_timeout_s);
-  a.realtime_priority = static_cast<int>(
-      n.Has("realtime_priority") ? n.Child("realtime_priority").AsBoundedInteger(bounds::kRealtimePriority)
-                                 : a.realtime_priority);
-  a.lock_memory = n.BoolOr("lock_memory", a.lock_memory);
-  return a;
+Schema<CanConfig> CanSchema() {
+  Schema<CanConfig> s;
+  s.Custom("interface", CheckedText<CanConfig>(&CanConfig::interface, CheckCanBus), "text",
+           "IFACE, socketcan:IFACE, unixbus:NAME", "can0",
+           "CAN bus: SocketCAN (can0 on hardware, vcan0 in tests) or the userspace unixbus")
+      .Integer("left_node_id", &CanConfig::left_node_id, kCanNodeId,
+               "left motor controller's CAN node id, unique per bus")
+      .Integer("right_node_id", &CanConfig::right_node_id, kCanNodeId,
+               "right motor controller's CAN node id, unique per bus")
+      .Enum("protocol", &CanConfig::protocol, kCanProtocolNames, "motor-controller protocol");
+  return s;
+}
+
+Schema<AgentSettings> AgentSchema() {
+  using A = AgentSettings;
+  Schema<A> s;
+  s.Number("control_rate_hz", &A::control_rate_hz, bounds::kAgentRateHz,
+           "Set_Input_Vel stream and RobotStatus rate")
+      .Number("max_wheel_accel_radps2", &A::max_wheel_accel_radps2, bounds::kWheelAccelRadps2,
+              "wheel acceleration limit while following commands")
+      .Number("stop_ramp_s", &A::stop_ramp_s, bounds::kShortTimeS,
+              "stale command: both wheels ramp to zero within this (at most 2 s)")
+      .Number("idle_timeout_s", &A::idle_timeout_s, bounds::kTimeoutS,
+              "no command this long: axes IDLE (more than cmd_timeout_s + stop_ramp_s)")
+      .Number("heartbeat_timeout_s", &A::heartbeat_timeout_s, bounds::kTimeoutS,
+              "a controller silent this long is a fault (two periods to 2 s)")
+      .Number("start_timeout_s", &A::start_timeout_s, bounds::kTimeoutS,
+              "bounded wait for CLOSED_LOOP_CONTROL at start (at most 60 s)")
+      .Integer("realtime_priority", &A::realtime_priority, bounds::kRealtimePriority,
+               "SCHED_FIFO priority of the loop and CAN reader when the process may")
+      .Bool("lock_memory", &A::lock_memory, "mlockall when the process may");
+  return s;
 }
 
 // A ROS 2 name of one or more tokens ("tb3_1", "lab/tb3_1"), as rcl accepts inside a topic
@@ -78,160 +93,240 @@ bool IsRosName(const std::string& text) {
 }
 
 // A namespace from the file, with one leading '/' dropped (ROS writes "/tb3_1").
-std::string RosNamespace(const YamlNode& n) {
-  std::string text = n.AsString();
-  if (text.size() > 1 && text[0] == '/') text.erase(0, 1);
-  if (!IsRosName(text)) {
-    n.Fail(
-        "expected a ROS 2 namespace (tokens of letters, digits and _ separated by /, none "
-        "starting with a digit, e.g. tb3_1), got " +
-        n.Describe());
-  }
-  return text;
+template <class T>
+typename Schema<T>::Reader RosNamespace(Member<T> m) {
+  return [m](const YamlNode& n, T* t) {
+    std::string text = n.AsString();
+    if (text.size() > 1 && text[0] == '/') text.erase(0, 1);
+    if (!IsRosName(text)) {
+      n.Fail(
+          "expected a ROS 2 namespace (tokens of letters, digits and _ separated by /, none "
+          "starting with a digit, e.g. tb3_1), got " +
+          n.Describe());
+    }
+    t->*m = text;
+  };
 }
 
-std::optional<Vec2> ParseFormation(const YamlNode& n) {
-  if (n.IsScalar() && n.AsString() == "auto") return std::nullopt;
+void ReadFormation(const YamlNode& n, RobotConfig* r) {
+  if (n.IsScalar() && n.AsString() == "auto") return r->formation_m.reset();
   if (!n.IsMap()) n.Fail("expected 'auto' or {x_m: .., y_m: ..}, got " + n.Describe());
   n.ExpectKeys({"x_m", "y_m"});
-  return Vec2{n.Bounded("x_m", bounds::kOffsetM), n.Bounded("y_m", bounds::kOffsetM)};
+  r->formation_m = Vec2{n.Bounded("x_m", bounds::kOffsetM), n.Bounded("y_m", bounds::kOffsetM)};
 }
 
-RobotConfig ParseRobot(const YamlNode& n) {
-  n.ExpectKeys({"id", "mocap_body", "formation", "can", "wheel_radius_m", "wheel_separation_m",
-                "gear_ratio", "left_direction", "right_direction", "max_wheel_speed_radps",
-                "max_linear_mps", "max_angular_radps", "cmd_timeout_s", "interface",
-                "ros_namespace", "agent"});
-  RobotConfig r;
-  const YamlNode id = n.Child("id");
-  if (id.AsInteger() < 1 || id.AsInteger() > 65535) {
-    id.Fail("expected a robot id in 1..65535, got " + id.Describe());
-  }
-  r.id = static_cast<uint32_t>(id.AsInteger());
-  r.mocap_body = n.String("mocap_body");
-  r.formation_m = ParseFormation(n.Child("formation"));
-  if (n.Has("can")) r.can = ParseCan(n.Child("can"));
-  r.wheel_radius_m = n.BoundedOr("wheel_radius_m", bounds::kWheelRadiusM, r.wheel_radius_m);
-  r.wheel_separation_m =
-      n.BoundedOr("wheel_separation_m", bounds::kWheelSeparationM, r.wheel_separation_m);
-  r.gear_ratio = n.BoundedOr("gear_ratio", bounds::kGearRatio, r.gear_ratio);
-  if (n.Has("left_direction")) r.left_direction = Direction(n.Child("left_direction"));
-  if (n.Has("right_direction")) r.right_direction = Direction(n.Child("right_direction"));
-  r.max_wheel_speed_radps =
-      n.BoundedOr("max_wheel_speed_radps", bounds::kWheelSpeedRadps, r.max_wheel_speed_radps);
-  r.max_linear_mps = n.BoundedOr("max_linear_mps", bounds::kLinearSpeedMps, r.max_linear_mps);
-  r.max_angular_radps =
-      n.BoundedOr("max_angular_radps", bounds::kAngularSpeedRadps, r.max_angular_radps);
-  r.cmd_timeout_s = n.BoundedOr("cmd_timeout_s", bounds::kTimeoutS, r.cmd_timeout_s);
-  if (n.Has("interface")) {
-    const YamlNode v = n.Child("interface");
-    if (!FromString(v.AsString(), &r.interface)) {
-      v.Fail("expected haul (a haul-agent) or ros2 (the robot's own ROS 2 base driver), got " +
-             v.Describe());
-    }
-  }
-  if (n.Has("ros_namespace")) r.ros_namespace = RosNamespace(n.Child("ros_namespace"));
-  if (n.Has("agent")) r.agent = ParseAgent(n.Child("agent"));
-  return r;
+void RobotDrive(Schema<RobotConfig>* s) {
+  using R = RobotConfig;
+  s->Number("wheel_radius_m", &R::wheel_radius_m, bounds::kWheelRadiusM, "wheel radius")
+      .Number("wheel_separation_m", &R::wheel_separation_m, bounds::kWheelSeparationM,
+              "distance between the wheel contact points")
+      .Number("gear_ratio", &R::gear_ratio, bounds::kGearRatio, "motor turns per wheel turn")
+      .Custom("left_direction", Direction<R>(&R::left_direction), "integer", "1, -1", "1",
+              "motor sign for wheel-forward (mirrored motors: -1)")
+      .Custom("right_direction", Direction<R>(&R::right_direction), "integer", "1, -1", "-1",
+              "motor sign for wheel-forward")
+      .Number("max_wheel_speed_radps", &R::max_wheel_speed_radps, bounds::kWheelSpeedRadps,
+              "wheel speed limit; commands are saturated keeping v/w")
+      .Number("max_linear_mps", &R::max_linear_mps, bounds::kLinearSpeedMps,
+              "linear speed limit (at most max_wheel_speed_radps * wheel_radius_m)")
+      .Number("max_angular_radps", &R::max_angular_radps, bounds::kAngularSpeedRadps,
+              "angular speed limit")
+      .Number("cmd_timeout_s", &R::cmd_timeout_s, bounds::kTimeoutS,
+              "the agent stops the motors this long after the last fresh command (at most 2 s)");
 }
 
-std::string PresetName(const YamlNode& n) {
-  const std::string name = n.AsString();
-  std::string known;
-  for (const char* p : kPlannerPresetNames) {
-    if (name == p) return name;
-    known += (known.empty() ? "" : " or ") + std::string(p);
-  }
-  n.Fail("expected a planner preset (" + known + "), got " + n.Describe());
-}
-
-// haul-planner's online-loop keys.
-void ParseOnlineLoop(const YamlNode& n, PlannerSettings* p) {
-  p->start_timeout_s = n.BoundedOr("start_timeout_s", bounds::kTimeoutS, p->start_timeout_s);
-  if (n.Has("on_robot_loss")) {
-    const YamlNode v = n.Child("on_robot_loss");
-    if (!FromString(v.AsString(), &p->on_robot_loss)) {
-      v.Fail("expected stop, replan or wait, got " + v.Describe());
-    }
-  }
-  p->heading_tolerance_rad =
-      n.BoundedOr("heading_tolerance_rad", bounds::kHeadingToleranceRad, p->heading_tolerance_rad);
-  p->heading_gain = n.BoundedOr("heading_gain", bounds::kGainPerS, p->heading_gain);
-  p->along_track_gain = n.BoundedOr("along_track_gain", bounds::kGainPerS, p->along_track_gain);
-  p->command_expiry_s = n.BoundedOr("command_expiry_s", bounds::kTimeoutS, p->command_expiry_s);
-  p->goal_hold_s = n.BoundedOr("goal_hold_s", bounds::kShortTimeS, p->goal_hold_s);
-}
-
-PlannerSettings ParsePlanner(const YamlNode& n) {
-  n.ExpectKeys({"control_rate_hz", "steps", "step_time_s", "preset", "goal", "goal_tolerance_m",
-                "system_radius_m", "safety_margin_m", "mocap_timeout_s", "formation_tolerance_m",
-                "robot_status_timeout_s", "start_timeout_s", "on_robot_loss",
-                "heading_tolerance_rad", "heading_gain", "along_track_gain", "command_expiry_s",
-                "goal_hold_s"});
-  PlannerSettings p;
-  p.control_rate_hz = n.BoundedOr("control_rate_hz", bounds::kPlannerRateHz, p.control_rate_hz);
-  if (n.Has("steps")) {
-    const YamlNode s = n.Child("steps");
-    if (s.AsInteger() < 1 || s.AsInteger() > 100000) {
-      s.Fail("expected an integer in 1..100000, got " + s.Describe());
-    }
-    p.steps = static_cast<int>(s.AsInteger());
-  }
-  p.step_time_s = n.BoundedOr("step_time_s", bounds::kStepTimeS, p.step_time_s);
-  if (n.Has("preset")) p.preset = PresetName(n.Child("preset"));
-  const std::vector<double> g =
-      n.Child("goal").AsBoundedNumbers({bounds::kPositionM, bounds::kPositionM, bounds::kAngleRad});
-  p.goal = {g[0], g[1], WrapAngle(g[2])};
-  p.goal_tolerance_m = n.BoundedOr("goal_tolerance_m", bounds::kToleranceM, p.goal_tolerance_m);
-  p.system_radius_m = n.BoundedOr("system_radius_m", bounds::kSystemRadiusM, p.system_radius_m);
-  p.safety_margin_m = n.BoundedOr("safety_margin_m", bounds::kMarginM, p.safety_margin_m);
-  p.mocap_timeout_s = n.BoundedOr("mocap_timeout_s", bounds::kTimeoutS, p.mocap_timeout_s);
-  p.formation_tolerance_m =
-      n.BoundedOr("formation_tolerance_m", bounds::kToleranceM, p.formation_tolerance_m);
-  p.robot_status_timeout_s =
-      n.BoundedOr("robot_status_timeout_s", bounds::kTimeoutS, p.robot_status_timeout_s);
-  ParseOnlineLoop(n, &p);
-  return p;
-}
-
-Obstacle ParseObstacle(const YamlNode& n) {
-  n.ExpectKeys({"x_m", "y_m", "radius_m"});
-  return {n.Bounded("x_m", bounds::kPositionM), n.Bounded("y_m", bounds::kPositionM),
-          n.BoundedOr("radius_m", bounds::kRadiusM, 0.0)};
-}
-
-DdsSecuritySettings ParseSecurity(const YamlNode& n) {
-  n.ExpectKeys({"enabled", "dir", "restart_stuck_handshake_s"});
-  DdsSecuritySettings s;
-  if (n.Has("enabled")) s.enabled = n.Child("enabled").AsBool();
-  s.dir = n.StringOr("dir", s.dir);
-  if (s.dir.empty()) n.Child("dir").Fail("expected a folder, got ''");
-  if (const auto t = n.OptionalChild("restart_stuck_handshake_s")) {
-    s.restart_stuck_handshake_s = t->AsBounded(bounds::kStuckHandshakeS);
-    if (s.restart_stuck_handshake_s != 0.0 && s.restart_stuck_handshake_s < 1.0) {
-      t->Fail("expected 0 (off) or 1..60 s, got " + t->Describe());
-    }
-  }
+Schema<RobotConfig> RobotSchema() {
+  using R = RobotConfig;
+  Schema<R> s;
+  s.Integer("id", &R::id, bounds::kRobotId, "unique robot id", Need::kRequired)
+      .Text("mocap_body", &R::mocap_body, "rigid-body name of this robot in the mocap stream",
+            Need::kRequired)
+      .Custom("formation", ReadFormation, "section", "auto or {x_m, y_m}", "",
+              "offset from the payload centroid in the payload frame (m), or auto: measured at "
+              "start", Need::kRequired)
+      .Section("can", &R::can, CanSchema(), "the robot's CAN bus and motor controllers");
+  RobotDrive(&s);
+  s.Enum("interface", &R::interface, kRobotInterfaceNames,
+         "haul: driven by haul-agent; ros2: by the robot's own ROS 2 base driver")
+      .Custom("ros_namespace", RosNamespace<R>(&R::ros_namespace), "text", "ROS 2 name", "",
+              "the robot's ROS 2 namespace; required for interface ros2")
+      .Section("agent", &R::agent, AgentSchema(), "haul-agent's loop and watchdog");
   return s;
 }
 
-DdsSettings ParseDds(const YamlNode& n) {
-  n.ExpectKeys({"domain_id", "profiles_file", "participant_profile", "security"});
-  DdsSettings d;
-  if (n.Has("domain_id")) {
-    const YamlNode id = n.Child("domain_id");
-    if (id.AsInteger() < 0 || id.AsInteger() > 232) {
-      id.Fail("expected a DDS domain id in 0..232, got " + id.Describe());
+template <class T>
+typename Schema<T>::Reader PresetName(Member<T> m) {
+  return [m](const YamlNode& n, T* t) {
+    const std::string name = n.AsString();
+    std::string known;
+    for (const char* p : kPlannerPresetNames) {
+      if (name == p) {
+        t->*m = name;
+        return;
+      }
+      known += (known.empty() ? "" : " or ") + std::string(p);
     }
-    d.domain_id = static_cast<uint32_t>(id.AsInteger());
+    n.Fail("expected a planner preset (" + known + "), got " + n.Describe());
+  };
+}
+
+void ReadGoal(const YamlNode& n, PlannerSettings* p) {
+  const std::vector<double> g =
+      n.AsBoundedNumbers({bounds::kPositionM, bounds::kPositionM, bounds::kAngleRad});
+  p->goal = {g[0], g[1], WrapAngle(g[2])};
+}
+
+// haul-planner's online-loop keys.
+void OnlineLoopFields(Schema<PlannerSettings>* s) {
+  using P = PlannerSettings;
+  s->Number("start_timeout_s", &P::start_timeout_s, bounds::kTimeoutS,
+            "bounded wait for every mocap body and agent at start (at most 600 s)")
+      .Enum("on_robot_loss", &P::on_robot_loss, kRobotLossPolicyNames,
+            "a lost robot: stop the team and exit 3, replan without it, or wait for it")
+      .Number("heading_tolerance_rad", &P::heading_tolerance_rad, bounds::kHeadingToleranceRad,
+              "robots pivot until within this of the travel heading (less than pi/2)")
+      .Number("heading_gain", &P::heading_gain, bounds::kGainPerS,
+              "yaw rate per rad of heading error while driving")
+      .Number("along_track_gain", &P::along_track_gain, bounds::kGainPerS,
+              "speed per m of lag behind the plan")
+      .Number("command_expiry_s", &P::command_expiry_s, bounds::kTimeoutS,
+              "RobotCommand::expires_ns = created + this (at least one control period)")
+      .Number("goal_hold_s", &P::goal_hold_s, bounds::kShortTimeS,
+              "STOP commands this long at the goal, then exit");
+}
+
+Schema<PlannerSettings> PlannerSchema() {
+  using P = PlannerSettings;
+  Schema<P> s;
+  s.Number("control_rate_hz", &P::control_rate_hz, bounds::kPlannerRateHz, "planner tick rate")
+      .Integer("steps", &P::steps, kPlannerSteps, "N, waypoints from start to goal")
+      .Number("step_time_s", &P::step_time_s, bounds::kStepTimeS,
+              "Ts of the centroid motion model")
+      .Custom("preset", PresetName<P>(&P::preset), "one of", "paper-table, reference-code",
+              "paper-table", "noise preset (bench/scenarios/README.md)")
+      .Custom("goal", ReadGoal, "pose", "[x_m, y_m, yaw_rad]", "",
+              "payload-centroid goal in the world frame", Need::kRequired)
+      .Number("goal_tolerance_m", &P::goal_tolerance_m, bounds::kToleranceM,
+              "the goal is reached within this")
+      .Number("system_radius_m", &P::system_radius_m, bounds::kSystemRadiusM,
+              "disk covering payload and robots")
+      .Number("safety_margin_m", &P::safety_margin_m, bounds::kMarginM,
+              "added to the system radius for the safety bubble")
+      .Number("mocap_timeout_s", &P::mocap_timeout_s, bounds::kTimeoutS,
+              "the planner stops the team when mocap is older than this")
+      .Number("formation_tolerance_m", &P::formation_tolerance_m, bounds::kToleranceM,
+              "measured vs configured formation at start")
+      .Number("robot_status_timeout_s", &P::robot_status_timeout_s, bounds::kTimeoutS,
+              "a robot whose status is older than this is lost");
+  OnlineLoopFields(&s);
+  return s;
+}
+
+Schema<Obstacle> ObstacleSchema() {
+  Schema<Obstacle> s;
+  s.Number("x_m", &Obstacle::x_m, bounds::kPositionM, "centre, world frame", Need::kRequired)
+      .Number("y_m", &Obstacle::y_m, bounds::kPositionM, "centre, world frame", Need::kRequired)
+      .Number("radius_m", &Obstacle::radius_m, bounds::kRadiusM, "0: a point obstacle");
+  return s;
+}
+
+void ReadStuckHandshake(const YamlNode& n, DdsSecuritySettings* s) {
+  s->restart_stuck_handshake_s = n.AsBounded(bounds::kStuckHandshakeS);
+  if (s->restart_stuck_handshake_s != 0.0 && s->restart_stuck_handshake_s < 1.0) {
+    n.Fail("expected 0 (off) or 1..60 s, got " + n.Describe());
   }
-  d.profiles_file = n.StringOr("profiles_file", d.profiles_file);
-  d.participant_profile = n.StringOr("participant_profile", d.participant_profile);
-  if (d.participant_profile.empty()) {
-    n.Child("participant_profile").Fail("expected a participant profile name, got ''");
-  }
-  if (n.Has("security")) d.security = ParseSecurity(n.Child("security"));
-  return d;
+}
+
+Schema<DdsSecuritySettings> SecuritySchema() {
+  using S = DdsSecuritySettings;
+  Schema<S> s;
+  s.Bool("enabled", &S::enabled, "authenticated, encrypted, access-controlled DDS")
+      .Text("dir", &S::dir, "the security folder (haul-security team), relative to the team file")
+      .Custom("restart_stuck_handshake_s", ReadStuckHandshake, "number", "0 (off) or 1..60 s",
+              "4", "a handshake unfinished this long makes the participant start afresh");
+  return s;
+}
+
+Schema<DdsSettings> DdsSchema() {
+  using D = DdsSettings;
+  Schema<D> s;
+  s.Integer("domain_id", &D::domain_id, kDomainId, "every process of one team uses the same")
+      .Text("profiles_file", &D::profiles_file, "QoS profiles, relative to the team file")
+      .Text("participant_profile", &D::participant_profile,
+            "haul_participant (LAN), haul_participant_loopback (one host) or "
+            "haul_participant_discovery_client")
+      .Section("security", &D::security, SecuritySchema(), "DDS Security for every process");
+  return s;
+}
+
+std::string CheckIpv4(const std::string& text) {
+  in_addr addr{};
+  return inet_pton(AF_INET, text.c_str(), &addr) == 1 ? "" : "an IPv4 address (a.b.c.d)";
+}
+
+std::string CheckMulticastGroup(const std::string& text) {
+  if (!CheckIpv4(text).empty()) return CheckIpv4(text);
+  const int first = std::stoi(text);
+  return first >= 224 && first <= 239 ? "" : "a multicast group in 224.0.0.0..239.255.255.255";
+}
+
+std::string CheckMocapSource(const std::string& text) {
+  const std::regex kSource("natnet:multicast|natnet:unicast(:.+)?|pcap:.+|csv:.+");
+  return std::regex_match(text, kSource)
+             ? ""
+             : "natnet:multicast, natnet:unicast[:HOST], pcap:FILE or csv:FILE";
+}
+
+std::string CheckNatNetVersion(const std::string& text) {
+  const std::regex kVersion("auto|[34]\\.[0-9]{1,3}(\\.[0-9]{1,3}){0,2}");
+  return std::regex_match(text, kVersion)
+             ? ""
+             : "auto or a NatNet version 3.x / 4.x such as 4.1";
+}
+
+std::string CheckUpAxis(const std::string& text) {
+  return text == "y" || text == "z" ? "" : "y or z";
+}
+
+void MocapNetworkFields(Schema<MocapSettings>* s) {
+  using M = MocapSettings;
+  s->Custom("server_address", CheckedText<M>(&M::server_address, CheckIpv4), "text", "IPv4",
+            "127.0.0.1", "Motive's IPv4 address: commands, and unicast when no HOST")
+      .Custom("local_address", CheckedText<M>(&M::local_address, CheckIpv4), "text", "IPv4",
+              "0.0.0.0", "IPv4 interface to listen on and join the group on")
+      .Custom("multicast_group", CheckedText<M>(&M::multicast_group, CheckMulticastGroup),
+              "text", "224.0.0.0..239.255.255.255", "239.255.42.99",
+              "Motive > Streaming > Multicast Interface")
+      .Integer("command_port", &M::command_port, kUdpPort, "Motive's command port")
+      .Integer("data_port", &M::data_port, kUdpPort,
+               "Motive's data port (multicast, and the unicast listening port)");
+}
+
+Schema<MocapSettings> MocapSchema() {
+  using M = MocapSettings;
+  Schema<M> s;
+  s.Custom("source", CheckedText<M>(&M::source, CheckMocapSource), "text",
+           "natnet:multicast, natnet:unicast[:HOST], pcap:FILE, csv:FILE", "natnet:multicast",
+           "haul-mocap-bridge's default --source")
+      .Custom("up_axis", CheckedText<M>(&M::up_axis, CheckUpAxis), "one of", "y, z", "y",
+              "the axis Motive streams as up");
+  MocapNetworkFields(&s);
+  s.Custom("natnet_version", CheckedText<M>(&M::natnet_version, CheckNatNetVersion), "text",
+           "auto, 3.x, 4.x", "auto", "auto: learnt from SERVERINFO; a version for captures")
+      .Number("stream_timeout_s", &M::stream_timeout_s, bounds::kTimeoutS,
+              "no frame for this long: warn, and (unicast) connect again")
+      .Number("keepalive_interval_s", &M::keepalive_interval_s, bounds::kPeriodS,
+              "unicast: keep-alive to Motive this often")
+      .Enum("input", &M::input, kPoseSourceNames,
+            "haul-planner's poses: bridge (MocapFrame) or ros2 (PoseStamped per body)")
+      .Custom("ros_namespace", RosNamespace<M>(&M::ros_namespace), "text", "ROS 2 name", "",
+              "input ros2: the mocap driver's namespace; empty: rt/<body>/pose");
+  return s;
+}
+
+void ReadPayload(const YamlNode& n, TeamConfig* c) {
+  n.ExpectKeys({"mocap_body"});
+  c->payload_mocap_body = n.String("mocap_body");
 }
 
 // With security on, the files every role shares must be there: named now, not at the first
@@ -248,111 +343,19 @@ void CheckSecurityFolder(const TeamConfig& c) {
   }
 }
 
-std::string Ipv4(const YamlNode& n) {
-  const std::string text = n.AsString();
-  in_addr addr{};
-  if (inet_pton(AF_INET, text.c_str(), &addr) != 1) {
-    n.Fail("expected an IPv4 address (a.b.c.d), got " + n.Describe());
-  }
-  return text;
+void CheckPorts(const YamlNode& root, const MocapSettings& m) {
+  if (m.command_port != m.data_port) return;
+  const YamlNode mocap = root.Child("mocap");
+  mocap.Child(mocap.Has("data_port") ? "data_port" : "command_port")
+      .Fail("expected command_port and data_port to differ, both are " +
+            std::to_string(m.data_port));
 }
 
-uint32_t UdpPort(const YamlNode& n) {
-  const int64_t port = n.AsInteger();
-  if (port < 1 || port > 65535) n.Fail("expected a UDP port in 1..65535, got " + n.Describe());
-  return static_cast<uint32_t>(port);
-}
-
-std::string MocapSource(const YamlNode& s) {
-  const std::regex kSource("natnet:multicast|natnet:unicast(:.+)?|pcap:.+|csv:.+");
-  if (!std::regex_match(s.AsString(), kSource)) {
-    s.Fail("expected natnet:multicast, natnet:unicast[:HOST], pcap:FILE or csv:FILE, got " +
-           s.Describe());
-  }
-  return s.AsString();
-}
-
-std::string NatNetVersionText(const YamlNode& v) {
-  const std::regex kVersion("auto|[34]\\.[0-9]{1,3}(\\.[0-9]{1,3}){0,2}");
-  if (!std::regex_match(v.AsString(), kVersion)) {
-    v.Fail("expected auto or a NatNet version 3.x / 4.x such as 4.1, got " + v.Describe());
-  }
-  return v.AsString();
-}
-
-void ParseMocapNetwork(const YamlNode& n, MocapSettings* m) {
-  if (n.Has("server_address")) m->server_address = Ipv4(n.Child("server_address"));
-  if (n.Has("local_address")) m->local_address = Ipv4(n.Child("local_address"));
-  if (n.Has("multicast_group")) {
-    const YamlNode g = n.Child("multicast_group");
-    m->multicast_group = Ipv4(g);
-    const int first = std::stoi(m->multicast_group);
-    if (first < 224 || first > 239) {
-      g.Fail("expected a multicast group in 224.0.0.0..239.255.255.255, got " + g.Describe());
-    }
-  }
-  if (n.Has("command_port")) m->command_port = UdpPort(n.Child("command_port"));
-  if (n.Has("data_port")) m->data_port = UdpPort(n.Child("data_port"));
-  if (m->command_port == m->data_port) {
-    n.Child(n.Has("data_port") ? "data_port" : "command_port")
-        .Fail("expected command_port and data_port to differ, both are " +
-              std::to_string(m->data_port));
-  }
-}
-
-MocapSettings ParseMocap(const YamlNode& n) {
-  n.ExpectKeys({"source", "up_axis", "server_address", "local_address", "multicast_group",
-                "command_port", "data_port", "natnet_version", "stream_timeout_s",
-                "keepalive_interval_s", "input", "ros_namespace"});
-  MocapSettings m;
-  if (n.Has("source")) m.source = MocapSource(n.Child("source"));
-  if (n.Has("up_axis")) {
-    const YamlNode u = n.Child("up_axis");
-    m.up_axis = u.AsString();
-    if (m.up_axis != "y" && m.up_axis != "z") u.Fail("expected y or z, got " + u.Describe());
-  }
-  ParseMocapNetwork(n, &m);
-  if (n.Has("natnet_version")) m.natnet_version = NatNetVersionText(n.Child("natnet_version"));
-  m.stream_timeout_s = n.BoundedOr("stream_timeout_s", bounds::kTimeoutS, m.stream_timeout_s);
-  m.keepalive_interval_s =
-      n.BoundedOr("keepalive_interval_s", bounds::kPeriodS, m.keepalive_interval_s);
-  if (n.Has("input")) {
-    const YamlNode v = n.Child("input");
-    if (!FromString(v.AsString(), &m.input)) {
-      v.Fail("expected bridge (haul-mocap-bridge) or ros2 (PoseStamped topics), got " +
-             v.Describe());
-    }
-  }
-  if (n.Has("ros_namespace")) m.ros_namespace = RosNamespace(n.Child("ros_namespace"));
-  return m;
-}
-
-// The bounds table again, for a config made in code rather than loaded: what the agent turns
-// into wheel speeds must be within it whatever its origin.
+// The bounds again, for a config made in code rather than loaded: what the agent turns into
+// wheel speeds must be within them whatever its origin.
 void ValidateRobotBounds(const TeamConfig& c, const std::string& at, const RobotConfig& r) {
-  const struct {
-    const char* key;
-    double value;
-    Bound bound;
-  } kChecks[] = {
-      {".wheel_radius_m", r.wheel_radius_m, bounds::kWheelRadiusM},
-      {".wheel_separation_m", r.wheel_separation_m, bounds::kWheelSeparationM},
-      {".gear_ratio", r.gear_ratio, bounds::kGearRatio},
-      {".max_wheel_speed_radps", r.max_wheel_speed_radps, bounds::kWheelSpeedRadps},
-      {".max_linear_mps", r.max_linear_mps, bounds::kLinearSpeedMps},
-      {".max_angular_radps", r.max_angular_radps, bounds::kAngularSpeedRadps},
-      {".cmd_timeout_s", r.cmd_timeout_s, bounds::kTimeoutS},
-      {".agent.control_rate_hz", r.agent.control_rate_hz, bounds::kAgentRateHz},
-      {".agent.max_wheel_accel_radps2", r.agent.max_wheel_accel_radps2, bounds::kWheelAccelRadps2},
-      {".agent.stop_ramp_s", r.agent.stop_ramp_s, bounds::kShortTimeS},
-      {".agent.idle_timeout_s", r.agent.idle_timeout_s, bounds::kTimeoutS},
-      {".agent.heartbeat_timeout_s", r.agent.heartbeat_timeout_s, bounds::kTimeoutS},
-      {".agent.start_timeout_s", r.agent.start_timeout_s, bounds::kTimeoutS},
-  };
-  for (const auto& check : kChecks) {
-    const std::string error = BoundError(check.value, check.bound);
-    if (!error.empty()) Fail(c, at + check.key, error);
-  }
+  const std::string error = RobotSchema().CheckBounds(r);
+  if (!error.empty()) throw ConfigError(c.source + ": " + at + "." + error);
   const double motor_rev_s = r.max_wheel_speed_radps * r.gear_ratio / (2.0 * kPi);
   if (motor_rev_s > bounds::kMotorSpeedRevS.max) {
     Fail(c, at + ".max_wheel_speed_radps",
@@ -469,85 +472,23 @@ void ValidateRos2Mocap(const TeamConfig& c, const std::map<std::string, std::str
 
 }  // namespace
 
-const char* ToString(CanProtocol protocol) {
-  switch (protocol) {
-    case CanProtocol::kOdriveCanSimple:
-      return "odrive_cansimple";
-  }
-  return "unknown";
-}
-
+const char* ToString(CanProtocol protocol) { return NameOf(kCanProtocolNames, protocol).data(); }
 bool FromString(const std::string& text, CanProtocol* protocol) {
-  for (CanProtocol p : {CanProtocol::kOdriveCanSimple}) {
-    if (text == ToString(p)) {
-      *protocol = p;
-      return true;
-    }
-  }
-  return false;
+  return FindValue(kCanProtocolNames, text, protocol);
 }
-
-const char* ToString(RobotLossPolicy policy) {
-  switch (policy) {
-    case RobotLossPolicy::kStop:
-      return "stop";
-    case RobotLossPolicy::kReplan:
-      return "replan";
-    case RobotLossPolicy::kWait:
-      return "wait";
-  }
-  return "unknown";
-}
-
+const char* ToString(RobotLossPolicy policy) { return NameOf(kRobotLossPolicyNames, policy).data(); }
 bool FromString(const std::string& text, RobotLossPolicy* policy) {
-  for (RobotLossPolicy p :
-       {RobotLossPolicy::kStop, RobotLossPolicy::kReplan, RobotLossPolicy::kWait}) {
-    if (text == ToString(p)) {
-      *policy = p;
-      return true;
-    }
-  }
-  return false;
+  return FindValue(kRobotLossPolicyNames, text, policy);
 }
-
 const char* ToString(RobotInterface interface) {
-  switch (interface) {
-    case RobotInterface::kHaul:
-      return "haul";
-    case RobotInterface::kRos2:
-      return "ros2";
-  }
-  return "unknown";
+  return NameOf(kRobotInterfaceNames, interface).data();
 }
-
 bool FromString(const std::string& text, RobotInterface* interface) {
-  for (RobotInterface i : {RobotInterface::kHaul, RobotInterface::kRos2}) {
-    if (text == ToString(i)) {
-      *interface = i;
-      return true;
-    }
-  }
-  return false;
+  return FindValue(kRobotInterfaceNames, text, interface);
 }
-
-const char* ToString(PoseSource source) {
-  switch (source) {
-    case PoseSource::kBridge:
-      return "bridge";
-    case PoseSource::kRos2:
-      return "ros2";
-  }
-  return "unknown";
-}
-
+const char* ToString(PoseSource source) { return NameOf(kPoseSourceNames, source).data(); }
 bool FromString(const std::string& text, PoseSource* source) {
-  for (PoseSource p : {PoseSource::kBridge, PoseSource::kRos2}) {
-    if (text == ToString(p)) {
-      *source = p;
-      return true;
-    }
-  }
-  return false;
+  return FindValue(kPoseSourceNames, text, source);
 }
 
 std::string CanonicalCanBus(const std::string& spec) {
@@ -565,30 +506,35 @@ const RobotConfig* TeamConfig::FindRobot(uint32_t id) const {
   return nullptr;
 }
 
+Schema<TeamConfig> TeamSchema() {
+  using T = TeamConfig;
+  Schema<T> s;
+  s.Text("team_name", &T::team_name, "the team's name (participant names, reports)")
+      .Custom("payload", ReadPayload, "section", "{mocap_body}", "",
+              "payload.mocap_body: rigid-body name of the payload in the mocap stream",
+              Need::kRequired)
+      .Section("dds", &T::dds, DdsSchema(), "how every process joins DDS")
+      .Section("mocap", &T::mocap, MocapSchema(), "how haul-mocap-bridge reaches Motive")
+      .List("robots", &T::robots, RobotSchema(), "one entry per robot", Need::kRequired)
+      .Section("planner", &T::planner, PlannerSchema(), "haul-planner", Need::kRequired)
+      .List("obstacles", &T::obstacles, ObstacleSchema(), "discs the payload must avoid");
+  return s;
+}
+
 TeamConfig ParseTeamConfig(const std::string& yaml_text, const std::string& source_name) {
   const YamlNode root = YamlNode::LoadString(yaml_text, source_name);
-  root.ExpectKeys({"team_name", "payload", "dds", "mocap", "robots", "planner", "obstacles"});
   TeamConfig c;
+  TeamSchema().ReadInto(root, &c);
   c.source = source_name;
-  c.team_name = root.StringOr("team_name", c.team_name);
-  const YamlNode payload = root.Child("payload");
-  payload.ExpectKeys({"mocap_body"});
-  c.payload_mocap_body = payload.String("mocap_body");
-  if (root.Has("dds")) c.dds = ParseDds(root.Child("dds"));
+  if (root.Has("mocap")) CheckPorts(root, c.mocap);
   c.dds.profiles_file = ResolveRelativeTo(source_name, c.dds.profiles_file);
   c.dds.security.dir = ResolveRelativeTo(source_name, c.dds.security.dir);
   CheckSecurityFolder(c);
-  if (root.Has("mocap")) c.mocap = ParseMocap(root.Child("mocap"));
-  for (const YamlNode& r : root.Child("robots").Elements()) c.robots.push_back(ParseRobot(r));
-  c.planner = ParsePlanner(root.Child("planner"));
-  if (root.Has("obstacles")) {
-    for (const YamlNode& o : root.Child("obstacles").Elements()) {
-      c.obstacles.push_back(ParseObstacle(o));
-    }
-  }
   Validate(c);
   return c;
 }
+
+std::vector<FieldDoc> TeamConfigFields() { return TeamSchema().Document(); }
 
 TeamConfig LoadTeamConfig(const std::string& file_path) {
   return ParseTeamConfig(ReadConfigFile(file_path), file_path);

@@ -122,6 +122,10 @@ void YamlNode::ExpectSequence() const {
 }
 
 void YamlNode::ExpectKeys(std::initializer_list<const char*> allowed) const {
+  ExpectKeys(std::vector<std::string>(allowed.begin(), allowed.end()));
+}
+
+void YamlNode::ExpectKeys(const std::vector<std::string>& allowed) const {
   ExpectMap();
   std::set<std::string> seen;
   for (const auto& kv : *node_) {
@@ -131,10 +135,10 @@ void YamlNode::ExpectKeys(std::initializer_list<const char*> allowed) const {
           .Fail("duplicate key");
     }
     bool known = false;
-    for (const char* a : allowed) known = known || key == a;
+    for (const std::string& a : allowed) known = known || key == a;
     if (!known) {
       std::string list;
-      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
       YamlNode(std::make_shared<const YAML::Node>(kv.second), source_, ChildPath(key))
           .Fail("unknown key (allowed here: " + list + ")");
     }

@@ -61,6 +61,9 @@ TEST(Flags, ErrorsNameTheFlagAndTheValue) {
             "--domain: expected a whole number in 0..232, got '233'");
   EXPECT_EQ(ErrorOf({"--config", "t", "--domain", "99999999999999999999"}),
             "--domain: expected a whole number in 0..232, got '99999999999999999999'");
+  EXPECT_EQ(ErrorOf({"--config", "t", "--domain", std::string(309, '9')}),
+            "--domain: expected a whole number in 0..232, got '" + std::string(32, '9') +
+                "...' (309 characters)");
   EXPECT_EQ(ErrorOf({"--config", "t", "--max-duration-s", "nan"}),
             "--max-duration-s: expected a number in 0.001..1e+06 s, got 'nan'");
   EXPECT_EQ(ErrorOf({"--config", "t", "--max-duration-s", "1e400"}),

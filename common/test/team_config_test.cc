@@ -115,7 +115,7 @@ TEST(TeamConfig, WrongTypeIsNamed) {
   EXPECT_EQ(ErrorOf(Replace(kGood, "goal: [5, 3, 0]", "goal: [5, 3]")),
             "team.yaml: planner.goal: expected a list of 3 numbers, got a sequence of 2");
   EXPECT_EQ(ErrorOf(Replace(kGood, "{id: 1,", "{id: one,")),
-            "team.yaml: robots[0].id: expected an integer, got one");
+            "team.yaml: robots[0].id: expected an integer in 1..65535, got one");
   EXPECT_EQ(ErrorOf(Replace(kGood, "formation: auto", "formation: later")),
             "team.yaml: robots[1].formation: expected 'auto' or {x_m: .., y_m: ..}, got later");
 }
@@ -138,7 +138,7 @@ TEST(TeamConfig, SharedMocapBodyAndCanNodeAreRejected) {
             "team.yaml: robots[2].can.left_node_id: CAN node id 2 on can0 is already used by "
             "robots[0].can.right_node_id");
   EXPECT_EQ(ErrorOf(Replace(kGood, "left_node_id: 5", "left_node_id: 64")),
-            "team.yaml: robots[2].can.left_node_id: expected a CAN node id in 0..63, got 64");
+            "team.yaml: robots[2].can.left_node_id: expected 0..63, got 64");
 }
 
 TEST(TeamConfig, EmptyAndMissingFilesAreNamed) {
@@ -198,8 +198,7 @@ TEST(TeamConfig, CanProtocolNamesRoundTrip) {
   CanProtocol unused{};
   EXPECT_FALSE(FromString("cia402", &unused));
   EXPECT_EQ(ErrorOf(Replace(kGood, "right_node_id: 2}", "right_node_id: 2, protocol: cia402}")),
-            "team.yaml: robots[0].can.protocol: expected a motor-controller protocol "
-            "(odrive_cansimple), got cia402");
+            "team.yaml: robots[0].can.protocol: expected one of odrive_cansimple, got cia402");
 }
 
 TEST(TeamConfig, InconsistentAgentTimingIsNamed) {
@@ -256,7 +255,7 @@ TEST(TeamConfig, BadMocapValuesAreNamed) {
             "team.yaml: mocap.server_address: expected an IPv4 address (a.b.c.d), got "
             "motive.local");
   EXPECT_EQ(error("data_port: 70000"),
-            "team.yaml: mocap.data_port: expected a UDP port in 1..65535, got 70000");
+            "team.yaml: mocap.data_port: expected 1..65535, got 70000");
   EXPECT_EQ(error("data_port: 1510"),
             "team.yaml: mocap.data_port: expected command_port and data_port to differ, both "
             "are 1510");
@@ -307,7 +306,7 @@ TEST(TeamConfig, BadOnlineLoopValuesAreNamed) {
         Replace(kGood, "planner: {goal: [5, 3, 0]}", "planner: {goal: [5, 3, 0], " + keys + "}"));
   };
   EXPECT_EQ(error("on_robot_loss: retry"),
-            "team.yaml: planner.on_robot_loss: expected stop, replan or wait, got retry");
+            "team.yaml: planner.on_robot_loss: expected one of stop, replan, wait, got retry");
   EXPECT_EQ(error("command_expiry_s: 0.01"),
             "team.yaml: planner.command_expiry_s: expected at least one control period "
             "(0.02 s), got 0.01");
@@ -355,8 +354,7 @@ TEST(TeamConfig, BadRos2SettingsAreNamed) {
     return ErrorOf(Replace(kGood, "{id: 2,", "{id: 2, " + keys + ","));
   };
   EXPECT_EQ(robot2("interface: ros1"),
-            "team.yaml: robots[1].interface: expected haul (a haul-agent) or ros2 (the robot's "
-            "own ROS 2 base driver), got ros1");
+            "team.yaml: robots[1].interface: expected one of haul, ros2, got ros1");
   EXPECT_EQ(robot2("interface: ros2"),
             "team.yaml: robots[1].ros_namespace: required for interface ros2 (the planner "
             "publishes rt/<ros_namespace>/cmd_vel and reads rt/<ros_namespace>/odom), got none");
@@ -372,8 +370,7 @@ TEST(TeamConfig, BadRos2SettingsAreNamed) {
       "team.yaml: robots[2].ros_namespace: ROS 2 namespace 'tb' is already used by "
       "robots[1].ros_namespace");
   EXPECT_EQ(ErrorOf(std::string(kGood) + "mocap: {input: vicon}\n"),
-            "team.yaml: mocap.input: expected bridge (haul-mocap-bridge) or ros2 (PoseStamped "
-            "topics), got vicon");
+            "team.yaml: mocap.input: expected one of bridge, ros2, got vicon");
   EXPECT_EQ(ErrorOf(Replace(kGood, "mocap_body: r3", "mocap_body: robot-3") +
                     "mocap: {input: ros2, ros_namespace: vrpn}\n"),
             "team.yaml: robots[2].mocap_body: expected a ROS 2 name (letters, digits and _, not "

@@ -55,7 +55,7 @@ expect 2 "sim.dt_s: expected 0.0001..1 s, got 1e-12" \
 sed 's|sim: {dt_s: 1e-12}|obstacles: [{x: 1e308, y: 0}]|' "$work/dt.yaml" >"$work/far.yaml"
 expect 2 "obstacles[0].x: expected -1000..1000 m, got 1e+308" \
   "$bin/bench/haul-bench" run --scenario "$work/far.yaml" --quiet
-expect 2 "--steps: expected 1..10000 steps, got 1e+08" \
+expect 2 "--steps: expected a whole number in 1..10000 steps, got '100000000'" \
   "$bin/bench/haul-bench" run --scenario "$src/bench/scenarios/exp1_paper_sim.yaml" \
   --steps 100000000 --quiet
 expect 2 "--robots: expected 1..256 robots, got 1e+06" \
@@ -77,11 +77,11 @@ expect 2 "--bus: expected auto, socketcan:IFACE or unixbus:NAME, got 'bogus:x'" 
 expect 2 "--bin-dir: '/nonexistent' is not a directory" \
   "$bin/bench/haul-launch" --config "$team" --scenario "$plant" --out "$work/o" \
   --bin-dir /nonexistent
-expect 2 "--robot: expected a robot id in 1..65535, got '4294967297'" \
+expect 2 "--robot: expected a whole number in 1..65535, got '4294967297'" \
   "$bin/bench/haul-drill-rogue" --config "$team" --robot 4294967297
-expect 2 "--rate-hz: expected 0.1..10000 Hz, got '1e-300'" \
+expect 2 "--rate-hz: expected a number in 0.1..10000 Hz, got '1e-300'" \
   "$bin/bench/haul-drill-rogue" --config "$team" --robot 1 --rate-hz 1e-300
-expect 2 "--duration-s: expected 0.001..86400 s, got 'inf'" \
+expect 2 "--duration-s: expected a number in 0.001..86400 s, got 'inf'" \
   "$bin/bench/haul-drill-rogue" --config "$team" --robot 1 --duration-s inf
 # Messages: a directory and CR-only line ends are not "empty".
 expect 2 "$work: is a directory, expected a YAML file" \

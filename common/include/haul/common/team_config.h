@@ -8,12 +8,16 @@
 #include <vector>
 
 #include "haul/common/dds.h"
+#include "haul/common/names.h"
+#include "haul/common/schema.h"
 #include "haul/common/se2.h"
 
 namespace haul {
 
 // Motor-controller protocols the agent speaks; names in team.yaml through one table.
 enum class CanProtocol : uint32_t { kOdriveCanSimple = 0 };
+inline constexpr NamedValue<CanProtocol> kCanProtocolNames[] = {
+    {CanProtocol::kOdriveCanSimple, "odrive_cansimple"}};
 const char* ToString(CanProtocol protocol);                       // "odrive_cansimple"
 bool FromString(const std::string& text, CanProtocol* protocol);  // false: no such protocol
 
@@ -21,6 +25,8 @@ bool FromString(const std::string& text, CanProtocol* protocol);  // false: no s
 // through the robot's own ROS 2 base driver (geometry_msgs/Twist on rt/<ros_namespace>/cmd_vel,
 // nav_msgs/Odometry from rt/<ros_namespace>/odom). Names in team.yaml through one table.
 enum class RobotInterface : uint32_t { kHaul = 0, kRos2 = 1 };
+inline constexpr NamedValue<RobotInterface> kRobotInterfaceNames[] = {
+    {RobotInterface::kHaul, "haul"}, {RobotInterface::kRos2, "ros2"}};
 const char* ToString(RobotInterface interface);                       // "haul", "ros2"
 bool FromString(const std::string& text, RobotInterface* interface);  // false: no such interface
 
@@ -28,6 +34,8 @@ bool FromString(const std::string& text, RobotInterface* interface);  // false: 
 // geometry_msgs/PoseStamped topic per rigid body, rt/<mocap.ros_namespace>/<body>/pose (as
 // vrpn_mocap, mocap4r2 and mocap_optitrack publish them). Names in team.yaml: "bridge", "ros2".
 enum class PoseSource : uint32_t { kBridge = 0, kRos2 = 1 };
+inline constexpr NamedValue<PoseSource> kPoseSourceNames[] = {{PoseSource::kBridge, "bridge"},
+                                                              {PoseSource::kRos2, "ros2"}};
 const char* ToString(PoseSource source);
 bool FromString(const std::string& text, PoseSource* source);
 
@@ -93,6 +101,10 @@ struct Obstacle {
 // What haul-planner does when a robot is lost (liveliness, status timeout or a fault bit):
 // stop the team and exit, or stop, drop the robot, re-measure the formation and continue.
 enum class RobotLossPolicy : uint32_t { kStop = 0, kReplan = 1, kWait = 2 };
+inline constexpr NamedValue<RobotLossPolicy> kRobotLossPolicyNames[] = {
+    {RobotLossPolicy::kStop, "stop"},
+    {RobotLossPolicy::kReplan, "replan"},
+    {RobotLossPolicy::kWait, "wait"}};
 const char* ToString(RobotLossPolicy policy);                       // "stop", "replan", "wait"
 bool FromString(const std::string& text, RobotLossPolicy* policy);  // false: no such policy
 
@@ -190,6 +202,9 @@ TeamConfig ParseTeamConfig(const std::string& yaml_text, const std::string& sour
 // Cross-field checks (unique ids, bodies and CAN node ids, sane limits). Throws ConfigError
 // naming `config.source` and the offending key.
 void Validate(const TeamConfig& config);
+
+// The team file's schema as documentation rows (every key, its type, range, default, meaning).
+std::vector<FieldDoc> TeamConfigFields();
 
 // How a process of this team joins DDS: the team's domain, profiles file and participant
 // profile and, when dds.security.enabled, the identity of `role` (dds::kPlannerRole,

@@ -56,6 +56,7 @@ class YamlNode {
   // Throws unless this node is a map whose keys are all in `allowed`; also rejects keys
   // that appear twice.
   void ExpectKeys(std::initializer_list<const char*> allowed) const;
+  void ExpectKeys(const std::vector<std::string>& allowed) const;
   void ExpectMap() const;
   void ExpectSequence() const;
 

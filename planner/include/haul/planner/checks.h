@@ -10,6 +10,8 @@
 #include <string>
 #include <string_view>
 
+#include "haul/common/names.h"
+
 namespace haul::planner {
 
 // Stores `message` in *error (if non-null) and returns false.
@@ -19,30 +21,9 @@ std::string FormatValue(double value);
 bool CheckPositive(const std::string& field, double value, std::string* error);
 bool CheckNonNegative(const std::string& field, double value, std::string* error);
 
-template <typename Enum>
-struct NamedValue {
-  Enum value;
-  const char* name;
-};
-
-template <typename Enum, size_t n>
-std::string_view NameOf(const NamedValue<Enum> (&table)[n], Enum value) {
-  for (const NamedValue<Enum>& row : table) {
-    if (row.value == value) return row.name;
-  }
-  return "?";
-}
-
-// Throws std::invalid_argument("unknown <what> '<name>' (known: ...)").
-template <typename Enum, size_t n>
-Enum ValueOf(const NamedValue<Enum> (&table)[n], std::string_view name, const char* what) {
-  std::string known;
-  for (const NamedValue<Enum>& row : table) {
-    if (name == row.name) return row.value;
-    known += known.empty() ? row.name : std::string(", ") + row.name;
-  }
-  throw std::invalid_argument("unknown " + std::string(what) + " '" + std::string(name) +
-                              "' (known: " + known + ")");
-}
+// The enum name tables are common's (haul/common/names.h).
+using haul::NamedValue;
+using haul::NameOf;
+using haul::ValueOf;
 
 }  // namespace haul::planner

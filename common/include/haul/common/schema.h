@@ -1,0 +1,238 @@
+#pragma once
+// One schema per config file: a table of fields (key, member, type, bound with its unit,
+// default, meaning) that is at once the list of allowed keys, the reader, the defaults (the
+// struct's member initialisers, printed from a default-made T), the bounds check of a config
+// made in code, and the documentation table. A key is spelled once.
+//
+//   Schema<AgentSettings> agent;
+//   agent.Number("control_rate_hz", &AgentSettings::control_rate_hz, bounds::kAgentRateHz,
+//                "motor command rate")
+//       .Bool("lock_memory", &AgentSettings::lock_memory, "mlockall at start");
+//   AgentSettings a = agent.Read(node);        // ConfigError naming the file, key and value
+//   std::string e = agent.CheckBounds(a);      // "control_rate_hz: expected 10..1000 Hz, got 0"
+//
+// Checks between keys stay in each loader's Validate().
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "haul/common/bounds.h"
+#include "haul/common/names.h"
+#include "haul/common/yaml_config.h"
+
+namespace haul {
+
+enum class Need { kOptional, kRequired };
+
+// One row of a schema's documentation table.
+struct FieldDoc {
+  std::string key;       // "robots[].agent.control_rate_hz"
+  std::string type;      // "number", "integer", "bool", "text", "one of", "section", "list"
+  std::string range;     // "10..1000 Hz", "stop, replan, wait"
+  std::string fallback;  // the default ("50"), "required", or "" when none applies
+  std::string doc;
+};
+
+// The documentation rows as a Markdown table.
+std::string MarkdownTable(const std::vector<FieldDoc>& rows);
+
+template <class T>
+class Schema {
+ public:
+  using Reader = std::function<void(const YamlNode& value, T* out)>;
+  // For a T made in code: "" or what is wrong ("expected 10..1000 Hz, got 0"), with the key
+  // path below this field ("" for the field itself).
+  using Checker = std::function<std::string(const T& value, std::string* key)>;
+  using Documenter = std::function<void(const std::string& key, std::vector<FieldDoc>* rows)>;
+
+  // A finite number within `bound`.
+  Schema& Number(const char* key, double T::*m, const Bound& bound, const char* doc,
+                 Need need = Need::kOptional) {
+    Field f = Base(key, need, "number", DescribeBound(bound), ShortNumber(T{}.*m), doc);
+    f.read = [m, bound](const YamlNode& n, T* t) { t->*m = n.AsBounded(bound); };
+    f.check = [m, bound](const T& t, std::string*) { return BoundError(t.*m, bound); };
+    return Add(std::move(f));
+  }
+
+  // A whole number within `bound`, into an integer member of any width.
+  template <class I>
+  Schema& Integer(const char* key, I T::*m, const Bound& bound, const char* doc,
+                  Need need = Need::kOptional) {
+    Field f = Base(key, need, "integer", DescribeBound(bound),
+                   ShortNumber(static_cast<double>(T{}.*m)), doc);
+    f.read = [m, bound](const YamlNode& n, T* t) {
+      t->*m = static_cast<I>(n.AsBoundedInteger(bound));
+    };
+    f.check = [m, bound](const T& t, std::string*) {
+      return BoundError(static_cast<double>(t.*m), bound);
+    };
+    return Add(std::move(f));
+  }
+
+  Schema& Bool(const char* key, bool T::*m, const char* doc) {
+    Field f = Base(key, Need::kOptional, "bool", "true, false", T{}.*m ? "true" : "false", doc);
+    f.read = [m](const YamlNode& n, T* t) { t->*m = n.AsBool(); };
+    return Add(std::move(f));
+  }
+
+  // A non-empty text.
+  Schema& Text(const char* key, std::string T::*m, const char* doc, Need need = Need::kOptional) {
+    Field f = Base(key, need, "text", "", T{}.*m, doc);
+    f.read = [m](const YamlNode& n, T* t) { t->*m = n.AsString(); };
+    return Add(std::move(f));
+  }
+
+  // One of the names of `table`: "expected one of stop, replan, wait, got 'halt'".
+  template <class E, size_t N>
+  Schema& Enum(const char* key, E T::*m, const NamedValue<E> (&table)[N], const char* doc) {
+    Field f = Base(key, Need::kOptional, "one of", KnownNames(table),
+                   std::string(NameOf(table, T{}.*m)), doc);
+    f.read = [m, &table](const YamlNode& n, T* t) {
+      if (!FindValue(table, n.AsString(), &(t->*m))) {
+        n.Fail("expected one of " + KnownNames(table) + ", got " + n.Describe());
+      }
+    };
+    return Add(std::move(f));
+  }
+
+  // A map read by `sub` into a member.
+  template <class U>
+  Schema& Section(const char* key, U T::*m, const Schema<U>& sub, const char* doc,
+                  Need need = Need::kOptional) {
+    auto shared = std::make_shared<const Schema<U>>(sub);
+    Field f = Base(key, need, "section", "", "", doc);
+    f.read = [m, shared](const YamlNode& n, T* t) { shared->ReadInto(n, &(t->*m)); };
+    f.check = [m, shared](const T& t, std::string* at) {
+      std::string below;
+      const std::string error = shared->FirstError(t.*m, &below);
+      *at = "." + below;
+      return error;
+    };
+    f.document = [shared](const std::string& k, std::vector<FieldDoc>* rows) {
+      shared->Document(k + ".", rows);
+    };
+    return Add(std::move(f));
+  }
+
+  // A list of maps, each read by `sub`.
+  template <class U>
+  Schema& List(const char* key, std::vector<U> T::*m, const Schema<U>& sub, const char* doc,
+               Need need = Need::kOptional) {
+    auto shared = std::make_shared<const Schema<U>>(sub);
+    Field f = Base(key, need, "list", "", "", doc);
+    f.read = [m, shared](const YamlNode& n, T* t) {
+      if (n.IsNull()) return;  // "obstacles:" with nothing under it: none
+      for (const YamlNode& e : n.Elements()) (t->*m).push_back(shared->Read(e));
+    };
+    f.check = [m, shared](const T& t, std::string* at) { return ListError(t.*m, *shared, at); };
+    f.document = [shared](const std::string& k, std::vector<FieldDoc>* rows) {
+      shared->Document(k + "[].", rows);
+    };
+    return Add(std::move(f));
+  }
+
+  // Any other value, read by `read`; `range` and `fallback` document it.
+  Schema& Custom(const char* key, Reader read, const char* type, const std::string& range,
+                 const std::string& fallback, const char* doc, Need need = Need::kOptional) {
+    Field f = Base(key, need, type, range, fallback, doc);
+    f.read = std::move(read);
+    return Add(std::move(f));
+  }
+
+  // Reads the map `n` into `out`: refuses unknown and repeated keys, reads every key given,
+  // leaves the others at their value in `out`; a missing required key throws.
+  void ReadInto(const YamlNode& n, T* out) const {
+    n.ExpectKeys(keys_);
+    for (const Field& f : fields_) {
+      if (n.Has(f.key)) {
+        f.read(n.Child(f.key), out);
+      } else if (f.need == Need::kRequired) {
+        n.Child(f.key);  // throws: missing required key
+      }
+    }
+  }
+  T Read(const YamlNode& n) const {
+    T t{};
+    ReadInto(n, &t);
+    return t;
+  }
+
+  // The bounds of every number again, for a T made in code: "" or "key: what" of the first
+  // field out of its bound ("agent.control_rate_hz: expected 10..1000 Hz, got 0").
+  std::string CheckBounds(const T& t) const {
+    std::string key;
+    const std::string error = FirstError(t, &key);
+    return error.empty() ? "" : key + ": " + error;
+  }
+  std::string FirstError(const T& t, std::string* key) const {
+    for (const Field& f : fields_) {
+      std::string below;
+      const std::string error = f.check ? f.check(t, &below) : "";
+      if (!error.empty()) {
+        *key = f.key + below;
+        return error;
+      }
+    }
+    return "";
+  }
+
+  // The documentation rows of every field, keys prefixed with `prefix` ("planner.").
+  void Document(const std::string& prefix, std::vector<FieldDoc>* rows) const {
+    for (const Field& f : fields_) {
+      rows->push_back({prefix + f.key, f.type, f.range, f.fallback, f.doc});
+      if (f.document) f.document(prefix + f.key, rows);
+    }
+  }
+  std::vector<FieldDoc> Document() const {
+    std::vector<FieldDoc> rows;
+    Document("", &rows);
+    return rows;
+  }
+
+ private:
+  struct Field {
+    std::string key;
+    Need need = Need::kOptional;
+    std::string type, range, fallback, doc;
+    Reader read;
+    Checker check;
+    Documenter document;
+  };
+
+  static Field Base(const char* key, Need need, const char* type, const std::string& range,
+                    const std::string& fallback, const char* doc) {
+    Field f;
+    f.key = key;
+    f.need = need;
+    f.type = type;
+    f.range = range;
+    f.fallback = need == Need::kRequired ? "required" : fallback;
+    f.doc = doc;
+    return f;
+  }
+  Schema& Add(Field f) {
+    keys_.push_back(f.key);
+    fields_.push_back(std::move(f));
+    return *this;
+  }
+  template <class U>
+  static std::string ListError(const std::vector<U>& list, const Schema<U>& sub, std::string* at) {
+    for (size_t i = 0; i < list.size(); ++i) {
+      std::string below;
+      const std::string error = sub.FirstError(list[i], &below);
+      if (!error.empty()) {
+        *at = "[" + std::to_string(i) + "]." + below;
+        return error;
+      }
+    }
+    return "";
+  }
+
+  std::vector<std::string> keys_;
+  std::vector<Field> fields_;
+};
+
+}  // namespace haul
