@@ -71,16 +71,6 @@ Flags& Flags::Number(const std::string& name, const std::string& meta, double* o
   }, help);
 }
 
-Flags& Flags::Integer(const std::string& name, const std::string& meta, int* out,
-                      const Bound& bound, const std::string& help) {
-  return Custom(name, meta, [out, bound](const std::string& v) {
-    std::string error;
-    long long whole = 0;
-    if (ParseWhole(v, bound, &whole, &error)) *out = static_cast<int>(whole);
-    return error;
-  }, help);
-}
-
 Flags& Flags::Switch(const std::string& name, bool* out, const std::string& help) {
   return Add({name, "", help, [out](const std::string&) {
                 *out = true;

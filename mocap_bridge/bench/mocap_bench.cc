@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "haul/common/clock.h"
+#include "haul/common/process.h"
 #include "haul/idl/topics.h"
 #include "haul/mocap_bridge/frame_mapper.h"
 #include "haul/mocap_bridge/latency.h"
@@ -189,29 +190,36 @@ void BenchLatency(const haul::TeamConfig& team, double seconds) {
   waitpid(child, nullptr, 0);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Args {
   std::string profiles;
   double seconds = 5.0;
   int port = 27510;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string flag = argv[i], value = argv[i + 1];
-    if (flag == "--profiles") {
-      profiles = value;
-    } else if (flag == "--seconds") {
-      seconds = std::atof(value.c_str());
-    } else if (flag == "--port") {
-      port = std::atoi(value.c_str());
-    } else {
-      std::fprintf(stderr, "haul-mocap-bench: unknown flag '%s'\n", flag.c_str());
-      return 2;
-    }
-  }
-  const haul::TeamConfig team = Team(profiles, 77, static_cast<uint16_t>(port));
-  BenchDecoder({3, 1, 0, 0});
-  BenchDecoder({4, 1, 0, 0});
-  BenchSessionAndMapper(team);
-  BenchLatency(team, seconds);
-  return 0;
+};
+
+constexpr haul::Bound kCommandPort{1.0, 65534.0, ""};  // the data port is the next one
+
+haul::Flags MakeFlags(Args* a) {
+  haul::Flags flags("haul-mocap-bench", "[--profiles FILE] [--seconds S] [--port P]");
+  flags.Text("--profiles", "FILE", &a->profiles, "DDS profiles XML (deploy/dds/haul_profiles.xml)")
+      .Number("--seconds", "S", &a->seconds, haul::bounds::kDurationS,
+              "latency measured this long, after 1 s of warm-up (default 5)")
+      .Integer("--port", "P", &a->port, kCommandPort,
+               "command port on 127.0.0.1, data port P + 1 (default 27510)")
+      .Footer("Prints the figures; asserts nothing. exit: 0 done, 1 failed, 2 bad arguments\n");
+  return flags;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  haul::Flags flags = MakeFlags(&args);
+  return haul::RunMain(flags, argc, argv, [&args](const haul::StopSignal&) {
+    const haul::TeamConfig team = Team(args.profiles, 77, static_cast<uint16_t>(args.port));
+    BenchDecoder({3, 1, 0, 0});
+    BenchDecoder({4, 1, 0, 0});
+    BenchSessionAndMapper(team);
+    BenchLatency(team, args.seconds);
+    return haul::Outcome(haul::kExitOk);
+  });
 }

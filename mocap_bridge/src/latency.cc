@@ -1,16 +1,16 @@
 #include "haul/mocap_bridge/latency.h"
 
-#include <algorithm>
 #include <cstdio>
+
+#include "haul/common/stats.h"
 
 namespace haul::mocap {
 
 int64_t LatencySamples::PercentileNs(double p) const {
   if (samples_.empty()) return 0;
-  std::vector<int64_t> sorted = samples_;
-  const size_t at = std::min(sorted.size() - 1, static_cast<size_t>(p * (sorted.size() - 1) + 0.5));
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(at), sorted.end());
-  return sorted[at];
+  // Exact as doubles: a latency would have to exceed 2^53 ns (104 days) to lose a nanosecond.
+  return static_cast<int64_t>(
+      haul::Quantile(std::vector<double>(samples_.begin(), samples_.end()), p));
 }
 
 std::string LatencySamples::Summary() const {

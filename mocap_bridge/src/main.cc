@@ -2,16 +2,15 @@
 // See --help and mocap_bridge/README.md. Exit status: 0 done (a replay ended, or a signal),
 // 1 runtime failure (socket, file, DDS), 2 bad arguments or configuration.
 
-#include <csignal>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <optional>
 #include <stdexcept>
 #include <string>
 
-#include "cli_number.h"
 #include "haul/common/clock.h"
+#include "haul/common/flags.h"
+#include "haul/common/process.h"
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
 #include "haul/idl/topics.h"
@@ -21,13 +20,8 @@
 
 namespace {
 
-using haul::mocap::NumberOrUsage;
-
-volatile std::sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
-
-constexpr const char* kUsage =
-    "usage: haul-mocap-bridge [--config TEAM.yaml] [--source SOURCE] [options]\n"
+constexpr const char* kSynopsis =
+    "[--config TEAM.yaml] [--source SOURCE] [options]\n"
     "\n"
     "Reads a motion-capture stream and publishes haul/mocap_frame (MocapFrame) on DDS, one body\n"
     "per payload.mocap_body and robots[].mocap_body of the team config, in haul's z-up frame.\n"
@@ -41,79 +35,88 @@ constexpr const char* kUsage =
     "  csv:FILE                replay poses; header\n"
     "                          frame_number,timestamp_s,id,name,x,y,z,qx,qy,qz,qw,error,valid\n"
     "\n"
-    "options:\n"
-    "  --config FILE           team config (required to publish; optional with --decode)\n"
-    "  --source SOURCE         see above\n"
-    "  --decode                print every decoded frame as one JSON line on stdout instead of\n"
-    "                          publishing: {\"frame_number\", \"timestamp_s\", \"bodies\": "
-    "[{\"id\",\n"
-    "                          \"name\", \"x\", \"y\", \"z\", \"qx\", \"qy\", \"qz\", \"qw\", "
-    "\"error\",\n"
-    "                          \"valid\"}]}, values as the mocap system sent them\n"
-    "  --speed X               replay speed: 1 recorded (default), 4 four times faster, 0 as fast\n"
-    "                          as possible\n"
-    "  --natnet-version V      auto (from SERVERINFO; default) or 3.1, 4.1, ... for captures\n"
-    "                          without SERVERINFO (overrides mocap.natnet_version)\n"
-    "  --up-axis y|z           the axis Motive streams as up (overrides mocap.up_axis)\n"
-    "  --command-port P        Motive's command port (overrides mocap.command_port)\n"
-    "  --data-port P           Motive's data port (overrides mocap.data_port)\n"
-    "  --max-frames N          stop after N frames (0: no limit)\n"
-    "  --help                  this text\n";
+    "options:";
 
-[[noreturn]] void Usage(const std::string& error) {
-  if (error.empty()) {
-    std::fputs(kUsage, stdout);
-    std::exit(0);
-  }
-  std::fprintf(stderr, "haul-mocap-bridge: %s\n%s", error.c_str(), kUsage);
-  std::exit(2);
-}
+constexpr haul::Bound kReplaySpeed{0.0, 1000.0, ""};  // 0: as fast as possible
+constexpr haul::Bound kMaxFrames{0.0, 1e12, "frames"};  // 0: no limit
 
 void Log(const std::string& line) { std::fprintf(stderr, "haul-mocap-bridge: %s\n", line.c_str()); }
 
 struct Args {
   std::string config_file;
-  std::optional<std::string> source;
+  std::string source;  // the flags' texts: empty when not given (a flag refuses '')
   bool decode = false;
   double speed = 1.0;
-  std::optional<std::string> natnet_version;
-  std::optional<std::string> up_axis;
+  std::string natnet_version;
+  std::string up_axis;
   std::optional<uint32_t> command_port;
   std::optional<uint32_t> data_port;
   long max_frames = 0;
 };
 
-Args Parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--help" || flag == "-h") Usage("");
-    if (flag == "--decode") {
-      a.decode = true;
-      continue;
-    }
-    const bool known = flag == "--config" || flag == "--source" || flag == "--speed" ||
-                       flag == "--natnet-version" || flag == "--up-axis" ||
-                       flag == "--max-frames" || flag == "--command-port" || flag == "--data-port";
-    if (!known) Usage("unknown flag '" + flag + "'");
-    if (i + 1 >= argc) Usage(flag + ": missing value");
-    const std::string value = argv[++i];
-    if (flag == "--config") a.config_file = value;
-    if (flag == "--source") a.source = value;
-    if (flag == "--speed") a.speed = NumberOrUsage(flag, value, 0.0, 1000.0, Usage);
-    if (flag == "--natnet-version") a.natnet_version = value;
-    if (flag == "--up-axis") a.up_axis = value;
-    if (flag == "--command-port") {
-      a.command_port = static_cast<uint32_t>(NumberOrUsage(flag, value, 1, 65535, Usage));
-    }
-    if (flag == "--data-port") {
-      a.data_port = static_cast<uint32_t>(NumberOrUsage(flag, value, 1, 65535, Usage));
-    }
-    if (flag == "--max-frames")
-      a.max_frames = static_cast<long>(NumberOrUsage(flag, value, 0, 1e12, Usage));
+// A whole number within `bound` into `*out`.
+template <typename Value, typename Out>
+haul::Flags::Reader WholeInto(Out* out, const haul::Bound& bound) {
+  return [out, bound](const std::string& v) {
+    long long whole = 0;
+    std::string error;
+    if (haul::ParseWhole(v, bound, &whole, &error)) *out = static_cast<Value>(whole);
+    return error;
+  };
+}
+
+// A text into `*out` when `check` finds nothing wrong with it (it returns what is wrong).
+haul::Flags::Reader CheckedText(std::string* out, std::string (*check)(const std::string&)) {
+  return [out, check](const std::string& v) {
+    const std::string error = check(v);
+    if (error.empty()) *out = v;
+    return error;
+  };
+}
+
+std::string CheckUpAxis(const std::string& v) {
+  haul::mocap::UpAxis up;
+  return haul::mocap::FromString(v, &up) ? "" : "expected y or z, got '" + v + "'";
+}
+
+std::string CheckNatNetVersion(const std::string& v) {
+  try {
+    haul::mocap::ParseNatNetVersion(v);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
   }
-  if (!a.decode && a.config_file.empty()) Usage("--config is required to publish (or --decode)");
-  return a;
+  return "";
+}
+
+haul::Flags MakeFlags(Args* a) {
+  haul::Flags flags("haul-mocap-bridge", kSynopsis);
+  flags
+      .Text("--config", "FILE", &a->config_file,
+            "team config (required to publish; optional with --decode)")
+      .Text("--source", "SOURCE", &a->source, "see above")
+      .Switch("--decode", &a->decode,
+              "print every decoded frame as one JSON line on stdout instead of\n"
+              "publishing: {\"frame_number\", \"timestamp_s\", \"bodies\": [{\"id\",\n"
+              "\"name\", \"x\", \"y\", \"z\", \"qx\", \"qy\", \"qz\", \"qw\", "
+              "\"error\",\n\"valid\"}]}, values as the mocap system sent them")
+      .Number("--speed", "X", &a->speed, kReplaySpeed,
+              "replay speed: 1 recorded (default), 4 four times faster, 0 as fast\n"
+              "as possible")
+      .Custom("--natnet-version", "V", CheckedText(&a->natnet_version, CheckNatNetVersion),
+              "auto (from SERVERINFO; default) or 3.1, 4.1, ... for captures\n"
+              "without SERVERINFO (overrides mocap.natnet_version)")
+      .Custom("--up-axis", "y|z", CheckedText(&a->up_axis, CheckUpAxis),
+              "the axis Motive streams as up (overrides mocap.up_axis)")
+      .Custom("--command-port", "P", WholeInto<uint32_t>(&a->command_port, haul::bounds::kUdpPort),
+              "Motive's command port (overrides mocap.command_port)")
+      .Custom("--data-port", "P", WholeInto<uint32_t>(&a->data_port, haul::bounds::kUdpPort),
+              "Motive's data port (overrides mocap.data_port)")
+      .Custom("--max-frames", "N", WholeInto<long>(&a->max_frames, kMaxFrames),
+              "stop after N frames (0: no limit)")
+      .Footer(
+          "exit: 0 done (a replay ended, or SIGINT/SIGTERM), 1 runtime failure (socket, file,\n"
+          "DDS), 2 bad arguments or configuration\n");
+  return flags;
 }
 
 // The team config with the command line's overrides applied and checked.
@@ -121,15 +124,8 @@ haul::TeamConfig LoadConfig(const Args& args, haul::mocap::SourceSpec* spec,
                             haul::mocap::UpAxis* up) {
   haul::TeamConfig team;
   if (!args.config_file.empty()) team = haul::LoadTeamConfig(args.config_file);
-  if (args.natnet_version) {
-    try {
-      haul::mocap::ParseNatNetVersion(*args.natnet_version);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("--natnet-version: ") + e.what());
-    }
-    team.mocap.natnet_version = *args.natnet_version;
-  }
-  if (args.up_axis) team.mocap.up_axis = *args.up_axis;
+  if (!args.natnet_version.empty()) team.mocap.natnet_version = args.natnet_version;
+  if (!args.up_axis.empty()) team.mocap.up_axis = args.up_axis;
   if (args.command_port) team.mocap.command_port = *args.command_port;
   if (args.data_port) team.mocap.data_port = *args.data_port;
   if (team.mocap.command_port == team.mocap.data_port) {
@@ -141,7 +137,7 @@ haul::TeamConfig LoadConfig(const Args& args, haul::mocap::SourceSpec* spec,
   if (!haul::mocap::FromString(team.mocap.up_axis, up)) {
     throw std::invalid_argument("--up-axis: expected y or z, got '" + team.mocap.up_axis + "'");
   }
-  *spec = haul::mocap::ParseSourceSpec(args.source.value_or(team.mocap.source));
+  *spec = haul::mocap::ParseSourceSpec(args.source.empty() ? team.mocap.source : args.source);
   return team;
 }
 
@@ -188,12 +184,12 @@ class Publishing {
   long unnamed_frames_ = 0;  // received before the names were known: not published
 };
 
-int Run(const Args& args, const haul::TeamConfig& team, const haul::mocap::SourceSpec& spec,
-        haul::mocap::UpAxis up) {
+void Run(const Args& args, const haul::TeamConfig& team, const haul::mocap::SourceSpec& spec,
+         haul::mocap::UpAxis up, const haul::StopSignal& stop) {
   haul::mocap::SourceOptions options;
   options.mocap = team.mocap;
   options.replay_speed = args.speed;
-  options.stop_requested = [] { return g_stop != 0; };
+  options.stop_requested = [&stop] { return stop.Requested(); };
   options.log = Log;
   std::unique_ptr<haul::mocap::FrameSource> source = haul::mocap::MakeSource(spec, options);
   std::optional<Publishing> publishing;
@@ -202,7 +198,7 @@ int Run(const Args& args, const haul::TeamConfig& team, const haul::mocap::Sourc
 
   using Status = haul::mocap::FrameSource::Status;
   long frames = 0;
-  while (!g_stop && (args.max_frames == 0 || frames < args.max_frames)) {
+  while (!stop.Requested() && (args.max_frames == 0 || frames < args.max_frames)) {
     const Status status = source->Next(0.2);
     if (status == Status::kTimeout) continue;
     if (status != Status::kFrame) break;
@@ -216,28 +212,31 @@ int Run(const Args& args, const haul::TeamConfig& team, const haul::mocap::Sourc
   std::fflush(stdout);
   Log("source: " + source->Stats());
   if (publishing) publishing->Report();
-  return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const Args args = Parse(argc, argv);
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
+// The bridge after its flags were read: the config (its errors, the user's to fix, exit 2), then
+// the stream until it ends or a stop signal comes.
+haul::Outcome Bridge(const Args& args, const haul::StopSignal& stop) {
+  if (!args.decode && args.config_file.empty()) {
+    throw haul::UsageError("--config is required to publish (or --decode)");
+  }
   haul::mocap::SourceSpec spec;
   haul::mocap::UpAxis up = haul::mocap::UpAxis::kY;
   haul::TeamConfig team;
   try {
     team = LoadConfig(args, &spec, &up);
-  } catch (const std::exception& e) {  // ConfigError, invalid_argument: the user's to fix
-    std::fprintf(stderr, "haul-mocap-bridge: %s\n", e.what());
-    return 2;
+  } catch (const std::exception& e) {  // ConfigError, invalid_argument
+    return {haul::kExitUsage, e.what()};
   }
-  try {
-    return Run(args, team, spec, up);
-  } catch (const std::exception& e) {
-    Log(std::string("error: ") + e.what());
-    return 1;
-  }
+  Run(args, team, spec, up, stop);
+  return haul::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  haul::Flags flags = MakeFlags(&args);
+  return haul::RunMain(flags, argc, argv,
+                       [&args](const haul::StopSignal& stop) { return Bridge(args, stop); });
 }

@@ -2,13 +2,11 @@
 // real network path can be tested (and debugged) without Motive. See --help.
 // Exit status: 0 all frames sent, 1 runtime failure or no client came, 2 bad arguments.
 
-#include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
-#include "cli_number.h"
+#include "haul/common/process.h"
 #include "haul/mocap_bridge/natnet_server.h"
 #include "haul/mocap_bridge/pcap_udp.h"
 #include "haul/mocap_bridge/sources.h"
@@ -16,35 +14,8 @@
 
 namespace {
 
-using haul::mocap::NumberOrUsage;
-
-volatile std::sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
-
-constexpr const char* kUsage =
-    "usage: haul-natnet-replay --pcap FILE [options]\n"
-    "\n"
-    "Plays the FRAMEOFDATA packets of a NatNet capture, byte for byte at their recorded pace, to\n"
-    "every client that sends CONNECT to the command port (and to a multicast group if given).\n"
-    "CONNECT is answered with the capture's SERVERINFO, REQUEST_MODELDEF with its MODELDEF.\n"
-    "\n"
-    "options:\n"
-    "  --pcap FILE             the capture (pcap or pcapng)\n"
-    "  --bind ADDR             IPv4 address of the command socket (127.0.0.1)\n"
-    "  --command-port P        command port (1510)\n"
-    "  --data-port P           data port announced in SERVERINFO, multicast port (1511)\n"
-    "  --multicast GROUP       also send to GROUP:data-port\n"
-    "  --speed X               1 recorded pace (default), 0 as fast as possible\n"
-    "  --natnet-version V      for a capture without SERVERINFO (default 4.1)\n"
-    "  --wait-client-s S       wait this long for a client before playing (10; 0 with\n"
-    "                          --multicast)\n";
-
-[[noreturn]] void Usage(const std::string& error) {
-  std::fprintf(error.empty() ? stdout : stderr, "%s%s%s",
-               error.empty() ? "" : "haul-natnet-replay: ",
-               error.empty() ? "" : (error + "\n").c_str(), kUsage);
-  std::exit(error.empty() ? 0 : 2);
-}
+constexpr haul::Bound kReplaySpeed{0.0, 1000.0, ""};  // 0: as fast as possible
+constexpr haul::Bound kWaitClientS{0.0, 3600.0, "s"};
 
 struct Args {
   std::string pcap;
@@ -54,35 +25,34 @@ struct Args {
   double wait_client_s = 10.0;
 };
 
-Args Parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--help" || flag == "-h") Usage("");
-    if (i + 1 >= argc) Usage(flag + ": missing value");
-    const std::string v = argv[++i];
-    if (flag == "--pcap") {
-      a.pcap = v;
-    } else if (flag == "--bind") {
-      a.server.bind_address = v;
-    } else if (flag == "--command-port") {
-      a.server.command_port = static_cast<uint16_t>(NumberOrUsage(flag, v, 1, 65535, Usage));
-    } else if (flag == "--data-port") {
-      a.server.data_port = static_cast<uint16_t>(NumberOrUsage(flag, v, 1, 65535, Usage));
-    } else if (flag == "--multicast") {
-      a.server.multicast_group = v;
-    } else if (flag == "--speed") {
-      a.speed = NumberOrUsage(flag, v, 0, 1000, Usage);
-    } else if (flag == "--natnet-version") {
-      a.natnet_version = v;
-    } else if (flag == "--wait-client-s") {
-      a.wait_client_s = NumberOrUsage(flag, v, 0, 3600, Usage);
-    } else {
-      Usage("unknown flag '" + flag + "'");
-    }
-  }
-  if (a.pcap.empty()) Usage("--pcap is required");
-  return a;
+haul::Flags MakeFlags(Args* a) {
+  haul::Flags flags("haul-natnet-replay",
+                    "--pcap FILE [options]\n"
+                    "\n"
+                    "Plays the FRAMEOFDATA packets of a NatNet capture, byte for byte at their "
+                    "recorded pace, to\n"
+                    "every client that sends CONNECT to the command port (and to a multicast "
+                    "group if given).\n"
+                    "CONNECT is answered with the capture's SERVERINFO, REQUEST_MODELDEF with its "
+                    "MODELDEF.\n"
+                    "\n"
+                    "options:");
+  flags.Text("--pcap", "FILE", &a->pcap, "the capture (pcap or pcapng)")
+      .Require()
+      .Text("--bind", "ADDR", &a->server.bind_address,
+            "IPv4 address of the command socket (127.0.0.1)")
+      .Integer("--command-port", "P", &a->server.command_port, haul::bounds::kUdpPort, "command port (1510)")
+      .Integer("--data-port", "P", &a->server.data_port, haul::bounds::kUdpPort,
+              "data port announced in SERVERINFO, multicast port (1511)")
+      .Text("--multicast", "GROUP", &a->server.multicast_group, "also send to GROUP:data-port")
+      .Number("--speed", "X", &a->speed, kReplaySpeed,
+              "1 recorded pace (default), 0 as fast as possible")
+      .Text("--natnet-version", "V", &a->natnet_version,
+            "for a capture without SERVERINFO (default 4.1)")
+      .Number("--wait-client-s", "S", &a->wait_client_s, kWaitClientS,
+              "wait this long for a client before playing (10; 0 with\n--multicast)")
+      .Footer("exit: 0 all frames sent, 1 runtime failure or no client came, 2 bad arguments\n");
+  return flags;
 }
 
 struct Capture {
@@ -121,7 +91,7 @@ Capture ReadCapture(const std::string& file, const haul::mocap::NatNetVersion& f
   return c;
 }
 
-int Play(const Args& args) {
+haul::Outcome Play(const Args& args, const haul::StopSignal& stop) {
   const Capture capture =
       ReadCapture(args.pcap, haul::mocap::ParseNatNetVersion(args.natnet_version));
   haul::mocap::NatNetServerOptions options = args.server;
@@ -133,16 +103,16 @@ int Play(const Args& args) {
                capture.models.rigid_bodies.size());
   const int64_t wait_until =
       haul::mocap::MonoNowNs() + static_cast<int64_t>(args.wait_client_s * 1e9);
-  while (!g_stop && server.connects() == 0 && haul::mocap::MonoNowNs() < wait_until) {
+  while (!stop.Requested() && server.connects() == 0 && haul::mocap::MonoNowNs() < wait_until) {
     server.Poll(0.05);
   }
   if (server.connects() == 0 && args.server.multicast_group.empty()) {
-    std::fprintf(stderr, "haul-natnet-replay: no client connected within %.1f s\n",
-                 args.wait_client_s);
-    return 1;
+    char why[64];
+    std::snprintf(why, sizeof(why), "no client connected within %.1f s", args.wait_client_s);
+    return {haul::kExitRuntime, why};
   }
   server.Poll(0.2);  // let the client's REQUEST_MODELDEF in before the first frame
-  haul::mocap::ReplayPacer pacer(args.speed, [] { return g_stop != 0; });
+  haul::mocap::ReplayPacer pacer(args.speed, [&stop] { return stop.Requested(); });
   size_t sent = 0;
   for (const haul::mocap::UdpDatagram& d : capture.frames) {
     if (!pacer.WaitFor(d.time_ns)) break;
@@ -152,21 +122,19 @@ int Play(const Args& args) {
   std::fprintf(stderr, "haul-natnet-replay: sent %zu of %zu frames to %zu unicast clients%s\n",
                sent, capture.frames.size(), server.clients(),
                args.server.multicast_group.empty() ? "" : " and the multicast group");
-  return 0;
+  return haul::kExitOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Args args = Parse(argc, argv);
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  try {
-    return Play(args);
-  } catch (const std::invalid_argument& e) {
-    Usage(e.what());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "haul-natnet-replay: error: %s\n", e.what());
-    return 1;
-  }
+  Args args;
+  haul::Flags flags = MakeFlags(&args);
+  return haul::RunMain(flags, argc, argv, [&args](const haul::StopSignal& stop) -> haul::Outcome {
+    try {
+      return Play(args, stop);
+    } catch (const std::invalid_argument& e) {  // --natnet-version, --bind, --multicast
+      throw haul::UsageError(e.what());
+    }
+  });
 }

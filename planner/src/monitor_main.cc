@@ -18,9 +18,7 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <string>
 #include <thread>
@@ -28,6 +26,7 @@
 
 #include "haul/common/clock.h"
 #include "haul/common/dds.h"
+#include "haul/common/process.h"
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
 #include "haul/idl/ros2_messages.h"
@@ -39,73 +38,34 @@ namespace {
 
 namespace msg = haul::msg;
 
-volatile std::sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
-
-constexpr const char* kUsage =
-    "usage: haul-monitor --config FILE [--domain ID] [--rate-hz R] [--frames N | --once] "
-    "[--plain]\n"
-    "  --config FILE  team file (robots, their interfaces and namespaces, DDS profiles)\n"
-    "  --domain ID    DDS domain 0..232 (default: dds.domain_id of the team file)\n"
-    "  --rate-hz R    screen refreshes per second, 0.5..30 (default 4)\n"
-    "  --frames N     stop after N frames\n"
-    "  --once         wait 1 s for data, print one frame, exit\n"
-    "  --plain        no escape codes: each frame as lines, then a blank line\n"
-    "keys: q quits\n";
+constexpr haul::Bound kRefreshRateHz{0.5, 30, "Hz"};
+constexpr haul::Bound kFrames{1, 1e9, "frames"};
 
 struct Args {
   std::string config;
   int domain_id = -1;
   double rate_hz = 4.0;
-  long frames = 0;  // 0: until q
+  int frames = 0;  // 0: until q
   bool once = false;
   bool plain = false;
 };
 
-[[noreturn]] void Usage(const std::string& error) {
-  std::fprintf(stderr, "haul-monitor: %s\n%s", error.c_str(), kUsage);
-  std::exit(2);
-}
-
-double Number(const std::string& flag, const std::string& text, double lo, double hi) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !(v >= lo && v <= hi)) {
-    Usage(flag + ": expected a number in " + std::to_string(lo) + ".." + std::to_string(hi) +
-          ", got '" + text + "'");
-  }
-  return v;
-}
-
-Args Parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--help" || flag == "-h") {
-      std::fputs(kUsage, stdout);
-      std::exit(0);
-    }
-    if (flag == "--once" || flag == "--plain") {
-      (flag == "--once" ? a.once : a.plain) = true;
-      continue;
-    }
-    if (i + 1 >= argc) Usage(flag + ": missing value");
-    const std::string value = argv[++i];
-    if (flag == "--config") {
-      a.config = value;
-    } else if (flag == "--domain") {
-      a.domain_id = static_cast<int>(Number(flag, value, 0, 232));
-    } else if (flag == "--rate-hz") {
-      a.rate_hz = Number(flag, value, 0.5, 30);
-    } else if (flag == "--frames") {
-      a.frames = static_cast<long>(Number(flag, value, 1, 1e9));
-    } else {
-      Usage("unknown flag '" + flag + "'");
-    }
-  }
-  if (a.config.empty()) Usage("--config FILE is required");
-  if (a.once) a.frames = 1;
-  return a;
+haul::Flags MakeFlags(Args* a) {
+  haul::Flags flags("haul-monitor",
+                    "--config FILE [--domain ID] [--rate-hz R] [--frames N | --once] [--plain]");
+  flags
+      .Text("--config", "FILE", &a->config,
+            "team file (robots, their interfaces and namespaces, DDS profiles)")
+      .Require()
+      .Integer("--domain", "ID", &a->domain_id, haul::bounds::kDomainId,
+               "DDS domain 0..232 (default: dds.domain_id of the team file)")
+      .Number("--rate-hz", "R", &a->rate_hz, kRefreshRateHz,
+              "screen refreshes per second, 0.5..30 (default 4)")
+      .Integer("--frames", "N", &a->frames, kFrames, "stop after N frames")
+      .Switch("--once", &a->once, "wait 1 s for data, print one frame, exit")
+      .Switch("--plain", &a->plain, "no escape codes: each frame as lines, then a blank line")
+      .Footer("keys: q quits\nexit: 0 done, 2 usage or team file, 1 DDS failure\n");
+  return flags;
 }
 
 // Keys without Enter and without echo while the monitor runs; restored however it ends.
@@ -242,7 +202,7 @@ class MonitorLinks {
   std::vector<std::unique_ptr<msg::Subscriber<msg::ros2::PoseStamped>>> poses_;
 };
 
-int Run(const Args& args, const haul::TeamConfig& config) {
+haul::Outcome Run(const Args& args, const haul::TeamConfig& config, const haul::StopSignal& stop) {
   haul::dds::ParticipantOptions po = haul::ParticipantOptionsFor(
       config, haul::dds::kMonitorRole, "haul-monitor " + config.team_name);
   if (args.domain_id >= 0) po.domain_id = static_cast<uint32_t>(args.domain_id);
@@ -257,7 +217,7 @@ int Run(const Args& args, const haul::TeamConfig& config) {
   const Screen screen(ansi);
   const auto period = std::chrono::nanoseconds(static_cast<int64_t>(1e9 / args.rate_hz));
   auto next = std::chrono::steady_clock::now();
-  for (long frame = 0; g_stop == 0 && (args.frames == 0 || frame < args.frames); ++frame) {
+  for (int frame = 0; !stop.Requested() && (args.frames == 0 || frame < args.frames); ++frame) {
     screen.Draw(monitor.Render(mono.NowNs(), wall.NowNs()));
     if (args.frames != 0 && frame + 1 >= args.frames) break;
     next += period;
@@ -265,26 +225,21 @@ int Run(const Args& args, const haul::TeamConfig& config) {
         next - std::chrono::steady_clock::now());
     if (keyboard.QuitPressed(std::max<int>(0, static_cast<int>(wait.count())))) break;
   }
-  return 0;
+  return haul::kExitOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Args args = Parse(argc, argv);
-  haul::TeamConfig config;
-  try {
-    config = haul::LoadTeamConfig(args.config);
-  } catch (const haul::ConfigError& e) {
-    std::fprintf(stderr, "haul-monitor: %s\n", e.what());
-    return 2;
-  }
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  try {
-    return Run(args, config);
-  } catch (const haul::dds::DdsError& e) {
-    std::fprintf(stderr, "haul-monitor: DDS: %s\n", e.what());
-  }
-  return 1;
+  Args args;
+  haul::Flags flags = MakeFlags(&args);
+  return haul::RunMain(flags, argc, argv, [&args](const haul::StopSignal& stop) -> haul::Outcome {
+    if (args.once) args.frames = 1;
+    const haul::TeamConfig config = haul::LoadTeamConfig(args.config);
+    try {
+      return Run(args, config, stop);
+    } catch (const haul::dds::DdsError& e) {
+      return {haul::kExitRuntime, std::string("DDS: ") + e.what()};
+    }
+  });
 }

@@ -45,14 +45,13 @@ struct Args {
 };
 
 constexpr haul::Bound kMaxDurationS{0.001, 1e6, "s"};
-constexpr haul::Bound kDomainId{0, 232, ""};
 
 haul::Flags MakeFlags(Args* a) {
   haul::Flags flags("haul-planner", "--config FILE [--max-duration-s S] [--domain ID]");
   flags.Text("--config", "FILE", &a->config, "team file (deploy/config/team.yaml)").Require()
       .Number("--max-duration-s", "S", &a->max_duration_s, kMaxDurationS,
               "stop the team and exit 1 after S seconds (default: no limit)")
-      .Integer("--domain", "ID", &a->domain_id, kDomainId,
+      .Integer("--domain", "ID", &a->domain_id, haul::bounds::kDomainId,
                "DDS domain 0..232 (default: dds.domain_id of the team file)")
       .Footer("exit: 0 goal reached, 3 stopped by a fault, 2 usage/config/formation error, 1 other\n");
   return flags;

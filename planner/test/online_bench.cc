@@ -5,20 +5,39 @@
 //
 //   haul-planner-online-bench [--robots N[,N...]] [--seconds S]   (default 4,16 and 60 s)
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "haul/common/process.h"
+#include "haul/common/stats.h"
 #include "haul/common/team_config.h"
 #include "haul/planner/online.h"
 #include "team_world.h"
 
 namespace {
+
+// Robot i has CAN nodes 2i - 1 and 2i; node ids end at 63.
+constexpr haul::Bound kRingRobots{1, 31, "robots"};
+
+// "4,16": ring sizes, each a whole number within kRingRobots.
+haul::Flags::Reader RingSizes(std::vector<int>* out) {
+  return [out](const std::string& v) -> std::string {
+    out->clear();
+    std::stringstream list(v);
+    for (std::string n; std::getline(list, n, ',');) {
+      long long robots = 0;
+      std::string error;
+      if (!haul::ParseWhole(n, kRingRobots, &robots, &error)) return error;
+      out->push_back(static_cast<int>(robots));
+    }
+    if (out->empty()) return "expected N[,N...], got '" + v + "'";
+    return "";
+  };
+}
 
 std::string RingTeam(int n) {
   std::ostringstream yaml;
@@ -31,11 +50,6 @@ std::string RingTeam(int n) {
   }
   yaml << "planner: {goal: [5.0, 0.0, 0.0], system_radius_m: 1.3}\n";
   return yaml.str();
-}
-
-double Percentile(std::vector<double> v, double fraction) {
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(fraction * (v.size() - 1) + 0.5))];
 }
 
 void Bench(int robots, double seconds) {
@@ -67,10 +81,10 @@ void Bench(int robots, double seconds) {
       "online_bench: %2d robots, %zu ticks (%.0f s at 50 Hz): tick median %.3f ms p99 %.3f ms "
       "max %.3f ms mean %.3f ms -> %.1f %% of one core at 50 Hz; solve median %.3f ms p99 "
       "%.3f ms; payload at (%.2f, %.2f), state %s\n",
-      robots, tick_ms.size(), tick_ms.size() * 0.02, Percentile(tick_ms, 0.5),
-      Percentile(tick_ms, 0.99), Percentile(tick_ms, 1.0), mean, mean / 20.0 * 100.0,
-      solve_ms.empty() ? 0.0 : Percentile(solve_ms, 0.5),
-      solve_ms.empty() ? 0.0 : Percentile(solve_ms, 0.99), p.x_m, p.y_m,
+      robots, tick_ms.size(), tick_ms.size() * 0.02, haul::Quantile(tick_ms, 0.5),
+      haul::Quantile(tick_ms, 0.99), haul::Quantile(tick_ms, 1.0), mean, mean / 20.0 * 100.0,
+      solve_ms.empty() ? 0.0 : haul::Quantile(solve_ms, 0.5),
+      solve_ms.empty() ? 0.0 : haul::Quantile(solve_ms, 0.99), p.x_m, p.y_m,
       haul::planner::ToString(controller.state()));
 }
 
@@ -79,25 +93,12 @@ void Bench(int robots, double seconds) {
 int main(int argc, char** argv) {
   std::vector<int> sizes{4, 16};
   double seconds = 60.0;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string flag = argv[i];
-    if (flag == "--robots") {
-      sizes.clear();
-      std::stringstream list(argv[i + 1]);
-      for (std::string n; std::getline(list, n, ',');) sizes.push_back(std::atoi(n.c_str()));
-    } else if (flag == "--seconds") {
-      seconds = std::atof(argv[i + 1]);
-    } else {
-      std::fprintf(stderr, "usage: haul-planner-online-bench [--robots N[,N...]] [--seconds S]\n");
-      return 2;
-    }
-  }
-  for (int n : sizes) {
-    if (n < 1 || n > 31 || seconds <= 0) {
-      std::fprintf(stderr, "haul-planner-online-bench: robots must be 1..31, seconds > 0\n");
-      return 2;
-    }
-    Bench(n, seconds);
-  }
-  return 0;
+  haul::Flags flags("haul-planner-online-bench", "[--robots N[,N...]] [--seconds S]");
+  flags.Custom("--robots", "N[,N...]", RingSizes(&sizes), "ring sizes, 1..31 robots (default 4,16)")
+      .Number("--seconds", "S", &seconds, haul::bounds::kDurationS,
+              "simulated time per ring at 50 Hz (default 60)");
+  return haul::RunMain(flags, argc, argv, [&](const haul::StopSignal&) {
+    for (int n : sizes) Bench(n, seconds);
+    return haul::Outcome(haul::kExitOk);
+  });
 }

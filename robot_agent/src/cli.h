@@ -5,12 +5,12 @@
 #include <string>
 #include <vector>
 
+#include "haul/common/flags.h"
 #include "haul/common/se2.h"
 
 namespace haul::agent {
 
 struct CliOptions {
-  bool help = false;
   std::string config_file;
   uint32_t robot_id = 0;
   std::string can_bus;     // overrides the robot's can.interface when not empty
@@ -21,11 +21,17 @@ struct CliOptions {
   Twist2 twist;
 };
 
-extern const char* const kUsage;
+// haul-agent's flag table, reading into `options` (which must outlive it); its Usage() is the
+// --help text.
+haul::Flags MakeCliFlags(CliOptions* options);
 
-// Parses argv[1..]. Returns an empty string on success, else the error to print before the
-// usage (exit status 2), naming the flag and the value: "--robot: expected an integer in
-// 1..65535, got 'x'".
-std::string ParseCli(const std::vector<std::string>& args, CliOptions* options);
+// What the table cannot check alone, the flags that go together or exclude each other: throws
+// haul::UsageError ("--dry-run and --twist go together").
+void CheckCli(const CliOptions& options);
+
+// Parses argv[1..] as haul-agent does (MakeCliFlags, then CheckCli). False on --help (nothing
+// is checked then); throws haul::UsageError (exit status 2) naming the flag and the value:
+// "--robot: expected a whole number in 1..65535, got 'x'".
+bool ParseCli(const std::vector<std::string>& args, CliOptions* options);
 
 }  // namespace haul::agent

@@ -85,8 +85,7 @@ int64_t Percentile(std::vector<int64_t> v, double q) {
 // The control loop and its helpers; one per process.
 class Process {
  public:
-  Process(const Loaded& loaded, const volatile std::sig_atomic_t* stop)
-      : loaded_(loaded), stop_(stop) {}
+  Process(const Loaded& loaded, const haul::StopSignal& stop) : loaded_(loaded), stop_(stop) {}
 
   int Run() {
     const RobotConfig& r = loaded_.robot;
@@ -141,7 +140,7 @@ class Process {
       agent_->Start(next_step_ns_);
     }
     int exit_code = 0;
-    while (*stop_ == 0) {
+    while (!stop_.Requested()) {
       if (WaitForStepOrCommand()) StepAndRecord(mono_.NowNs());
       const int64_t now = mono_.NowNs();
       status.Publish(agent_->Status(now));
@@ -209,7 +208,7 @@ class Process {
     std::unique_lock<std::mutex> lock(wake_mutex_);
     for (;;) {
       const int64_t due = next_step_ns_.load();
-      if (*stop_ != 0 || std::exchange(commanded_, false)) return false;
+      if (stop_.Requested() || std::exchange(commanded_, false)) return false;
       if (mono_.NowNs() >= due) return true;
       wake_cv_.wait_until(lock,
                           std::chrono::steady_clock::time_point(std::chrono::nanoseconds(due)));
@@ -311,7 +310,7 @@ class Process {
   }
 
   const Loaded& loaded_;
-  const volatile std::sig_atomic_t* stop_;
+  const haul::StopSignal& stop_;
   MonotonicClock mono_;
   WallClock wall_;
   std::vector<std::pair<uint64_t, int64_t>> trace_;  // guarded by step_mutex_
@@ -333,7 +332,7 @@ class Process {
 
 }  // namespace
 
-int RunAgentProcess(const CliOptions& options, const volatile std::sig_atomic_t* stop) {
+int RunAgentProcess(const CliOptions& options, const haul::StopSignal& stop) {
   Loaded loaded;
   if (!Load(options, &loaded, std::cerr)) return 2;
   try {

@@ -2,15 +2,15 @@
 // The haul-agent process around haul::agent::Agent: team file, bus, DDS, a CAN reader thread,
 // the control loop and systemd notifications.
 
-#include <csignal>
 #include <ostream>
 
 #include "cli.h"
+#include "haul/common/process.h"
 
 namespace haul::agent {
 
-// Runs until `*stop` becomes non-zero (set by a signal handler). Returns the exit status.
-int RunAgentProcess(const CliOptions& options, const volatile std::sig_atomic_t* stop);
+// Runs until `stop` receives SIGINT or SIGTERM. Returns the exit status.
+int RunAgentProcess(const CliOptions& options, const haul::StopSignal& stop);
 
 // --dry-run: prints the steady-state frames for options.twist in candump log format.
 int RunDryRun(const CliOptions& options, std::ostream& out, std::ostream& err);

@@ -17,44 +17,58 @@
 namespace haul::agent {
 namespace {
 
+// The UsageError's message; "" when the command line was read.
 std::string ErrorOf(const std::vector<std::string>& args) {
   CliOptions o;
-  return ParseCli(args, &o);
+  try {
+    ParseCli(args, &o);
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 TEST(AgentCli, ParsesTheRunAndDryRunForms) {
   CliOptions o;
-  ASSERT_EQ(ParseCli({"--config", "t.yaml", "--robot", "3", "--can", "unixbus:sim"}, &o), "");
+  ASSERT_TRUE(ParseCli({"--config", "t.yaml", "--robot", "3", "--can", "unixbus:sim"}, &o));
   EXPECT_EQ(o.config_file, "t.yaml");
   EXPECT_EQ(o.robot_id, 3u);
   EXPECT_EQ(o.can_bus, "unixbus:sim");
   EXPECT_FALSE(o.dry_run);
   EXPECT_EQ(o.trace_file, "");
   CliOptions t;
-  ASSERT_EQ(ParseCli({"--config", "t.yaml", "--robot", "3", "--trace", "/tmp/a.csv"}, &t), "");
+  ASSERT_TRUE(ParseCli({"--config", "t.yaml", "--robot", "3", "--trace", "/tmp/a.csv"}, &t));
   EXPECT_EQ(t.trace_file, "/tmp/a.csv");
-  EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot", "1", "--trace"}), "--trace: missing value");
+  EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot", "1", "--trace"}),
+            "--trace: missing value (FILE)");
   CliOptions d;
-  ASSERT_EQ(
-      ParseCli({"--config", "t.yaml", "--robot", "1", "--dry-run", "--twist", "0.1,-0.5"}, &d), "");
+  ASSERT_TRUE(
+      ParseCli({"--config", "t.yaml", "--robot", "1", "--dry-run", "--twist", "0.1,-0.5"}, &d));
   EXPECT_TRUE(d.dry_run);
   EXPECT_DOUBLE_EQ(d.twist.linear_mps, 0.1);
   EXPECT_DOUBLE_EQ(d.twist.angular_radps, -0.5);
   CliOptions s;
-  ASSERT_EQ(ParseCli({"--config", "t.yaml", "--robot", "2", "--stop-motors"}, &s), "");
+  ASSERT_TRUE(ParseCli({"--config", "t.yaml", "--robot", "2", "--stop-motors"}, &s));
   EXPECT_TRUE(s.stop_motors);
   EXPECT_FALSE(s.dry_run);
   CliOptions h;
-  EXPECT_EQ(ParseCli({"--help"}, &h), "");
-  EXPECT_TRUE(h.help);
+  EXPECT_FALSE(ParseCli({"--help"}, &h));
+  EXPECT_FALSE(ParseCli({"--robot", "x", "-h"}, &h)) << "--help: nothing is checked";
 }
 
 TEST(AgentCli, BadFlagsAndValuesAreNamed) {
   EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot", "1", "--fast"}), "unknown flag '--fast'");
   EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot", "x"}),
-            "--robot: expected an integer in 1..65535, got 'x'");
-  EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot"}), "--robot: missing value");
-  EXPECT_EQ(ErrorOf({"--robot", "1"}), "--config is required");
+            "--robot: expected a whole number in 1..65535, got 'x'");
+  EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot", "65536"}),
+            "--robot: expected a whole number in 1..65535, got '65536'");
+  EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot", "1.5"}),
+            "--robot: expected a whole number in 1..65535, got '1.5'");
+  EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot"}), "--robot: missing value (ID)");
+  EXPECT_EQ(ErrorOf({"--robot", "1"}), "--config FILE is required");
+  EXPECT_EQ(ErrorOf({"--config", "t.yaml"}), "--robot ID is required");
+  EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot", "1", "--can", ""}),
+            "--can: expected BUS, got ''");
   EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot", "1", "--dry-run", "--twist", "0.1"}),
             "--twist: expected V_MPS,W_RADPS (two finite numbers), got '0.1'");
   EXPECT_EQ(ErrorOf({"--config", "t.yaml", "--robot", "1", "--dry-run", "--twist", "nan,0"}),
@@ -66,12 +80,24 @@ TEST(AgentCli, BadFlagsAndValuesAreNamed) {
             "--stop-motors and --dry-run exclude each other");
 }
 
+TEST(AgentCli, UsageListsEveryFlagAndTheExitStatus) {
+  CliOptions o;
+  const std::string usage = MakeCliFlags(&o).Usage();
+  EXPECT_EQ(
+      usage.rfind("usage: haul-agent --config FILE --robot ID [--can BUS] [--trace FILE]\n", 0), 0u)
+      << usage;
+  for (const char* flag : {"--config FILE", "--robot ID", "--can BUS", "--trace FILE", "--dry-run",
+                           "--twist V_MPS,W_RADPS", "--stop-motors", "--help"}) {
+    EXPECT_NE(usage.find(std::string("  ") + flag + " "), std::string::npos) << flag;
+  }
+  EXPECT_NE(usage.find("Exit status: 0 after SIGINT/SIGTERM"), std::string::npos);
+}
+
 CliOptions DryRun(const std::string& twist, uint32_t robot = 1) {
   CliOptions o;
-  EXPECT_EQ(ParseCli({"--config", HAUL_TEAM_FILE, "--robot", std::to_string(robot), "--can", "can0",
-                      "--dry-run", "--twist", twist},
-                     &o),
-            "");
+  EXPECT_TRUE(ParseCli({"--config", HAUL_TEAM_FILE, "--robot", std::to_string(robot), "--can",
+                        "can0", "--dry-run", "--twist", twist},
+                       &o));
   return o;
 }
 
@@ -108,7 +134,7 @@ TEST(AgentDryRun, RefusesARobotThatHasItsOwnRos2Driver) {
                          "     ros_namespace: tb3_3}\n"
                          "planner: {goal: [1, 0, 0]}\n";
   CliOptions o;
-  ASSERT_EQ(ParseCli({"--config", team, "--robot", "3", "--dry-run", "--twist", "0,0"}, &o), "");
+  ASSERT_TRUE(ParseCli({"--config", team, "--robot", "3", "--dry-run", "--twist", "0,0"}, &o));
   std::ostringstream out, err;
   EXPECT_EQ(RunDryRun(o, out, err), 2);
   EXPECT_EQ(err.str(), "haul-agent: --robot 3: robot 3 has interface ros2 in " + team +
@@ -117,10 +143,9 @@ TEST(AgentDryRun, RefusesARobotThatHasItsOwnRos2Driver) {
 
 TEST(AgentDryRun, UnknownBusTransportIsNamedWithTheFlag) {
   CliOptions o;
-  ASSERT_EQ(ParseCli({"--config", HAUL_TEAM_FILE, "--robot", "1", "--can", "udp:x", "--dry-run",
-                      "--twist", "0,0"},
-                     &o),
-            "");
+  ASSERT_TRUE(ParseCli(
+      {"--config", HAUL_TEAM_FILE, "--robot", "1", "--can", "udp:x", "--dry-run", "--twist", "0,0"},
+      &o));
   std::ostringstream out, err;
   EXPECT_EQ(RunDryRun(o, out, err), 2);
   EXPECT_EQ(err.str(),
@@ -136,10 +161,8 @@ TEST(AgentStopMotors, SendsZeroSpeedAndIdleToBothAxesOnTheRobotsBus) {
   setenv("HAUL_UNIXBUS_DIR", dir, 1);
   const std::unique_ptr<can::CanBus> listener = can::OpenCanBus("unixbus:stop");
   CliOptions o;
-  ASSERT_EQ(ParseCli({"--config", HAUL_TEAM_FILE, "--robot", "2", "--can", "unixbus:stop",
-                      "--stop-motors"},
-                     &o),
-            "");
+  ASSERT_TRUE(ParseCli(
+      {"--config", HAUL_TEAM_FILE, "--robot", "2", "--can", "unixbus:stop", "--stop-motors"}, &o));
   // Read while it sends: a unix datagram socket queues only a few frames.
   std::vector<can::CanFrame> heard;
   std::thread reader([&] {

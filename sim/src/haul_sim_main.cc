@@ -10,13 +10,12 @@
 #include <cinttypes>
 #include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <utility>
 
 #include "haul/common/clock.h"
+#include "haul/common/process.h"
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
 #include "haul/mocap_bridge/natnet_encoder.h"
@@ -28,39 +27,17 @@
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
-
-constexpr const char* kUsage =
-    "usage: haul-sim --config TEAM.yaml --scenario SCENARIO.yaml --bus SPEC [options]\n"
+constexpr const char* kSynopsis =
+    "--config TEAM.yaml --scenario SCENARIO.yaml --bus SPEC [options]\n"
     "\n"
     "Plays the team's motor controllers (ODrive CAN Simple, one axis per wheel) on the bus SPEC\n"
     "(socketcan:vcan0, unixbus:NAME), moves the robots and the payload, and serves NatNet mocap\n"
     "frames over UDP as Motive would (unicast to clients that CONNECT, or to a multicast group),\n"
     "in real time until SIGINT/SIGTERM or --duration-s.\n"
     "\n"
-    "options:\n"
-    "  --config FILE              team config (robots, node ids, wheels, mocap bodies)\n"
-    "  --scenario FILE            start poses, obstacles, mocap and motor models, events\n"
-    "  --bus SPEC                 the CAN bus every controller is played on\n"
-    "  --natnet-address ADDR      IPv4 address of the NatNet command socket (127.0.0.1)\n"
-    "  --natnet-command-port P    NatNet command port (1510)\n"
-    "  --natnet-data-port P       data port announced in SERVERINFO, multicast port (1511)\n"
-    "  --natnet-multicast GROUP   stream to GROUP:data-port instead of unicast clients\n"
-    "  --truth FILE.csv           ground truth every 20 ms (poses, wheel speeds as turning)\n"
-    "  --events-log FILE          events applied, axis state changes, watchdog trips, errors\n"
-    "  --mocap-trace FILE.csv     frame_number,send_wall_ns of every NatNet frame sent\n"
-    "  --duration-s S             stop after S seconds (default: run until a signal)\n"
-    "  --seed N                   seed of every random draw (1)\n";
+    "options:";
 
-[[noreturn]] void Usage(const std::string& error) {
-  if (error.empty()) {
-    std::fputs(kUsage, stdout);
-    std::exit(0);
-  }
-  std::fprintf(stderr, "haul-sim: %s\n%s", error.c_str(), kUsage);
-  std::exit(2);
-}
+constexpr haul::Bound kDurationS{0.001, 1e7, "s"};
 
 struct Args {
   std::string config, scenario, bus, truth, events_log, mocap_trace;
@@ -69,90 +46,60 @@ struct Args {
   uint64_t seed = 1;
 };
 
-// A decimal number in [lo, hi]; anything else ends the process with status 2.
-double Number(const std::string& flag, const std::string& text, double lo, double hi) {
-  size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !(v >= lo && v <= hi)) {
-    char range[64];
-    std::snprintf(range, sizeof(range), "[%g, %g]", lo, hi);
-    Usage(flag + ": expected a number in " + range + ", got '" + text + "'");
-  }
-  return v;
-}
-
-uint16_t Port(const std::string& flag, const std::string& text) {
-  const double v = Number(flag, text, 1, 65535);
-  if (v != static_cast<uint16_t>(v)) Usage(flag + ": expected an integer port, got '" + text + "'");
-  return static_cast<uint16_t>(v);
-}
-
-// The flags whose value is kept as text.
-constexpr std::pair<const char*, std::string Args::*> kTextFlags[] = {
-    {"--config", &Args::config},
-    {"--scenario", &Args::scenario},
-    {"--bus", &Args::bus},
-    {"--truth", &Args::truth},
-    {"--events-log", &Args::events_log},
-    {"--mocap-trace", &Args::mocap_trace},
-};
-
-void SetFlag(Args* a, const std::string& flag, const std::string& v) {
-  for (const auto& [name, member] : kTextFlags) {
-    if (flag == name) {
-      a->*member = v;
-      return;
+// Named at once, with status 2, rather than when the bus or the socket is opened.
+haul::Flags::Reader Bus(std::string* out) {
+  return [out](const std::string& v) -> std::string {
+    if (haul::CanonicalCanBus(v).empty()) {
+      return "expected socketcan:IFACE or unixbus:NAME, got '" + v + "'";
     }
-  }
-  if (flag == "--natnet-address") {
-    a->natnet.bind_address = v;
-  } else if (flag == "--natnet-multicast") {
-    a->natnet.multicast_group = v;
-  } else if (flag == "--natnet-command-port") {
-    a->natnet.command_port = Port(flag, v);
-  } else if (flag == "--natnet-data-port") {
-    a->natnet.data_port = Port(flag, v);
-  } else if (flag == "--duration-s") {
-    a->duration_s = Number(flag, v, 0.001, 1e7);
-  } else if (flag == "--seed") {
-    a->seed = static_cast<uint64_t>(Number(flag, v, 0, 9e15));
-  } else {
-    Usage("unknown flag '" + flag + "'");
-  }
+    *out = v;
+    return "";
+  };
 }
 
-Args Parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--help" || flag == "-h") Usage("");
-    if (flag.rfind("--", 0) != 0) Usage("unexpected argument '" + flag + "'");
-    if (i + 1 >= argc) Usage(flag + ": missing value");
-    SetFlag(&a, flag, argv[++i]);
-  }
-  if (a.config.empty()) Usage("--config is required");
-  if (a.scenario.empty()) Usage("--scenario is required");
-  if (a.bus.empty()) Usage("--bus is required");
-  // Named now, with status 2, rather than when the bus or the socket is opened.
-  if (haul::CanonicalCanBus(a.bus).empty()) {
-    Usage("--bus: expected socketcan:IFACE or unixbus:NAME, got '" + a.bus + "'");
-  }
-  uint32_t address = 0;
-  if (!haul::mocap::ParseIpv4(a.natnet.bind_address, &address)) {
-    Usage("--natnet-address: expected an IPv4 address (a.b.c.d), got '" + a.natnet.bind_address +
-          "'");
-  }
-  if (!a.natnet.multicast_group.empty() &&
-      !haul::mocap::ParseIpv4(a.natnet.multicast_group, &address)) {
-    Usage("--natnet-multicast: expected an IPv4 address (a.b.c.d), got '" +
-          a.natnet.multicast_group + "'");
-  }
-  return a;
+// An IPv4 address; "" too when `empty_ok` (no multicast group: unicast).
+haul::Flags::Reader Ipv4(std::string* out, bool empty_ok) {
+  return [out, empty_ok](const std::string& v) -> std::string {
+    uint32_t address = 0;
+    if (!(empty_ok && v.empty()) && !haul::mocap::ParseIpv4(v, &address)) {
+      return "expected an IPv4 address (a.b.c.d), got '" + v + "'";
+    }
+    *out = v;
+    return "";
+  };
+}
+
+haul::Flags MakeFlags(Args* a) {
+  haul::mocap::NatNetServerOptions* n = &a->natnet;
+  haul::Flags flags("haul-sim", kSynopsis);
+  flags.Text("--config", "FILE", &a->config, "team config (robots, node ids, wheels, mocap bodies)")
+      .Require()
+      .Text("--scenario", "FILE", &a->scenario,
+            "start poses, obstacles, mocap and motor models, events")
+      .Require()
+      .Custom("--bus", "SPEC", Bus(&a->bus), "the CAN bus every controller is played on")
+      .Require()
+      .Custom("--natnet-address", "ADDR", Ipv4(&n->bind_address, false),
+              "IPv4 address of the NatNet command socket (127.0.0.1)")
+      .Integer("--natnet-command-port", "P", &n->command_port, haul::bounds::kUdpPort,
+              "NatNet command port (1510)")
+      .Integer("--natnet-data-port", "P", &n->data_port, haul::bounds::kUdpPort,
+              "data port announced in SERVERINFO, multicast port (1511)")
+      .Custom("--natnet-multicast", "GROUP", Ipv4(&n->multicast_group, true),
+              "stream to GROUP:data-port instead of unicast clients")
+      .Text("--truth", "FILE.csv", &a->truth,
+            "ground truth every 20 ms (poses, wheel speeds as turning)")
+      .Text("--events-log", "FILE", &a->events_log,
+            "events applied, axis state changes, watchdog trips, errors")
+      .Text("--mocap-trace", "FILE.csv", &a->mocap_trace,
+            "frame_number,send_wall_ns of every NatNet frame sent")
+      .Number("--duration-s", "S", &a->duration_s, kDurationS,
+              "stop after S seconds (default: run until a signal)")
+      .Integer("--seed", "N", &a->seed, haul::bounds::kSeed, "seed of every random draw (1)")
+      .Footer(
+          "exit: 0 stopped by a signal or --duration-s, 1 runtime failure, 2 bad arguments or "
+          "files\n");
+  return flags;
 }
 
 // An output file, flushed and closed on destruction; none when `path` is empty.
@@ -227,8 +174,10 @@ void PrintPlan(const Args& a, const haul::TeamConfig& team, const haul::sim::Pla
 // The real-time loop: bus in, plant, bus and NatNet out, files.
 class Runner {
  public:
-  Runner(const Args& args, const haul::TeamConfig& team, const haul::sim::PlantScenario& s)
+  Runner(const Args& args, const haul::TeamConfig& team, const haul::sim::PlantScenario& s,
+         const haul::StopSignal& stop)
       : args_(args),
+        stop_(stop),
         plant_(team, s, {args.seed, 0.002}),
         tick_ns_(static_cast<int64_t>(s.tick_s * 1e9 + 0.5)),
         bus_(OpenBus(args.bus, team)),
@@ -244,14 +193,14 @@ class Runner {
     PrintPlan(args, team, s, *bus_);
   }
 
-  int Run() {
+  haul::Outcome Run() {
     const int64_t start_ns = mono_.NowNs();
     // Time 0 on the wall clock, so other processes' logs can be put on the simulator's time.
     files_.events.Line("0.000 start wall_ns=" + std::to_string(wall_.NowNs()));
     files_.events.Flush();  // at once: haul-launch schedules faults on this time
     int64_t next_truth_ns = 0, next_flush_ns = 1000000000;
     const auto end_ns = static_cast<int64_t>(args_.duration_s * 1e9);
-    while (!g_stop) {
+    while (!stop_.Requested()) {
       const int64_t t_ns = mono_.NowNs() - start_ns;
       if (end_ns > 0 && t_ns >= end_ns) break;
       NoteStall(t_ns);
@@ -271,7 +220,8 @@ class Runner {
     }
     files_.Flush();
     Report();
-    return 0;
+    if (!stop_.Requested()) return {haul::kExitOk, "--duration-s reached"};
+    return {haul::kExitOk, stop_.Received() == SIGINT ? "stopped by SIGINT" : "stopped by SIGTERM"};
   }
 
  private:
@@ -282,7 +232,7 @@ class Runner {
   void WaitForNextTick(int64_t start_ns, int64_t tick_at_ns) {
     for (;;) {
       const int64_t left_ns = tick_at_ns - mono_.NowNs();
-      if (left_ns <= 0 || g_stop) return;
+      if (left_ns <= 0 || stop_.Requested()) return;
       const int left_ms = static_cast<int>(left_ns / 1000000);
       haul::can::CanFrame f;
       if (left_ms == 0) break;
@@ -295,10 +245,11 @@ class Runner {
     }
     SleepUntil(tick_at_ns);
   }
-  static void SleepUntil(int64_t mono_ns) {
+  void SleepUntil(int64_t mono_ns) const {
     const timespec at{static_cast<time_t>(mono_ns / 1000000000),
                       static_cast<long>(mono_ns % 1000000000)};
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR && !g_stop) {
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR &&
+           !stop_.Requested()) {
     }
   }
 
@@ -352,6 +303,7 @@ class Runner {
   }
 
   const Args& args_;
+  const haul::StopSignal& stop_;
   haul::MonotonicClock mono_;
   haul::WallClock wall_;
   haul::sim::Plant plant_;
@@ -370,23 +322,12 @@ class Runner {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Args args = Parse(argc, argv);
-  haul::TeamConfig team;
-  haul::sim::PlantScenario scenario;
-  try {
-    team = haul::LoadTeamConfig(args.config);
-    scenario = haul::sim::LoadPlantScenario(args.scenario, team);
-  } catch (const haul::ConfigError& e) {
-    std::fprintf(stderr, "haul-sim: %s\n", e.what());
-    return 2;
-  }
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  try {
-    Runner runner(args, team, scenario);
+  Args args;
+  haul::Flags flags = MakeFlags(&args);
+  return haul::RunMain(flags, argc, argv, [&args](const haul::StopSignal& stop) {
+    const haul::TeamConfig team = haul::LoadTeamConfig(args.config);
+    const haul::sim::PlantScenario scenario = haul::sim::LoadPlantScenario(args.scenario, team);
+    Runner runner(args, team, scenario, stop);
     return runner.Run();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "haul-sim: error: %s\n", e.what());
-    return 1;
-  }
+  });
 }

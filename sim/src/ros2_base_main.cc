@@ -12,13 +12,12 @@
 
 #include <algorithm>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <string>
 
 #include "haul/common/clock.h"
+#include "haul/common/process.h"
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
 #include "haul/idl/cyclone_ros2.h"
@@ -28,63 +27,31 @@
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
-
-constexpr const char* kUsage =
-    "usage: haul-ros2-base --config TEAM.yaml --robot ID [--can SPEC] [--domain ID]\n"
-    "  --config FILE  team file; the robot must have interface ros2 and a ros_namespace\n"
-    "  --robot ID     which robot of the team file to play\n"
-    "  --can SPEC     its CAN bus (default: its can.interface): socketcan:IFACE, unixbus:NAME\n"
-    "  --domain ID    DDS domain = ROS_DOMAIN_ID (default: dds.domain_id of the team file)\n";
 
 struct Args {
   std::string config;
-  uint32_t robot_id = 0;
+  int robot_id = 0;
   std::string can;
   int domain_id = -1;
 };
 
-[[noreturn]] void Usage(const std::string& error) {
-  std::fprintf(stderr, "haul-ros2-base: %s\n%s", error.c_str(), kUsage);
-  std::exit(2);
-}
-
-long Integer(const std::string& flag, const std::string& text, long lo, long hi) {
-  char* end = nullptr;
-  const long v = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || v < lo || v > hi) {
-    Usage(flag + ": expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) +
-          ", got '" + text + "'");
-  }
-  return v;
-}
-
-Args Parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--help" || flag == "-h") {
-      std::fputs(kUsage, stdout);
-      std::exit(0);
-    }
-    if (i + 1 >= argc) Usage(flag + ": missing value");
-    const std::string value = argv[++i];
-    if (flag == "--config") {
-      a.config = value;
-    } else if (flag == "--robot") {
-      a.robot_id = static_cast<uint32_t>(Integer(flag, value, 1, 65535));
-    } else if (flag == "--can") {
-      a.can = value;
-    } else if (flag == "--domain") {
-      a.domain_id = static_cast<int>(Integer(flag, value, 0, 232));
-    } else {
-      Usage("unknown flag '" + flag + "'");
-    }
-  }
-  if (a.config.empty()) Usage("--config FILE is required");
-  if (a.robot_id == 0) Usage("--robot ID is required");
-  return a;
+haul::Flags MakeFlags(Args* a) {
+  haul::Flags flags("haul-ros2-base", "--config TEAM.yaml --robot ID [--can SPEC] [--domain ID]");
+  flags
+      .Text("--config", "FILE", &a->config,
+            "team file; the robot must have interface ros2 and a ros_namespace")
+      .Require()
+      .Integer("--robot", "ID", &a->robot_id, haul::bounds::kRobotId,
+               "which robot of the team file to play")
+      .Require()
+      .Text("--can", "SPEC", &a->can,
+            "its CAN bus (default: its can.interface): socketcan:IFACE, unixbus:NAME")
+      .Integer("--domain", "ID", &a->domain_id, haul::bounds::kDomainId,
+               "DDS domain = ROS_DOMAIN_ID (default: dds.domain_id of the team file)")
+      .Footer(
+          "exit: 0 stopped by SIGINT/SIGTERM, 1 runtime failure (DDS, CAN, controllers not\n"
+          "enabled within agent.start_timeout_s), 2 bad arguments or team file\n");
+  return flags;
 }
 
 void Say(uint32_t id, const std::string& line) {
@@ -94,10 +61,11 @@ void Say(uint32_t id, const std::string& line) {
 
 class Process {
  public:
-  Process(const haul::TeamConfig& team, const haul::RobotConfig& robot, const Args& args)
-      : team_(team), robot_(robot), args_(args) {}
+  Process(const haul::TeamConfig& team, const haul::RobotConfig& robot, const Args& args,
+          const haul::StopSignal& stop)
+      : team_(team), robot_(robot), args_(args), stop_(stop) {}
 
-  int Run() {
+  haul::Outcome Run() {
     const std::string bus_spec = args_.can.empty() ? robot_.can.interface : args_.can;
     haul::can::CanBusOptions bus_options;
     bus_options.filters = haul::sim::Ros2Base::ReceiveFilters(robot_);
@@ -117,11 +85,11 @@ class Process {
                        odom_topic + " out (" + ToString(haul::cyclone::Ros2Qos::kDefault) +
                        "); CAN " + bus_spec + ", nodes " + std::to_string(robot_.can.left_node_id) +
                        " (left) / " + std::to_string(robot_.can.right_node_id) + " (right)");
-    const int code = Loop(cmd_vel, odom);
+    const haul::Outcome outcome = Loop(cmd_vel, odom);
     const haul::sim::Ros2BaseCounters c = base_->counters();
     Say(robot_.id, "cmd_vel: " + std::to_string(c.twists) + " used, " + std::to_string(c.clamped) +
                        " clamped, " + std::to_string(c.rejected) + " dropped");
-    return code;
+    return outcome;
   }
 
  private:
@@ -130,14 +98,14 @@ class Process {
   // thread, every few ms and always just before a step, so a base that the host did not
   // schedule for a while reads the heartbeats that queued meanwhile before it judges a
   // controller silent.
-  int Loop(haul::cyclone::Reader<haul::msg::ros2::Twist>& cmd_vel,
-           haul::cyclone::Writer<haul::msg::ros2::Odometry>& odom) {
+  haul::Outcome Loop(haul::cyclone::Reader<haul::msg::ros2::Twist>& cmd_vel,
+                     haul::cyclone::Writer<haul::msg::ros2::Odometry>& odom) {
     constexpr int64_t kBusPollNs = 5000000;
     const int64_t period_ns = static_cast<int64_t>(1e9 / robot_.agent.control_rate_hz);
     base_->Start(mono_.NowNs());
     bool announced = false;
     int64_t due_ns = mono_.NowNs();
-    while (g_stop == 0) {
+    while (!stop_.Requested()) {
       const bool data = cmd_vel.WaitForData(std::min(due_ns - mono_.NowNs(), kBusPollNs));
       ReadBus();
       const int64_t now = mono_.NowNs();
@@ -156,12 +124,12 @@ class Process {
       if (!base_->start_error().empty()) {
         Say(robot_.id, "start failed: " + base_->start_error());
         base_->Stop(mono_.NowNs());
-        return 1;
+        return {haul::kExitRuntime, "start failed: " + base_->start_error()};
       }
     }
     base_->Stop(mono_.NowNs());
     for (const std::string& line : base_->TakeLog()) Say(robot_.id, line);
-    return 0;
+    return haul::kExitOk;
   }
 
   // Every frame queued on the bus, without waiting.
@@ -185,6 +153,7 @@ class Process {
   const haul::TeamConfig& team_;
   const haul::RobotConfig& robot_;
   const Args& args_;
+  const haul::StopSignal& stop_;
   haul::MonotonicClock mono_;
   haul::WallClock wall_;
   std::unique_ptr<haul::can::CanBus> bus_;
@@ -192,31 +161,27 @@ class Process {
   int64_t last_bus_error_ns_ = -2000000000;
 };
 
+// The robot of --robot, which must be one with interface ros2.
+const haul::RobotConfig& Ros2Robot(const haul::TeamConfig& team, const Args& args) {
+  const std::string robot = "--robot " + std::to_string(args.robot_id);
+  const haul::RobotConfig* r = team.FindRobot(static_cast<uint32_t>(args.robot_id));
+  if (r == nullptr) throw haul::UsageError(robot + ": not in " + args.config);
+  if (r->interface != haul::RobotInterface::kRos2) {
+    throw haul::UsageError(robot + ": has interface haul in " + args.config +
+                           " (haul-agent drives it), expected ros2");
+  }
+  return *r;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Args args = Parse(argc, argv);
-  haul::TeamConfig team;
-  try {
-    team = haul::LoadTeamConfig(args.config);
-  } catch (const haul::ConfigError& e) {
-    std::fprintf(stderr, "haul-ros2-base: %s\n", e.what());
-    return 2;
-  }
-  const haul::RobotConfig* robot = team.FindRobot(args.robot_id);
-  if (robot == nullptr)
-    Usage("--robot " + std::to_string(args.robot_id) + ": not in " + args.config);
-  if (robot->interface != haul::RobotInterface::kRos2) {
-    Usage("--robot " + std::to_string(args.robot_id) + ": has interface haul in " + args.config +
-          " (haul-agent drives it), expected ros2");
-  }
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  try {
-    Process process(team, *robot, args);
+  Args args;
+  haul::Flags flags = MakeFlags(&args);
+  // CanError, CycloneError, a bad node id: exit 1.
+  return haul::RunMain(flags, argc, argv, [&args](const haul::StopSignal& stop) {
+    const haul::TeamConfig team = haul::LoadTeamConfig(args.config);
+    Process process(team, Ros2Robot(team, args), args, stop);
     return process.Run();
-  } catch (const std::exception& e) {  // CanError, CycloneError, a bad node id
-    std::fprintf(stderr, "haul-ros2-base: %s\n", e.what());
-    return 1;
-  }
+  });
 }

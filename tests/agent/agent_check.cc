@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "haul/common/clock.h"
+#include "haul/common/process.h"
 #include "haul/common/team_config.h"
 #include "haul/idl/topics.h"
 #include "haul/robot_agent/can_bus.h"
@@ -94,8 +95,9 @@ class Peer {
 
 class Check {
  public:
-  Check(const Args& args, const haul::TeamConfig& team, const haul::RobotConfig& robot)
-      : args_(args), team_(team), robot_(robot) {}
+  Check(const Args& args, const haul::TeamConfig& team, const haul::RobotConfig& robot,
+        const haul::StopSignal& stop)
+      : args_(args), team_(team), robot_(robot), stop_(stop) {}
 
   int Run() {
     auto bus = haul::can::OpenCanBus(args_.can);
@@ -158,15 +160,15 @@ class Check {
     return rc == 0;
   }
 
-  // Polls `done` every 5 ms until it holds or `timeout_s` passes; meanwhile publishes a command
-  // every 20 ms when `twist` is given.
+  // Polls `done` every 5 ms until it holds, `timeout_s` passes or a stop signal comes; meanwhile
+  // publishes a command every 20 ms when `twist` is given.
   bool WaitFor(double timeout_s, const std::function<bool()>& done,
                const haul::Twist2* twist = nullptr, double nan_at_s = -1.0) {
     const int64_t end = mono_.NowNs() + static_cast<int64_t>(timeout_s * 1e9);
     int64_t next_command = 0;
     const int64_t start = mono_.NowNs();
     bool nan_sent = false;
-    while (mono_.NowNs() < end) {
+    while (mono_.NowNs() < end && !stop_.Requested()) {
       if (done()) return true;
       if (twist != nullptr && mono_.NowNs() >= next_command) {
         haul::Twist2 t = *twist;
@@ -427,6 +429,7 @@ class Check {
   const Args& args_;
   const haul::TeamConfig& team_;
   const haul::RobotConfig& robot_;
+  const haul::StopSignal& stop_;
   haul::MonotonicClock mono_;
   haul::WallClock wall_;
   Peer* peer_ = nullptr;
@@ -441,29 +444,48 @@ class Check {
   int failures_ = 0;
 };
 
+constexpr const char* kOperands = "AGENT CONFIG ROBOT_ID BUS AGENT_LOG";
+
+// The five positional arguments.
+Args ReadArgs(const std::vector<std::string>& operands) {
+  if (operands.size() != 5) {
+    throw haul::UsageError(std::string("expected ") + kOperands + ", got " +
+                           std::to_string(operands.size()) + " arguments");
+  }
+  long long robot = 0;
+  std::string error;
+  if (!haul::ParseWhole(operands[2], haul::bounds::kRobotId, &robot, &error)) {
+    throw haul::UsageError("ROBOT_ID: " + error);
+  }
+  return {operands[0], operands[1], operands[3], operands[4], static_cast<uint32_t>(robot)};
+}
+
+haul::Outcome RunCheck(const std::vector<std::string>& operands, const haul::StopSignal& stop) {
+  const Args args = ReadArgs(operands);
+  std::signal(SIGALRM, OnAlarm);
+  alarm(60);  // the bound: SIGALRM ends a hung run, agent included
+  const haul::TeamConfig team = haul::LoadTeamConfig(args.config);
+  const haul::RobotConfig* robot = team.FindRobot(args.robot);
+  if (robot == nullptr) {
+    return {haul::kExitUsage, "no robot " + std::to_string(args.robot) + " in " + args.config};
+  }
+  Check check(args, team, *robot, stop);
+  return check.Run();
+}
+
 }  // namespace
 
 // Positional arguments: the tool is run by agent_behaviour_test.sh only.
 int main(int argc, char** argv) {
-  if (argc != 6 || std::atoi(argv[3]) <= 0) {
-    std::fprintf(stderr, "usage: haul-agent-check AGENT CONFIG ROBOT_ID BUS AGENT_LOG\n");
-    return 2;
-  }
-  const Args args{argv[1], argv[2], argv[4], argv[5], static_cast<uint32_t>(std::atoi(argv[3]))};
-  std::signal(SIGALRM, OnAlarm);
-  alarm(60);  // the bound: SIGALRM ends a hung run, agent included
-  try {
-    const haul::TeamConfig team = haul::LoadTeamConfig(args.config);
-    const haul::RobotConfig* robot = team.FindRobot(args.robot);
-    if (robot == nullptr) {
-      std::fprintf(stderr, "haul-agent-check: no robot %u in %s\n", args.robot,
-                   args.config.c_str());
-      return 2;
-    }
-    Check check(args, team, *robot);
-    return check.Run();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "haul-agent-check: %s\n", e.what());
-    return 1;
-  }
+  std::vector<std::string> operands;
+  haul::Flags flags("haul-agent-check", kOperands);
+  flags.Operands(kOperands, &operands)
+      .Footer(
+          "Starts haul-agent AGENT with the team file CONFIG as robot ROBOT_ID on BUS (its output\n"
+          "in AGENT_LOG) and checks what it does; one PASS or FAIL line per check.\n"
+          "exit: 0 every check passed, 1 a check failed, 2 bad arguments or team file, 3 the 60 s\n"
+          "bound ran out\n");
+  return haul::RunMain(flags, argc, argv, [&operands](const haul::StopSignal& stop) {
+    return RunCheck(operands, stop);
+  });
 }

@@ -11,32 +11,59 @@
 // prints "peer: done" and exits 0; 2 on bad arguments, 1 when the bus cannot be opened.
 
 #include <chrono>
-#include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "haul/common/clock.h"
+#include "haul/common/process.h"
 #include "haul/robot_agent/can_bus.h"
 #include "haul/robot_agent/odrive_axis_sim.h"
 #include "haul/robot_agent/odrive_can_simple.h"
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
-
 namespace od = haul::can::odrive;
 
-[[noreturn]] void Usage(const std::string& error) {
-  std::fprintf(stderr,
-               "haul-odrive-peer: %s\nusage: haul-odrive-peer --bus BUS --nodes L,R "
-               "[--seconds S]\n",
-               error.c_str());
-  std::exit(2);
+
+struct Args {
+  std::string bus_spec;
+  std::vector<od::AxisSimOptions> axes;
+  double seconds = 60.0;
+};
+
+// "1,2": one axis per node id.
+std::string ReadNodes(const std::string& value, std::vector<od::AxisSimOptions>* axes) {
+  const std::string want =
+      "expected node ids L,R in " + haul::DescribeBound(haul::bounds::kCanNodeId) + ", got '" + value + "'";
+  std::stringstream ids(value);
+  for (std::string id; std::getline(ids, id, ',');) {
+    long long node = 0;
+    std::string error;
+    if (!haul::ParseWhole(id, haul::bounds::kCanNodeId, &node, &error)) return want;
+    od::AxisSimOptions o;
+    o.node_id = static_cast<uint32_t>(node);
+    axes->push_back(o);
+  }
+  return axes->empty() ? want : "";
+}
+
+haul::Flags MakeFlags(Args* a) {
+  haul::Flags flags("haul-odrive-peer", "--bus BUS --nodes L,R [--seconds S]");
+  flags.Text("--bus", "BUS", &a->bus_spec, "CAN bus: IFACE, socketcan:IFACE or unixbus:NAME")
+      .Require()
+      .Custom(
+          "--nodes", "L,R", [a](const std::string& v) { return ReadNodes(v, &a->axes); },
+          "the axes' CAN node ids")
+      .Require()
+      .Number("--seconds", "S", &a->seconds, haul::bounds::kDurationS,
+              "run this long at most (default 60)")
+      .Footer(
+          "exit: 0 done (S seconds or SIGINT/SIGTERM), 1 the bus cannot be opened, 2 bad "
+          "arguments\n");
+  return flags;
 }
 
 void Report(const haul::Clock& wall, const haul::can::CanFrame& f) {
@@ -54,49 +81,29 @@ void Report(const haul::Clock& wall, const haul::can::CanFrame& f) {
   std::fflush(stdout);
 }
 
+// The axes on the bus until `stop` or args.seconds.
+void Play(const Args& args, const haul::StopSignal& stop) {
+  auto bus = haul::can::OpenCanBus(args.bus_spec);
+  const haul::MonotonicClock mono;
+  const haul::WallClock wall;
+  od::AxisSimPeer peer(*bus, mono, args.axes,
+                       [&wall](int64_t, const haul::can::CanFrame& f) { Report(wall, f); });
+  std::printf("peer: %zu axes on %s\n", args.axes.size(), args.bus_spec.c_str());
+  std::fflush(stdout);
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(args.seconds);
+  while (!stop.Requested() && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string bus_spec;
-  std::vector<od::AxisSimOptions> axes;
-  double seconds = 60.0;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string flag = argv[i], value = argv[i + 1];
-    if (flag == "--bus") {
-      bus_spec = value;
-    } else if (flag == "--nodes") {
-      std::stringstream ids(value);
-      for (std::string id; std::getline(ids, id, ',');) {
-        od::AxisSimOptions o;
-        o.node_id = static_cast<uint32_t>(std::atoi(id.c_str()));
-        axes.push_back(o);
-      }
-    } else if (flag == "--seconds") {
-      seconds = std::atof(value.c_str());
-    } else {
-      Usage("unknown flag '" + flag + "'");
-    }
-  }
-  if (argc % 2 == 0) Usage("every flag takes a value");
-  if (bus_spec.empty() || axes.empty() || !(seconds > 0)) Usage("--bus and --nodes are required");
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  try {
-    auto bus = haul::can::OpenCanBus(bus_spec);
-    const haul::MonotonicClock mono;
-    const haul::WallClock wall;
-    od::AxisSimPeer peer(*bus, mono, axes,
-                         [&wall](int64_t, const haul::can::CanFrame& f) { Report(wall, f); });
-    std::printf("peer: %zu axes on %s\n", axes.size(), bus_spec.c_str());
-    std::fflush(stdout);
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    while (g_stop == 0 && std::chrono::steady_clock::now() < end) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "haul-odrive-peer: %s\n", e.what());
-    return 1;
-  }
-  std::printf("peer: done\n");
-  return 0;
+  Args args;
+  haul::Flags flags = MakeFlags(&args);
+  return haul::RunMain(flags, argc, argv, [&args](const haul::StopSignal& stop) {
+    Play(args, stop);
+    std::printf("peer: done\n");
+    return haul::Outcome(haul::kExitOk);
+  });
 }

@@ -27,9 +27,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -39,14 +37,15 @@
 #include <thread>
 #include <vector>
 
+#include "haul/common/bounds.h"
 #include "haul/common/clock.h"
+#include "haul/common/flags.h"
+#include "haul/common/process.h"
+#include "haul/common/stats.h"
 #include "haul/idl/topics.h"
 #include "lib/children.h"
 
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
 
 struct Kind {
   const char* name;  // the QoS profile's stem: <name>_writer, <name>_reader
@@ -62,7 +61,7 @@ struct Args {
   int incarnation = 0;
   std::string profiles;
   std::string participant_profile = "haul_participant";
-  uint32_t domain_id = 0;
+  int domain_id = 0;
   int peers = 8;
   int restarts = 20;
   int victim = 0;
@@ -71,70 +70,46 @@ struct Args {
   double limit_s = 10.0;
 };
 
-[[noreturn]] void Usage(const std::string& error) {
-  std::fprintf(
-      stderr,
-      "haul-dds-rematch: %s\n"
-      "usage: haul-dds-rematch --profiles FILE [--participant-profile NAME] [--domain ID]\n"
-      "         [--peers N (8)] [--restarts R (20)] [--victim K (0)]\n"
-      "         [--restart-delay-s S (1)] [--max-s S (1)] [--limit-s S (10)]\n",
-      error.c_str());
-  std::exit(2);
+constexpr haul::Bound kIncarnation{0, 1000000, ""};
+constexpr haul::Bound kPeers{2, 32, "peers"};
+constexpr haul::Bound kRestarts{1, 1000, "restarts"};
+constexpr haul::Bound kVictim{0, 31, ""};
+constexpr haul::Bound kMaxS{0.01, 60, "s"};
+constexpr haul::Bound kLimitS{0.1, 600, "s"};
+
+haul::Flags MakeFlags(Args* a) {
+  haul::Flags flags("haul-dds-rematch",
+                    "--profiles FILE [--participant-profile NAME] [--domain ID] [--peers N]\n"
+                    "                        [--restarts R] [--victim K] [--restart-delay-s S]\n"
+                    "                        [--max-s S] [--limit-s S]\n"
+                    "       haul-dds-rematch --peer NAME --incarnation K --profiles FILE ...   "
+                    "(started by the above)");
+  flags.Text("--profiles", "FILE", &a->profiles, "Fast DDS XML profiles file")
+      .Require()
+      .Text("--participant-profile", "NAME", &a->participant_profile,
+            "participant profile of the profiles file (default haul_participant)")
+      .Integer("--domain", "ID", &a->domain_id, haul::bounds::kDomainId, "DDS domain (default 0)")
+      .Integer("--peers", "N", &a->peers, kPeers, "peer processes (default 8)")
+      .Integer("--restarts", "R", &a->restarts, kRestarts, "restarts of the victim (default 20)")
+      .Integer("--victim", "K", &a->victim, kVictim,
+               "the peer SIGKILLed and restarted, below --peers (default 0)")
+      .Number("--restart-delay-s", "S", &a->restart_delay_s, haul::bounds::kShortTimeS,
+              "from the kill to the restart (default 1: systemd's RestartSec=1)")
+      .Number("--max-s", "S", &a->max_s, kMaxS,
+              "pass: re-matched within S of the participant being up (default 1)")
+      .Number("--limit-s", "S", &a->limit_s, kLimitS,
+              "miss: not re-matched after S, at least --max-s (default 10)")
+      .Text("--peer", "NAME", &a->peer, "run as the peer NAME (the driver starts them)")
+      .Integer("--incarnation", "K", &a->incarnation, kIncarnation,
+               "the peer's incarnation: its restarts so far (default 0)")
+      .Footer("exit: 0 every restart re-matched in time, 1 otherwise, 2 bad arguments\n");
+  return flags;
 }
 
-double ParseNumber(const std::string& flag, const std::string& text, double lo, double hi) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !(v >= lo && v <= hi)) {
-    std::ostringstream range;
-    range << lo << ".." << hi;
-    Usage(flag + ": expected a number in " + range.str() + ", got '" + text + "'");
-  }
-  return v;
-}
-
-int ParseInt(const std::string& flag, const std::string& text, int lo, int hi) {
-  const double v = ParseNumber(flag, text, lo, hi);
-  if (v != static_cast<int>(v)) Usage(flag + ": expected an integer, got '" + text + "'");
-  return static_cast<int>(v);
-}
-
-Args Parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--help" || flag == "-h") Usage("help");
-    if (i + 1 >= argc) Usage(flag + ": missing value");
-    const std::string v = argv[++i];
-    if (flag == "--peer")
-      a.peer = v;
-    else if (flag == "--incarnation")
-      a.incarnation = ParseInt(flag, v, 0, 1000000);
-    else if (flag == "--profiles")
-      a.profiles = v;
-    else if (flag == "--participant-profile")
-      a.participant_profile = v;
-    else if (flag == "--domain")
-      a.domain_id = static_cast<uint32_t>(ParseInt(flag, v, 0, 232));
-    else if (flag == "--peers")
-      a.peers = ParseInt(flag, v, 2, 32);
-    else if (flag == "--restarts")
-      a.restarts = ParseInt(flag, v, 1, 1000);
-    else if (flag == "--victim")
-      a.victim = ParseInt(flag, v, 0, 31);
-    else if (flag == "--restart-delay-s")
-      a.restart_delay_s = ParseNumber(flag, v, 0.0, 60.0);
-    else if (flag == "--max-s")
-      a.max_s = ParseNumber(flag, v, 0.01, 60.0);
-    else if (flag == "--limit-s")
-      a.limit_s = ParseNumber(flag, v, 0.1, 600.0);
-    else
-      Usage("unknown flag " + flag);
-  }
-  if (a.profiles.empty()) Usage("--profiles is required");
-  if (a.victim >= a.peers) Usage("--victim must be below --peers");
-  if (a.limit_s < a.max_s) Usage("--limit-s must be at least --max-s");
-  return a;
+// What the table cannot check alone: flags against each other.
+void CheckArgs(const Args& a) {
+  if (a.victim >= a.peers) throw haul::UsageError("--victim must be below --peers");
+  if (a.limit_s < a.max_s) throw haul::UsageError("--limit-s must be at least --max-s");
 }
 
 // ---- peer -------------------------------------------------------------------------------------
@@ -142,12 +117,12 @@ Args Parse(int argc, char** argv) {
 // Writes `me` on each kind's topic at the kind's rate until SIGTERM.
 void WriteUntilStopped(
     const std::vector<std::unique_ptr<haul::msg::Publisher<haul::msg::PlanStatus>>>& writers,
-    const std::string& me) {
+    const std::string& me, const haul::StopSignal& stop) {
   const haul::MonotonicClock mono;
   haul::msg::PlanStatus sample;
   sample.detail = me;
   std::array<int64_t, kKinds.size()> next{};
-  while (!g_stop) {
+  while (!stop.Requested()) {
     const int64_t now = mono.NowNs();
     for (size_t k = 0; k < kKinds.size(); ++k) {
       if (now < next[k]) continue;
@@ -160,9 +135,9 @@ void WriteUntilStopped(
 
 // Writes "NAME INCARNATION" on every topic at its rate and reports the first sample of every
 // (kind, sender, incarnation) it hears. Runs until SIGTERM or SIGKILL.
-int RunPeer(const Args& args) {
+int RunPeer(const Args& args, const haul::StopSignal& stop) {
   haul::dds::ParticipantOptions options;
-  options.domain_id = args.domain_id;
+  options.domain_id = static_cast<uint32_t>(args.domain_id);
   options.profiles_file = args.profiles;
   options.participant_profile = args.participant_profile;
   options.name = "rematch-" + args.peer;
@@ -198,14 +173,13 @@ int RunPeer(const Args& args) {
   std::printf("ready\t-\t%s\t%d\t%lld\n", args.peer.c_str(), args.incarnation,
               static_cast<long long>(mono.NowNs()));
   std::fflush(stdout);
-  WriteUntilStopped(writers, me);
+  WriteUntilStopped(writers, me, stop);
   return 0;
 }
 
 // ---- driver -----------------------------------------------------------------------------------
 
 using haul::testing::Child;
-using haul::testing::Quantile;
 using haul::testing::StopChild;
 
 // Starts `self --peer peer-<index> --incarnation K ...`.
@@ -285,10 +259,11 @@ std::string Missing(const std::vector<Heard>& heard, const std::vector<Pair>& pa
 
 // Waits until every pair is heard or `limit_s` has passed; seconds since `start_ns`, or -1.
 double WaitHeard(std::vector<Child>* peers, std::vector<Heard>* heard,
-                 const std::vector<Pair>& pairs, int64_t start_ns, double limit_s) {
+                 const std::vector<Pair>& pairs, int64_t start_ns, double limit_s,
+                 const haul::StopSignal& stop) {
   haul::MonotonicClock mono;
   const int64_t deadline = start_ns + static_cast<int64_t>(limit_s * 1e9);
-  while (!g_stop && mono.NowNs() < deadline) {
+  while (!stop.Requested() && mono.NowNs() < deadline) {
     Drain(peers, 20, heard);
     const int64_t at = AllHeardAt(*heard, pairs);
     if (at >= 0) return static_cast<double>(at - start_ns) * 1e-9;
@@ -324,7 +299,8 @@ void RestartPairs(const Args& args, int incarnation, std::vector<Pair>* to_other
 }
 
 RestartResult RestartVictim(const std::string& self, const Args& args, int incarnation,
-                            std::vector<Child>* peers, std::vector<Heard>* heard) {
+                            std::vector<Child>* peers, std::vector<Heard>* heard,
+                            const haul::StopSignal& stop) {
   haul::MonotonicClock mono;
   StopChild(&(*peers)[args.victim], SIGKILL);
   std::this_thread::sleep_for(std::chrono::duration<double>(args.restart_delay_s));
@@ -336,8 +312,8 @@ RestartResult RestartVictim(const std::string& self, const Args& args, int incar
   (*peers)[args.victim] = StartPeer(self, args, args.victim, incarnation);
   std::vector<Pair> to_others, to_victim;
   RestartPairs(args, incarnation, &to_others, &to_victim);
-  const double others = WaitHeard(peers, heard, to_others, start, args.limit_s);
-  const double victim = WaitHeard(peers, heard, to_victim, start, args.limit_s);
+  const double others = WaitHeard(peers, heard, to_others, start, args.limit_s, stop);
+  const double victim = WaitHeard(peers, heard, to_victim, start, args.limit_s, stop);
   if (others < 0) std::printf("  not heard: %s\n", Missing(*heard, to_others).c_str());
   if (victim < 0) std::printf("  not heard: %s\n", Missing(*heard, to_victim).c_str());
   return {ReadyAfter(*heard, args.victim, incarnation, start), others, victim};
@@ -368,8 +344,8 @@ std::vector<double> Rematch(const std::vector<RestartResult>& results, double li
 }
 
 void PrintRow(const char* what, const std::vector<double>& v) {
-  std::printf("%-34s %8.3f %8.3f %8.3f\n", what, Quantile(v, 0.5), Quantile(v, 0.9),
-              Quantile(v, 1.0));
+  std::printf("%-34s %8.3f %8.3f %8.3f\n", what, haul::Quantile(v, 0.5), haul::Quantile(v, 0.9),
+              haul::Quantile(v, 1.0));
 }
 
 // Prints the summary table; true when every restart passed.
@@ -395,7 +371,7 @@ bool Summarize(const Args& args, const std::vector<RestartResult>& results) {
   return passed == static_cast<int>(results.size());
 }
 
-int RunDriver(const std::string& self, const Args& args) {
+int RunDriver(const std::string& self, const Args& args, const haul::StopSignal& stop) {
   haul::MonotonicClock mono;
   std::vector<Child> peers;
   std::vector<Heard> heard;
@@ -407,11 +383,11 @@ int RunDriver(const std::string& self, const Args& args) {
       if (i != j) all.push_back({i, "peer-" + std::to_string(j), 0});
     }
   }
-  const double first = WaitHeard(&peers, &heard, all, start, args.limit_s * 3);
+  const double first = WaitHeard(&peers, &heard, all, start, args.limit_s * 3, stop);
   std::printf("initial discovery: every peer heard every other in %s s\n", Cell(first).c_str());
   std::vector<RestartResult> results;
-  for (int k = 1; first >= 0 && k <= args.restarts && !g_stop; ++k) {
-    results.push_back(RestartVictim(self, args, k, &peers, &heard));
+  for (int k = 1; first >= 0 && k <= args.restarts && !stop.Requested(); ++k) {
+    results.push_back(RestartVictim(self, args, k, &peers, &heard, stop));
     const RestartResult& r = results.back();
     std::printf(
         "restart %2d: peer-%d up in %s s; others heard it in %s s, it heard them in %s s (from "
@@ -431,13 +407,11 @@ int RunDriver(const std::string& self, const Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Args args = Parse(argc, argv);
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  try {
-    return args.peer.empty() ? RunDriver(haul::testing::SelfPath(argv[0]), args) : RunPeer(args);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "haul-dds-rematch: %s\n", e.what());
-    return 1;
-  }
+  Args args;
+  haul::Flags flags = MakeFlags(&args);
+  return haul::RunMain(flags, argc, argv, [&](const haul::StopSignal& stop) -> haul::Outcome {
+    CheckArgs(args);
+    if (!args.peer.empty()) return RunPeer(args, stop);
+    return RunDriver(haul::testing::SelfPath(argv[0]), args, stop);
+  });
 }

@@ -2,6 +2,8 @@
 
 #include <poll.h>
 #include <signal.h>
+
+#include <csignal>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,12 +20,23 @@ Child StartChild(const std::vector<std::string>& argv_s) {
     std::perror("pipe");
     std::exit(1);
   }
+  // A stop signal sent just after fork must not reach the child's copy of our handler (which
+  // exec then forgets, leaving a child that never stops): it waits, blocked, until the child
+  // has the default action back.
+  sigset_t stops, before;
+  sigemptyset(&stops);
+  sigaddset(&stops, SIGINT);
+  sigaddset(&stops, SIGTERM);
+  sigprocmask(SIG_BLOCK, &stops, &before);
   const pid_t pid = fork();
   if (pid < 0) {
     std::perror("fork");
     std::exit(1);
   }
   if (pid == 0) {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    sigprocmask(SIG_SETMASK, &before, nullptr);
     dup2(fds[1], STDOUT_FILENO);
     close(fds[0]);
     close(fds[1]);
@@ -34,6 +47,7 @@ Child StartChild(const std::vector<std::string>& argv_s) {
     std::perror("exec");
     _exit(127);
   }
+  sigprocmask(SIG_SETMASK, &before, nullptr);
   close(fds[1]);
   return {pid, fds[0], ""};
 }
@@ -77,12 +91,6 @@ std::string SelfPath(const char* argv0) {
   const ssize_t n = readlink("/proc/self/exe", path, sizeof(path) - 1);
   if (n <= 0) return argv0;
   return std::string(path, static_cast<size_t>(n));
-}
-
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
 }
 
 }  // namespace haul::testing

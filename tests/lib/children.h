@@ -31,7 +31,4 @@ void ReadLines(std::vector<Child>* children, int timeout_ms,
 // This executable's path (/proc/self/exe), or `argv0` when that cannot be read.
 std::string SelfPath(const char* argv0);
 
-// The q-quantile (0..1, nearest rank) of `v`; NaN when `v` is empty.
-double Quantile(std::vector<double> v, double q);
-
 }  // namespace haul::testing

@@ -19,11 +19,11 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "haul/common/process.h"
 #include "haul/mocap_bridge/natnet_encoder.h"
 #include "haul/mocap_bridge/pcap_udp.h"
 #include "haul/mocap_bridge/sources.h"
@@ -121,51 +121,48 @@ void WriteCapture(const std::string& out, int frames, const m::NatNetVersion& ve
   }
 }
 
-[[noreturn]] void Usage(const std::string& error) {
-  std::fprintf(stderr,
-               "haul-mocap-make-capture: %s\nusage: haul-mocap-make-capture --out FILE "
-               "[--frames N] [--natnet-version V] [--command-port P] [--data-port P]\n",
-               error.c_str());
-  std::exit(2);
+constexpr haul::Bound kFrames{1.0, 1e9, "frames"};
+
+struct Args {
+  std::string out;
+  std::string fuzz_seeds;
+  int frames = 60;
+  std::string version_text = "4.1";
+  int command_port = 1510;
+  int data_port = 1511;
+};
+
+haul::Flags MakeFlags(Args* a) {
+  haul::Flags flags("haul-mocap-make-capture",
+                    "--out FILE [--frames N] [--natnet-version V] [--command-port P] "
+                    "[--data-port P]\n"
+                    "       haul-mocap-make-capture --fuzz-seeds DIR");
+  flags.Text("--out", "FILE", &a->out, "the pcap file to write")
+      .Integer("--frames", "N", &a->frames, kFrames, "frames at 120 Hz (default 60)")
+      .Text("--natnet-version", "V", &a->version_text, "4.1 (default) or 3.1")
+      .Integer("--command-port", "P", &a->command_port, haul::bounds::kUdpPort, "the server's port (default 1510)")
+      .Integer("--data-port", "P", &a->data_port, haul::bounds::kUdpPort, "the frames' port (default 1511)")
+      .Text("--fuzz-seeds", "DIR", &a->fuzz_seeds,
+            "write the fuzzer's seed corpus into DIR instead of a capture")
+      .Footer("exit: 0 written, 1 could not write, 2 bad arguments\n");
+  return flags;
+}
+
+haul::Outcome Write(const Args& args) {
+  if (!args.fuzz_seeds.empty()) {
+    WriteSeeds(args.fuzz_seeds);
+    return haul::kExitOk;
+  }
+  if (args.out.empty()) throw haul::UsageError("--out FILE is required");
+  WriteCapture(args.out, args.frames, m::ParseNatNetVersion(args.version_text), args.command_port,
+               args.data_port);
+  return haul::kExitOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string out;
-  int frames = 60;
-  std::string version_text = "4.1";
-  int command_port = 1510, data_port = 1511;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string flag = argv[i], value = argv[i + 1];
-    if (flag == "--out") {
-      out = value;
-    } else if (flag == "--frames") {
-      frames = std::atoi(value.c_str());
-    } else if (flag == "--natnet-version") {
-      version_text = value;
-    } else if (flag == "--command-port") {
-      command_port = std::atoi(value.c_str());
-    } else if (flag == "--data-port") {
-      data_port = std::atoi(value.c_str());
-    } else if (flag == "--fuzz-seeds") {
-      try {
-        WriteSeeds(value);
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "haul-mocap-make-capture: error: %s\n", e.what());
-        return 1;
-      }
-      return 0;
-    } else {
-      Usage("unknown flag '" + flag + "'");
-    }
-  }
-  if (out.empty() || frames < 1 || argc % 2 == 0) Usage("--out FILE is required");
-  try {
-    WriteCapture(out, frames, m::ParseNatNetVersion(version_text), command_port, data_port);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "haul-mocap-make-capture: error: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+  Args args;
+  haul::Flags flags = MakeFlags(&args);
+  return haul::RunMain(flags, argc, argv, [&args](const haul::StopSignal&) { return Write(args); });
 }

@@ -27,17 +27,19 @@ expect() {  # expect STATUS MESSAGE ARGS...: exit status and the first stderr li
 
 expect 2 "haul-mocap-bridge: unknown flag '--bogus'" --bogus
 expect 2 "haul-mocap-bridge: --speed: expected a number in 0..1000, got 'fast'" --decode --speed fast
-expect 2 "haul-mocap-bridge: --source: expected natnet:multicast, natnet:unicast[:HOST], pcap:FILE or csv:FILE, got 'udp:1511'" --decode --source udp:1511
+expect 2 "haul-mocap-bridge: exit 2: --source: expected natnet:multicast, natnet:unicast[:HOST], pcap:FILE or csv:FILE, got 'udp:1511'" --decode --source udp:1511
 expect 2 "haul-mocap-bridge: --up-axis: expected y or z, got 'x'" --decode --up-axis x
 expect 2 "haul-mocap-bridge: --natnet-version: natnet version: expected auto or 3.x / 4.x (such as 4.1), got '2.9'" --decode --natnet-version 2.9
-expect 2 "haul-mocap-bridge: --data-port: expected a number in 1..65535, got '0'" --decode --data-port 0
-expect 2 "haul-mocap-bridge: --command-port and --data-port: expected two different ports, both are 1511" --decode --command-port 1511
-expect 2 "haul-mocap-bridge: --config is required to publish (or --decode)" --source csv:x.csv
-expect 2 "haul-mocap-bridge: --config: missing value" --config
-expect 2 "haul-mocap-bridge: /nonexistent/team.yaml: cannot open file (does it exist and is it readable?)" --config /nonexistent/team.yaml
-expect 2 "haul-mocap-bridge: $team: mocap.up_axis: expected y or z, got q" --config "$team"
+expect 2 "haul-mocap-bridge: --data-port: expected a whole number in 1..65535, got '0'" --decode --data-port 0
+expect 2 "haul-mocap-bridge: --command-port: expected a whole number in 1..65535, got '1510.5'" --decode --command-port 1510.5
+expect 2 "haul-mocap-bridge: --max-frames: expected a whole number in 0..1e+12 frames, got '-1'" --decode --max-frames -1
+expect 2 "haul-mocap-bridge: exit 2: --command-port and --data-port: expected two different ports, both are 1511" --decode --command-port 1511
+expect 2 "haul-mocap-bridge: exit 2: --config is required to publish (or --decode)" --source csv:x.csv
+expect 2 "haul-mocap-bridge: --config: missing value (FILE)" --config
+expect 2 "haul-mocap-bridge: exit 2: /nonexistent/team.yaml: cannot open file (does it exist and is it readable?)" --config /nonexistent/team.yaml
+expect 2 "haul-mocap-bridge: exit 2: $team: mocap.up_axis: expected y or z, got q" --config "$team"
 sed -i 's/up_axis: q/up_axis: y/' "$team"
-expect 1 "haul-mocap-bridge: error: $work/missing.csv: cannot open file (does it exist and is it readable?)" --decode --source "csv:$work/missing.csv"
+expect 1 "haul-mocap-bridge: exit 1: $work/missing.csv: cannot open file (does it exist and is it readable?)" --decode --source "csv:$work/missing.csv"
 timeout 10 "$bridge" --help | grep -q "natnet:unicast\[:HOST\]" || fail "--help does not document the sources"
 
 cat >"$work/poses.csv" <<CSV

@@ -20,9 +20,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <functional>
 #include <map>
 #include <memory>
@@ -33,6 +31,7 @@
 #include <vector>
 
 #include "haul/common/clock.h"
+#include "haul/common/process.h"
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
 #include "haul/idl/topics.h"
@@ -40,15 +39,13 @@
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
 
 struct Args {
   std::string config;
   int domain_id = 0;
   double duration_s = 60.0;
   std::set<uint32_t> no_agent;
-  std::set<std::string> hidden_bodies;  // never in the mocap stream
+  std::vector<std::string> hidden_bodies;  // never in the mocap stream
   double stall_at_s = -1.0;
   double stall_for_s = 0.0;
   double robot_yaw_rad = 0.0;
@@ -56,56 +53,43 @@ struct Args {
   double lose_at_s = 0.0;
 };
 
-[[noreturn]] void Usage(const std::string& error) {
-  std::fprintf(stderr,
-               "haul-fake-team: %s\n"
-               "usage: haul-fake-team --config FILE --domain ID [--duration-s S] [--no-agent ID]\n"
-               "       [--hide-body NAME]\n"
-               "       [--stall-at-s S --stall-for-s S] [--robot-yaw-rad A]\n"
-               "       [--lose-agent ID --lose-at-s S]\n",
-               error.c_str());
-  std::exit(2);
-}
-
-double Number(const std::string& flag, const std::string& text) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0') Usage(flag + ": expected a number, got '" + text + "'");
-  return v;
-}
-
-Args Parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (i + 1 >= argc) Usage(flag + ": missing value");
-    const std::string value = argv[++i];
-    if (flag == "--config") {
-      a.config = value;
-    } else if (flag == "--domain") {
-      a.domain_id = static_cast<int>(Number(flag, value));
-    } else if (flag == "--duration-s") {
-      a.duration_s = Number(flag, value);
-    } else if (flag == "--hide-body") {
-      a.hidden_bodies.insert(value);
-    } else if (flag == "--no-agent") {
-      a.no_agent.insert(static_cast<uint32_t>(Number(flag, value)));
-    } else if (flag == "--stall-at-s") {
-      a.stall_at_s = Number(flag, value);
-    } else if (flag == "--stall-for-s") {
-      a.stall_for_s = Number(flag, value);
-    } else if (flag == "--lose-agent") {
-      a.lose_id = static_cast<uint32_t>(Number(flag, value));
-    } else if (flag == "--lose-at-s") {
-      a.lose_at_s = Number(flag, value);
-    } else if (flag == "--robot-yaw-rad") {
-      a.robot_yaw_rad = Number(flag, value);
-    } else {
-      Usage("unknown flag " + flag);
-    }
+// A robot id as Flags::Integer reads it, into the uint32_t the topics use; "" or the error.
+std::string ReadRobotId(const std::string& text, uint32_t* id) {
+  long long whole = 0;
+  std::string error;
+  if (haul::ParseWhole(text, haul::bounds::kRobotId, &whole, &error)) {
+    *id = static_cast<uint32_t>(whole);
   }
-  if (a.config.empty()) Usage("--config is required");
-  return a;
+  return error;
+}
+
+// The flags into `a`; --no-agent, which may be given more than once, into `no_agent`.
+haul::Flags MakeFlags(Args* a, std::vector<std::string>* no_agent) {
+  haul::Flags flags("haul-fake-team",
+                    "--config FILE --domain ID [--duration-s S] [--no-agent ID]\n"
+                    "       [--hide-body NAME]\n"
+                    "       [--stall-at-s S --stall-for-s S] [--robot-yaw-rad A]\n"
+                    "       [--lose-agent ID --lose-at-s S]");
+  flags.Text("--config", "FILE", &a->config, "team file")
+      .Require()
+      .Integer("--domain", "ID", &a->domain_id, haul::bounds::kDomainId, "DDS domain (0)")
+      .Number("--duration-s", "S", &a->duration_s, haul::bounds::kDurationS,
+              "stop after S seconds (60)")
+      .Texts("--no-agent", "ID", no_agent, "robot ID has no agent (no status, never moves)")
+      .Texts("--hide-body", "NAME", &a->hidden_bodies,
+             "that rigid body is never in the mocap frames")
+      .Number("--stall-at-s", "S", &a->stall_at_s, haul::bounds::kEventTimeS,
+              "mocap frames stop S s after the first command received")
+      .Number("--stall-for-s", "S", &a->stall_for_s, haul::bounds::kEventTimeS, "for S seconds")
+      .Number("--robot-yaw-rad", "A", &a->robot_yaw_rad, haul::bounds::kAngleRad,
+              "every robot's heading offset from the payload's (0)")
+      .Custom(
+          "--lose-agent", "ID", [a](const std::string& v) { return ReadRobotId(v, &a->lose_id); },
+          "robot ID's agent dies (status stops, robot stands still)")
+      .Number("--lose-at-s", "S", &a->lose_at_s, haul::bounds::kEventTimeS,
+              "S s after the first command")
+      .Footer("exit: 0 done, 2 bad arguments or team file, 1 when DDS cannot start\n");
+  return flags;
 }
 
 // What the team saw of the commands during a mocap stall.
@@ -145,8 +129,11 @@ class AgentTopics {
 
 class FakeTeam {
  public:
-  FakeTeam(const Args& args, const haul::TeamConfig& config)
-      : args_(args), config_(config), world_(config, haul::Pose2{}, args.robot_yaw_rad) {
+  FakeTeam(const Args& args, const haul::TeamConfig& config, const haul::StopSignal& stop)
+      : args_(args),
+        config_(config),
+        stop_(stop),
+        world_(config, haul::Pose2{}, args.robot_yaw_rad) {
     for (uint32_t id : args.no_agent) world_.Freeze(id);
   }
 
@@ -165,7 +152,7 @@ class FakeTeam {
     constexpr double kPeriodS = 0.01;
     auto next = std::chrono::steady_clock::now();
     int tick = 0;
-    while (!g_stop && Now() < args_.duration_s) {
+    while (!stop_.Requested() && Now() < args_.duration_s) {
       haul::msg::MocapFrame frame;
       bool publish_frame = false;
       {
@@ -222,8 +209,9 @@ class FakeTeam {
 
   haul::msg::MocapFrame VisibleFrame() {
     haul::msg::MocapFrame frame = world_.Frame(wall_.NowNs());
-    auto hidden = [this](const haul::msg::MocapRigidBody& b) {
-      return args_.hidden_bodies.count(b.name) > 0;
+    const std::vector<std::string>& names = args_.hidden_bodies;
+    auto hidden = [&names](const haul::msg::MocapRigidBody& b) {
+      return std::find(names.begin(), names.end(), b.name) != names.end();
     };
     frame.bodies.erase(std::remove_if(frame.bodies.begin(), frame.bodies.end(), hidden),
                        frame.bodies.end());
@@ -270,6 +258,7 @@ class FakeTeam {
 
   const Args& args_;
   const haul::TeamConfig& config_;
+  const haul::StopSignal& stop_;
   haul::MonotonicClock mono_;
   haul::WallClock wall_;
   int64_t start_ns_ = mono_.NowNs();
@@ -283,9 +272,14 @@ class FakeTeam {
   int late_commands_to_lost_ = 0;
 };
 
-int Run(const Args& args, const haul::TeamConfig& config, const haul::dds::ParticipantOptions& po) {
+haul::Outcome Run(const Args& args, const haul::TeamConfig& config, const haul::StopSignal& stop) {
+  haul::dds::ParticipantOptions po;
+  po.domain_id = static_cast<uint32_t>(args.domain_id);
+  po.profiles_file = config.dds.profiles_file;
+  po.participant_profile = config.dds.participant_profile;
+  po.name = "haul-fake-team";  // plays the bridge and every agent: no one identity (no security)
   haul::dds::Participant participant(po);
-  FakeTeam team(args, config);
+  FakeTeam team(args, config, stop);
   haul::msg::Publisher<haul::msg::MocapFrame> mocap(participant);
   AgentTopics agents(participant, config,
                      [&team](const haul::msg::RobotCommand& c) { team.OnCommand(c); });
@@ -293,30 +287,27 @@ int Run(const Args& args, const haul::TeamConfig& config, const haul::dds::Parti
               args.domain_id, mocap.QosSummary().c_str());
   std::fflush(stdout);
   team.Run(mocap, agents);
-  return 0;
+  return haul::kExitOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Args args = Parse(argc, argv);
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  haul::TeamConfig config;
-  try {
-    config = haul::LoadTeamConfig(args.config);
-  } catch (const haul::ConfigError& e) {
-    Usage(e.what());
-  }
-  haul::dds::ParticipantOptions po;
-  po.domain_id = static_cast<uint32_t>(args.domain_id);
-  po.profiles_file = config.dds.profiles_file;
-  po.participant_profile = config.dds.participant_profile;
-  po.name = "haul-fake-team";  // plays the bridge and every agent: no one identity (no security)
-  try {
-    return Run(args, config, po);
-  } catch (const haul::dds::DdsError& e) {
-    std::fprintf(stderr, "haul-fake-team: DDS: %s\n", e.what());
-    return 1;
-  }
+  Args args;
+  std::vector<std::string> no_agent;
+  haul::Flags flags = MakeFlags(&args, &no_agent);
+  return haul::RunMain(flags, argc, argv, [&](const haul::StopSignal& stop) -> haul::Outcome {
+    for (const std::string& text : no_agent) {
+      uint32_t id = 0;
+      const std::string error = ReadRobotId(text, &id);
+      if (!error.empty()) throw haul::UsageError("--no-agent: " + error);
+      args.no_agent.insert(id);
+    }
+    const haul::TeamConfig config = haul::LoadTeamConfig(args.config);
+    try {
+      return Run(args, config, stop);
+    } catch (const haul::dds::DdsError& e) {
+      return {haul::kExitRuntime, std::string("DDS: ") + e.what()};
+    }
+  });
 }

@@ -4,7 +4,8 @@
 # of the pane, 2 s apart while the team drives, must show the plan (running, step, solve time),
 # the payload pose, the mocap rate and both robots' rows (active, command age, wheel speeds),
 # and the payload pose must have changed between them; then 'q' must end the monitor with exit
-# status 0. Inside a private network namespace when the test may make one.
+# status 0. Before that, bad flags (--domain 1.5 among them) must exit 2 naming flag and value.
+# Inside a private network namespace when the test may make one.
 #   usage: monitor_tmux_test.sh HAUL_PLANNER HAUL_FAKE_TEAM HAUL_MONITOR PROFILES_XML
 set -euo pipefail
 planner=$1
@@ -37,6 +38,21 @@ robots:
 planner: {steps: 5, step_time_s: 1.5, goal: [1.0, 0.0, 0.0], goal_tolerance_m: 0.02,
           start_timeout_s: 5.0}
 YAML
+
+# Bad arguments: exit 2 naming the flag and the value, before DDS starts. A fractional domain is
+# refused as haul-planner refuses it (haul-monitor once truncated 1.5 to 1).
+set +e
+"$monitor" --config "$work/team.yaml" --domain 1.5 --once --plain >/dev/null 2>"$work/bad.log"
+[[ $? -eq 2 ]] && grep -qF -- "--domain: expected a whole number in 0..232, got '1.5'" \
+  "$work/bad.log" || fail "--domain 1.5 not refused: $(cat "$work/bad.log")"
+"$monitor" --config "$work/team.yaml" --rate-hz fast --once --plain >/dev/null 2>"$work/bad.log"
+[[ $? -eq 2 ]] && grep -qF -- "--rate-hz: expected a number in 0.5..30 Hz, got 'fast'" \
+  "$work/bad.log" || fail "--rate-hz fast not refused: $(cat "$work/bad.log")"
+"$monitor" --config "$work/team.yaml" --bogus >/dev/null 2>"$work/bad.log"
+[[ $? -eq 2 ]] && grep -qF -- "unknown flag '--bogus'" "$work/bad.log" ||
+  fail "--bogus not refused: $(cat "$work/bad.log")"
+set -e
+rm -f "$work/bad.log"
 
 monitor_start "$work" "$monitor" --config "$work/team.yaml" --domain "$domain"
 timeout 40 "$team" --config "$work/team.yaml" --domain "$domain" --duration-s 35 \

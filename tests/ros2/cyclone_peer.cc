@@ -27,9 +27,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <memory>
 #include <string>
@@ -37,6 +35,7 @@
 #include <vector>
 
 #include "haul/common/clock.h"
+#include "haul/common/process.h"
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
 #include "haul/idl/cyclone_ros2.h"
@@ -48,65 +47,38 @@ namespace {
 namespace r2 = haul::msg::ros2;
 using haul::cyclone::Ros2Qos;
 
-volatile std::sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
 
 struct Args {
   std::string config;
   int domain_id = 0;
   double duration_s = 60.0;
-  uint32_t silence_id = 0;
-  uint32_t stuck_id = 0;
+  int silence_id = 0;  // 0: none
+  int stuck_id = 0;    // 0: none
   double silence_at_s = 0.0;
+  bool idlc_type_names = false;
   haul::cyclone::TypeNaming naming = haul::cyclone::TypeNaming::kRos2;
 };
 
-[[noreturn]] void Usage(const std::string& error) {
-  std::fprintf(stderr,
-               "haul-cyclone-peer: %s\n"
-               "usage: haul-cyclone-peer --config FILE --domain ID [--duration-s S]\n"
-               "       [--silence-odom ID | --stuck ID] [--silence-at-s S] [--idlc-type-names]\n",
-               error.c_str());
-  std::exit(2);
-}
-
-double Number(const std::string& flag, const std::string& text) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v) || v < 0) {
-    Usage(flag + ": expected a non-negative number, got '" + text + "'");
-  }
-  return v;
-}
-
-Args Parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--idlc-type-names") {
-      a.naming = haul::cyclone::TypeNaming::kIdlc;
-      continue;
-    }
-    if (i + 1 >= argc) Usage(flag + ": missing value");
-    const std::string value = argv[++i];
-    if (flag == "--config") {
-      a.config = value;
-    } else if (flag == "--domain") {
-      a.domain_id = static_cast<int>(Number(flag, value));
-    } else if (flag == "--duration-s") {
-      a.duration_s = Number(flag, value);
-    } else if (flag == "--silence-odom") {
-      a.silence_id = static_cast<uint32_t>(Number(flag, value));
-    } else if (flag == "--stuck") {
-      a.stuck_id = static_cast<uint32_t>(Number(flag, value));
-    } else if (flag == "--silence-at-s") {
-      a.silence_at_s = Number(flag, value);
-    } else {
-      Usage("unknown flag " + flag);
-    }
-  }
-  if (a.config.empty()) Usage("--config is required");
-  return a;
+haul::Flags MakeFlags(Args* a) {
+  haul::Flags flags(
+      "haul-cyclone-peer",
+      "--config FILE --domain ID [--duration-s S]\n"
+      "       [--silence-odom ID | --stuck ID] [--silence-at-s S] [--idlc-type-names]");
+  flags.Text("--config", "FILE", &a->config, "team file (robots with interface ros2)")
+      .Require()
+      .Integer("--domain", "ID", &a->domain_id, haul::bounds::kDomainId, "DDS domain (0)")
+      .Number("--duration-s", "S", &a->duration_s, haul::bounds::kDurationS,
+              "stop after S seconds (60)")
+      .Integer("--silence-odom", "ID", &a->silence_id, haul::bounds::kRobotId,
+               "robot ID's odometry stops (its driver died)")
+      .Integer("--stuck", "ID", &a->stuck_id, haul::bounds::kRobotId,
+               "robot ID stops moving while its odometry goes on (a motor fault)")
+      .Number("--silence-at-s", "S", &a->silence_at_s, haul::bounds::kEventTimeS,
+              "when, after the first twist (0)")
+      .Switch("--idlc-type-names", &a->idlc_type_names,
+              "register the types under idlc's own names instead of ROS 2's")
+      .Footer("exit: 0 done, 2 bad arguments or team file, 1 when DDS cannot start\n");
+  return flags;
 }
 
 // What one robot's base received.
@@ -133,9 +105,10 @@ struct Base {
 
 class Peer {
  public:
-  Peer(const Args& args, const haul::TeamConfig& config)
+  Peer(const Args& args, const haul::TeamConfig& config, const haul::StopSignal& stop)
       : args_(args),
         config_(config),
+        stop_(stop),
         participant_(static_cast<uint32_t>(args.domain_id)),
         world_(config, haul::Pose2{}) {
     for (const haul::RobotConfig& r : config.robots) {
@@ -158,7 +131,7 @@ class Peer {
   void Run() {
     constexpr double kPeriodS = 0.01;
     auto next = std::chrono::steady_clock::now();
-    for (int tick = 0; !g_stop && Now() < args_.duration_s; ++tick) {
+    for (int tick = 0; !stop_.Requested() && Now() < args_.duration_s; ++tick) {
       TakeTwists();
       world_.Step(kPeriodS, wall_.NowNs());
       PublishPoses();
@@ -176,8 +149,12 @@ class Peer {
   bool AfterSilenceStarts() const {
     return first_twist_s_ >= 0 && Now() - first_twist_s_ >= args_.silence_at_s;
   }
-  bool Silenced(uint32_t id) const { return id == args_.silence_id && AfterSilenceStarts(); }
-  bool Stuck(uint32_t id) const { return id == args_.stuck_id && AfterSilenceStarts(); }
+  bool Silenced(uint32_t id) const {
+    return static_cast<int>(id) == args_.silence_id && AfterSilenceStarts();
+  }
+  bool Stuck(uint32_t id) const {
+    return static_cast<int>(id) == args_.stuck_id && AfterSilenceStarts();
+  }
 
   // Each twist drives its robot until the next one or the base's cmd_vel timeout.
   void TakeTwists() {
@@ -277,6 +254,7 @@ class Peer {
 
   const Args& args_;
   const haul::TeamConfig& config_;
+  const haul::StopSignal& stop_;
   haul::cyclone::Participant participant_;
   haul::MonotonicClock mono_;
   haul::WallClock wall_;
@@ -288,31 +266,27 @@ class Peer {
   int max_pose_readers_ = 0;
 };
 
+// Every robot of the team file must have interface ros2.
+void CheckRos2Team(const haul::TeamConfig& config) {
+  for (const haul::RobotConfig& r : config.robots) {
+    if (r.interface != haul::RobotInterface::kRos2) {
+      throw haul::ConfigError("robot " + std::to_string(r.id) +
+                              " has interface haul, expected ros2");
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Args args = Parse(argc, argv);
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  haul::TeamConfig config;
-  try {
-    config = haul::LoadTeamConfig(args.config);
-  } catch (const haul::ConfigError& e) {
-    std::fprintf(stderr, "haul-cyclone-peer: %s\n", e.what());
-    return 2;
-  }
-  for (const haul::RobotConfig& r : config.robots) {
-    if (r.interface != haul::RobotInterface::kRos2) {
-      std::fprintf(stderr, "haul-cyclone-peer: robot %u has interface haul, expected ros2\n", r.id);
-      return 2;
-    }
-  }
-  try {
-    Peer peer(args, config);
+  Args args;
+  haul::Flags flags = MakeFlags(&args);
+  return haul::RunMain(flags, argc, argv, [&args](const haul::StopSignal& stop) {
+    if (args.idlc_type_names) args.naming = haul::cyclone::TypeNaming::kIdlc;
+    const haul::TeamConfig config = haul::LoadTeamConfig(args.config);
+    CheckRos2Team(config);
+    Peer peer(args, config, stop);  // CycloneError: exit 1
     peer.Run();
-  } catch (const haul::cyclone::CycloneError& e) {
-    std::fprintf(stderr, "haul-cyclone-peer: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return haul::Outcome(haul::kExitOk);
+  });
 }

@@ -21,107 +21,115 @@
 
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include "haul/common/bounds.h"
 #include "haul/common/clock.h"
+#include "haul/common/flags.h"
+#include "haul/common/process.h"
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
 #include "haul/idl/topics.h"
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
-
 struct Args {
   std::string mode, config, role, topic, security_dir;
+  std::string kind;  // of --topic: command, status or mocap
+  uint32_t id = 0;   // of --topic command:ID or status:ID
   bool no_security = false;
   bool no_file_checks = false;
   double seconds = 3.0;
-  uint64_t frame_base = 0;
+  int frame_base = 0;
 };
 
-[[noreturn]] void Usage(const std::string& error) {
-  std::fprintf(stderr,
-               "haul-security-probe: %s\nusage: haul-security-probe send|listen --config TEAM "
-               "--role ROLE --topic command:ID|status:ID|mocap [--security-dir DIR] "
-               "[--no-security] [--no-file-checks] [--seconds S] [--frame-base N]\n",
-               error.c_str());
-  std::exit(2);
+constexpr haul::Bound kFrameBase{0, 2e9, ""};
+
+// --topic: "command:3" (kind command, id 3), "status:3" or "mocap"; listen reads mocap only.
+haul::Flags::Reader Topic(Args* a) {
+  return [a](const std::string& value) {
+    const size_t colon = value.find(':');
+    const std::string kind = value.substr(0, colon);
+    long long id = 0;
+    std::string error;
+    const bool good =
+        colon == std::string::npos
+            ? kind == "mocap"
+            : (kind == "command" || kind == "status") &&
+                  haul::ParseWhole(value.substr(colon + 1), haul::bounds::kRobotId, &id, &error);
+    if (a->mode == "listen" && value != "mocap") {
+      return "expected mocap (listen reads mocap only), got '" + value + "'";
+    }
+    if (!good) {
+      return "expected command:ID, status:ID or mocap (ID a whole number in " +
+             haul::DescribeBound(haul::bounds::kRobotId) + "), got '" + value + "'";
+    }
+    a->topic = value;
+    a->kind = kind;
+    a->id = static_cast<uint32_t>(id);
+    return std::string();
+  };
 }
 
-Args Parse(int argc, char** argv) {
-  if (argc < 2) Usage("send or listen?");
-  Args a;
-  a.mode = argv[1];
-  for (int i = 2; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--no-security") {
-      a.no_security = true;
-      continue;
-    }
-    if (flag == "--no-file-checks") {
-      a.no_file_checks = true;
-      continue;
-    }
-    if (i + 1 >= argc) Usage(flag + ": missing value");
-    const std::string value = argv[++i];
-    if (flag == "--config") {
-      a.config = value;
-    } else if (flag == "--role") {
-      a.role = value;
-    } else if (flag == "--topic") {
-      a.topic = value;
-    } else if (flag == "--security-dir") {
-      a.security_dir = value;
-    } else if (flag == "--seconds") {
-      a.seconds = std::atof(value.c_str());
-    } else if (flag == "--frame-base") {
-      a.frame_base = std::strtoull(value.c_str(), nullptr, 10);
-    } else {
-      Usage("unknown flag '" + flag + "'");
-    }
-  }
-  if (a.mode != "send" && a.mode != "listen") Usage("the mode is send or listen");
-  if (a.config.empty() || a.topic.empty()) Usage("--config and --topic are required");
-  if (!(a.seconds > 0)) Usage("--seconds: expected a positive number");
-  return a;
-}
-
-// "command:3" -> ("command", 3); "mocap" -> ("mocap", 0).
-std::pair<std::string, uint32_t> SplitTopic(const std::string& t) {
-  const size_t colon = t.find(':');
-  if (colon == std::string::npos) return {t, 0};
-  return {t.substr(0, colon), static_cast<uint32_t>(std::atoi(t.c_str() + colon + 1))};
+haul::Flags MakeFlags(Args* a) {
+  haul::Flags flags(
+      "haul-security-probe",
+      "send|listen --config TEAM --role ROLE --topic command:ID|status:ID|mocap\n"
+      "                           [--security-dir DIR] [--no-security] [--no-file-checks]\n"
+      "                           [--seconds S] [--frame-base N]");
+  flags.Text("--config", "TEAM", &a->config, "team file")
+      .Require()
+      .Text("--role", "ROLE", &a->role, "the role whose identity and permissions to use")
+      .Custom("--topic", "TOPIC", Topic(a),
+              "command:ID (haul/robot/ID/command), status:ID (haul/robot/ID/status) or mocap")
+      .Require()
+      .Text("--security-dir", "DIR", &a->security_dir,
+            "this folder instead of the team file's dds.security.dir")
+      .Switch("--no-security", &a->no_security,
+              "a participant without DDS Security (no certificate at all)")
+      .Switch("--no-file-checks", &a->no_file_checks,
+              "skip haul's checks of the security files, as an attacker would")
+      .Number("--seconds", "S", &a->seconds, haul::bounds::kDurationS,
+              "how long to send or listen (default 3)")
+      .Integer("--frame-base", "N", &a->frame_base, kFrameBase,
+               "send: mocap frame numbers N, N+1, ... (default 0)")
+      .Footer(
+          "send publishes at 50 Hz and prints one line:\n"
+          "  probe: sent N on TOPIC, matched readers at most M   exit 0\n"
+          "  probe: writer refused: WHY                          exit 3\n"
+          "  probe: participant refused: WHY                     exit 4\n"
+          "listen prints \"probe: matched writers N at WALL_NS\" whenever that number changes,\n"
+          "then \"probe: received N on mocap\" and one \"probe: received block B: N\" line per\n"
+          "block of a million frame numbers, exit 0.\n"
+          "exit 2 on bad arguments or a bad team file, 1 on other failures\n");
+  return flags;
 }
 
 class Probe {
  public:
-  Probe(const Args& args, const haul::TeamConfig& team) : args_(args), team_(team) {}
+  Probe(const Args& args, const haul::TeamConfig& team, const haul::StopSignal& stop)
+      : args_(args), team_(team), stop_(stop) {}
 
   int Send(haul::dds::Participant& p) {
-    const auto [kind, id] = SplitTopic(args_.topic);
+    const uint32_t id = args_.id;
     std::unique_ptr<haul::msg::Publisher<haul::msg::RobotCommand>> commands;
     std::unique_ptr<haul::msg::Publisher<haul::msg::RobotStatus>> statuses;
     std::unique_ptr<haul::msg::Publisher<haul::msg::MocapFrame>> frames;
     try {
-      if (kind == "command") {
+      if (args_.kind == "command") {
         commands = std::make_unique<haul::msg::Publisher<haul::msg::RobotCommand>>(
             p, haul::msg::RobotCommandTopic(id));
-      } else if (kind == "status") {
+      } else if (args_.kind == "status") {
         statuses = std::make_unique<haul::msg::Publisher<haul::msg::RobotStatus>>(
             p, haul::msg::RobotStatusTopic(id));
-      } else if (kind == "mocap") {
-        frames = std::make_unique<haul::msg::Publisher<haul::msg::MocapFrame>>(p);
       } else {
-        Usage("--topic: expected command:ID, status:ID or mocap, got '" + args_.topic + "'");
+        frames = std::make_unique<haul::msg::Publisher<haul::msg::MocapFrame>>(p);
       }
     } catch (const haul::dds::DdsError& e) {
       std::printf("probe: writer refused: %s\n", e.what());
@@ -130,7 +138,7 @@ class Probe {
     int sent = 0, matched = 0;
     const auto end =
         std::chrono::steady_clock::now() + std::chrono::duration<double>(args_.seconds);
-    for (uint64_t k = 0; g_stop == 0 && std::chrono::steady_clock::now() < end; ++k) {
+    for (uint64_t k = 0; !stop_.Requested() && std::chrono::steady_clock::now() < end; ++k) {
       if (commands) {
         commands->Publish(Command(id, k));
         matched = std::max(matched, commands->MatchedReaders());
@@ -138,7 +146,7 @@ class Probe {
         statuses->Publish(Status(id));
         matched = std::max(matched, statuses->MatchedReaders());
       } else {
-        frames->Publish(Frame(args_.frame_base + k));
+        frames->Publish(Frame(static_cast<uint64_t>(args_.frame_base) + k));
         matched = std::max(matched, frames->MatchedReaders());
       }
       ++sent;
@@ -150,7 +158,6 @@ class Probe {
   }
 
   int Listen(haul::dds::Participant& p) {
-    if (args_.topic != "mocap") Usage("listen: only --topic mocap");
     std::mutex mutex;
     std::map<uint64_t, int> blocks;
     int received = 0;
@@ -172,7 +179,7 @@ class Probe {
     std::fflush(stdout);
     const auto end =
         std::chrono::steady_clock::now() + std::chrono::duration<double>(args_.seconds);
-    while (g_stop == 0 && std::chrono::steady_clock::now() < end) {
+    while (!stop_.Requested() && std::chrono::steady_clock::now() < end) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     std::lock_guard<std::mutex> lock(mutex);
@@ -214,27 +221,18 @@ class Probe {
 
   const Args& args_;
   const haul::TeamConfig& team_;
+  const haul::StopSignal& stop_;
   haul::WallClock wall_;
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const Args args = Parse(argc, argv);
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  haul::TeamConfig team;
-  try {
-    team = haul::LoadTeamConfig(args.config);
-  } catch (const haul::ConfigError& e) {
-    Usage(e.what());
-  }
+// One participant of `team` as the role asked for, then send or listen.
+haul::Outcome Run(const Args& args, const haul::TeamConfig& team, const haul::StopSignal& stop) {
   haul::dds::ParticipantOptions options =
       haul::ParticipantOptionsFor(team, args.role, "haul-security-probe " + args.role);
   if (!args.security_dir.empty()) options.security.dir = args.security_dir;
   if (args.no_security) options.security.enabled = false;
   if (args.no_file_checks) options.security.check_files = false;
-  Probe probe(args, team);
+  Probe probe(args, team, stop);
   std::unique_ptr<haul::dds::Participant> participant;
   try {
     participant = std::make_unique<haul::dds::Participant>(options);
@@ -243,4 +241,26 @@ int main(int argc, char** argv) {
     return 4;
   }
   return args.mode == "send" ? probe.Send(*participant) : probe.Listen(*participant);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // The mode is the first argument; the table reads the flags after it.
+  Args args;
+  args.mode = argc > 1 ? argv[1] : "";
+  const bool mode_first = args.mode == "send" || args.mode == "listen";
+  haul::Flags flags = MakeFlags(&args);
+  std::vector<std::string> stray;  // without the mode first: what the table cannot place
+  if (!mode_first) flags.Operands("send|listen", &stray);
+  const int skip = mode_first ? 1 : 0;
+  auto body = [&](const haul::StopSignal& stop) -> haul::Outcome {
+    if (!mode_first) {
+      throw haul::UsageError("the first argument: expected send or listen, got '" + args.mode +
+                             "'");
+    }
+    const haul::TeamConfig team = haul::LoadTeamConfig(args.config);
+    return Run(args, team, stop);
+  };
+  return haul::RunMain(flags, argc - skip, argv + skip, body);
 }

@@ -27,9 +27,7 @@
 
 #include <algorithm>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -39,7 +37,11 @@
 #include <thread>
 #include <vector>
 
+#include "haul/common/bounds.h"
 #include "haul/common/clock.h"
+#include "haul/common/flags.h"
+#include "haul/common/process.h"
+#include "haul/common/stats.h"
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
 #include "haul/idl/topics.h"
@@ -49,10 +51,6 @@ namespace {
 
 namespace msg = haul::msg;
 using haul::testing::Child;
-using haul::testing::Quantile;
-
-volatile std::sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
 
 struct Args {
   std::string peer;  // empty: the driver
@@ -64,68 +62,39 @@ struct Args {
   double stagger_s = 0.0;  // between one participant's start and the next one's
 };
 
-[[noreturn]] void Usage(const std::string& error) {
-  std::fprintf(stderr,
-               "haul-secure-start: %s\n"
-               "usage: haul-secure-start --config TEAM [--starts N (50)] [--limit-s S (10)]\n"
-               "         [--monitors M (2)] [--pause-s S (0.5)] [--stagger-s S (0)]\n",
-               error.c_str());
-  std::exit(2);
-}
+constexpr haul::Bound kStarts{1, 10000, "starts"};
+constexpr haul::Bound kLimitS{0.5, 600, "s"};
+constexpr haul::Bound kMonitors{0, 8, "monitors"};
+constexpr haul::Bound kStaggerS{0, 10, "s"};
 
-double ParseNumber(const std::string& flag, const std::string& text, double lo, double hi) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !(v >= lo && v <= hi)) {
-    std::ostringstream range;
-    range << lo << ".." << hi;
-    Usage(flag + ": expected a number in " + range.str() + ", got '" + text + "'");
-  }
-  return v;
-}
-
-int ParseInt(const std::string& flag, const std::string& text, int lo, int hi) {
-  const double v = ParseNumber(flag, text, lo, hi);
-  if (v != static_cast<int>(v)) Usage(flag + ": expected an integer, got '" + text + "'");
-  return static_cast<int>(v);
-}
-
-Args Parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--help" || flag == "-h") Usage("help");
-    if (i + 1 >= argc) Usage(flag + ": missing value");
-    const std::string v = argv[++i];
-    if (flag == "--peer")
-      a.peer = v;
-    else if (flag == "--config")
-      a.config = v;
-    else if (flag == "--starts")
-      a.starts = ParseInt(flag, v, 1, 10000);
-    else if (flag == "--limit-s")
-      a.limit_s = ParseNumber(flag, v, 0.5, 600.0);
-    else if (flag == "--monitors")
-      a.monitors = ParseInt(flag, v, 0, 8);
-    else if (flag == "--pause-s")
-      a.pause_s = ParseNumber(flag, v, 0.0, 60.0);
-    else if (flag == "--stagger-s")
-      a.stagger_s = ParseNumber(flag, v, 0.0, 10.0);
-    else
-      Usage("unknown flag " + flag);
-  }
-  if (a.config.empty()) Usage("--config is required");
-  return a;
+haul::Flags MakeFlags(Args* a) {
+  haul::Flags flags(
+      "haul-secure-start",
+      "--config TEAM [--starts N] [--limit-s S] [--monitors M] [--pause-s S]\n"
+      "                         [--stagger-s S]\n"
+      "       haul-secure-start --peer ROLE --config TEAM     (started by the above)");
+  flags.Text("--config", "TEAM", &a->config, "team file with dds.security on")
+      .Require()
+      .Integer("--starts", "N", &a->starts, kStarts, "team starts, one after another (default 50)")
+      .Number("--limit-s", "S", &a->limit_s, kLimitS,
+              "a start not complete after S fails (default 10)")
+      .Integer("--monitors", "M", &a->monitors, kMonitors,
+               "monitor participants (haul-launch, haul-drill's observer; default 2)")
+      .Number("--pause-s", "S", &a->pause_s, haul::bounds::kShortTimeS,
+              "between one start's end and the next (default 0.5)")
+      .Number("--stagger-s", "S", &a->stagger_s, kStaggerS,
+              "between one participant's start and the next one's (default 0: all at once)")
+      .Text("--peer", "ROLE", &a->peer, "run as the participant ROLE (the driver starts them)")
+      .Footer("exit: 0 every start complete in time, 1 otherwise, 2 bad arguments or team file\n");
+  return flags;
 }
 
 haul::TeamConfig LoadTeam(const std::string& file) {
-  try {
-    haul::TeamConfig team = haul::LoadTeamConfig(file);
-    if (!team.dds.security.enabled) Usage(file + ": dds.security.enabled is not true");
-    return team;
-  } catch (const haul::ConfigError& e) {
-    Usage(e.what());
+  haul::TeamConfig team = haul::LoadTeamConfig(file);
+  if (!team.dds.security.enabled) {
+    throw haul::ConfigError(file + ": dds.security.enabled is not true");
   }
+  return team;
 }
 
 // ---- the topics each role reads -------------------------------------------------------------
@@ -147,7 +116,8 @@ std::vector<std::string> TopicsRead(const std::string& role, const haul::TeamCon
 // One participant with the endpoints of its role's process; writes at 20 Hz.
 class Peer {
  public:
-  Peer(const std::string& role, const haul::TeamConfig& team) : role_(role), team_(team) {}
+  Peer(const std::string& role, const haul::TeamConfig& team, const haul::StopSignal& stop)
+      : role_(role), team_(team), stop_(stop) {}
 
   int Run() {
     haul::dds::ParticipantOptions o =
@@ -160,7 +130,7 @@ class Peer {
     std::string me = participant_->GuidPrefix();
     Say("me\t" + me);
     Open(*participant_);
-    while (g_stop == 0) {
+    while (!stop_.Requested()) {
       if (participant_->GuidPrefix() != me) {  // started afresh: a new participant
         me = participant_->GuidPrefix();
         std::lock_guard<std::mutex> lock(mutex_);
@@ -185,6 +155,7 @@ class Peer {
             std::make_unique<msg::Publisher<msg::RobotCommand>>(p, msg::RobotCommandTopic(r.id)));
       }
       if (role_ == haul::dds::AgentRole(r.id)) {
+        agent_id_ = r.id;
         statuses_.push_back(
             std::make_unique<msg::Publisher<msg::RobotStatus>>(p, msg::RobotStatusTopic(r.id)));
       }
@@ -227,7 +198,7 @@ class Peer {
     }
     for (auto& s : statuses_) {
       msg::RobotStatus status;
-      status.robot_id = static_cast<uint32_t>(std::atoi(role_.c_str() + 6));  // "agent-ID"
+      status.robot_id = agent_id_;
       status.created_at_ns = now;
       s->Publish(status);
     }
@@ -248,6 +219,8 @@ class Peer {
 
   const std::string role_;
   const haul::TeamConfig& team_;
+  const haul::StopSignal& stop_;
+  uint32_t agent_id_ = 0;  // the robot of role agent-ID
   haul::WallClock wall_;
   haul::MonotonicClock mono_;
   uint64_t sequence_ = 0;
@@ -363,7 +336,7 @@ class StartState {
 
 // One start: every peer at once; seconds until complete, or -1 after the limit.
 double RunStart(const std::string& self, const Args& args, const haul::TeamConfig& team,
-                std::string* missing) {
+                const haul::StopSignal& stop, std::string* missing) {
   const std::vector<std::string> roles = Roles(team, args.monitors);
   haul::MonotonicClock mono;
   const int64_t start = mono.NowNs();
@@ -375,7 +348,7 @@ double RunStart(const std::string& self, const Args& args, const haul::TeamConfi
   StartState state(roles, team);
   const int64_t deadline = start + static_cast<int64_t>(args.limit_s * 1e9);
   int64_t done = -1;
-  while (done < 0 && g_stop == 0 && mono.NowNs() < deadline) {
+  while (done < 0 && !stop.Requested() && mono.NowNs() < deadline) {
     haul::testing::ReadLines(
         &peers, 20, [&state](size_t i, const std::string& line) { state.OnLine(i, line); });
     done = state.CompleteAt();
@@ -385,14 +358,14 @@ double RunStart(const std::string& self, const Args& args, const haul::TeamConfi
   return done < 0 ? -1.0 : static_cast<double>(done - start) * 1e-9;
 }
 
-int RunDriver(const std::string& self, const Args& args) {
+int RunDriver(const std::string& self, const Args& args, const haul::StopSignal& stop) {
   const haul::TeamConfig team = LoadTeam(args.config);
   const size_t participants = Roles(team, args.monitors).size();
   std::vector<double> times;
   int complete = 0;
-  for (int k = 1; k <= args.starts && g_stop == 0; ++k) {
+  for (int k = 1; k <= args.starts && !stop.Requested(); ++k) {
     std::string missing;
-    const double s = RunStart(self, args, team, &missing);
+    const double s = RunStart(self, args, team, stop, &missing);
     complete += s >= 0;
     times.push_back(s >= 0 ? s : args.limit_s);
     if (s >= 0) {
@@ -405,7 +378,7 @@ int RunDriver(const std::string& self, const Args& args) {
   }
   std::printf("\n%-34s %8s %8s %8s\n", "secure start (s)", "median", "p90", "max");
   std::printf("%-34s %8.3f %8.3f %8.3f\n", "every pair authenticated and heard",
-              Quantile(times, 0.5), Quantile(times, 0.9), Quantile(times, 1.0));
+              haul::Quantile(times, 0.5), haul::Quantile(times, 0.9), haul::Quantile(times, 1.0));
   std::printf("%zu participants (%zu pairs): %d of %zu starts complete within %.1f s\n",
               participants, participants * (participants - 1) / 2, complete, times.size(),
               args.limit_s);
@@ -415,15 +388,11 @@ int RunDriver(const std::string& self, const Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Args args = Parse(argc, argv);
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  try {
-    if (args.peer.empty()) return RunDriver(haul::testing::SelfPath(argv[0]), args);
+  Args args;
+  haul::Flags flags = MakeFlags(&args);
+  return haul::RunMain(flags, argc, argv, [&](const haul::StopSignal& stop) -> haul::Outcome {
+    if (args.peer.empty()) return RunDriver(haul::testing::SelfPath(argv[0]), args, stop);
     const haul::TeamConfig team = LoadTeam(args.config);
-    return Peer(args.peer, team).Run();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "haul-secure-start: %s\n", e.what());
-    return 1;
-  }
+    return Peer(args.peer, team, stop).Run();
+  });
 }

@@ -7,11 +7,11 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <thread>
 
 #include "haul/common/clock.h"
+#include "haul/common/process.h"
 #include "haul/robot_agent/can_bus.h"
 #include "haul/robot_agent/odrive_can_simple.h"
 
@@ -19,38 +19,31 @@ namespace {
 
 namespace od = haul::can::odrive;
 
+constexpr haul::Bound kRevS{-haul::bounds::kMotorSpeedRevS.max, haul::bounds::kMotorSpeedRevS.max,
+                            "rev/s"};
+
 struct Args {
   std::string bus;
   uint32_t left = 1, right = 2;
-  float rev_s = 1.0f;
+  double rev_s = 1.0;
   double seconds = 2.0;
 };
 
-Args Parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string flag = argv[i], v = argv[i + 1];
-    if (flag == "--bus")
-      a.bus = v;
-    else if (flag == "--left")
-      a.left = static_cast<uint32_t>(std::stoul(v));
-    else if (flag == "--right")
-      a.right = static_cast<uint32_t>(std::stoul(v));
-    else if (flag == "--rev-s")
-      a.rev_s = std::stof(v);
-    else if (flag == "--seconds")
-      a.seconds = std::stod(v);
-    else {
-      std::fprintf(stderr, "haul-sim-peer: unknown flag '%s'\n", flag.c_str());
-      std::exit(2);
-    }
-  }
-  if (a.bus.empty() || argc % 2 == 0) {
-    std::fprintf(stderr,
-                 "usage: haul-sim-peer --bus SPEC --left N --right N --rev-s V --seconds S\n");
-    std::exit(2);
-  }
-  return a;
+// The flags into `a`; the node ids through `left` and `right` (Flags::Integer reads an int).
+haul::Flags MakeFlags(Args* a, int* left, int* right) {
+  haul::Flags flags("haul-sim-peer", "--bus SPEC --left NODE --right NODE --rev-s V --seconds S");
+  flags.Text("--bus", "SPEC", &a->bus, "the CAN bus haul-sim plays on")
+      .Require()
+      .Integer("--left", "NODE", left, haul::bounds::kCanNodeId, "left motor's CAN node id (1)")
+      .Integer("--right", "NODE", right, haul::bounds::kCanNodeId, "right motor's CAN node id (2)")
+      .Number("--rev-s", "V", &a->rev_s, kRevS,
+              "Set_Input_Vel of the left motor; the right one mirrored (1)")
+      .Number("--seconds", "S", &a->seconds, haul::bounds::kDurationS,
+              "how long to stream Set_Input_Vel (2)")
+      .Footer(
+          "exit: 0 both heartbeats reported closed-loop control, 1 not within 3 s, "
+          "2 bad arguments\n");
+  return flags;
 }
 
 // Drains the bus; true once both nodes' heartbeats said CLOSED_LOOP_CONTROL.
@@ -65,10 +58,8 @@ bool HeardClosedLoop(haul::can::CanBus& bus, const Args& a, bool* left, bool* ri
   return *left && *right;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const Args a = Parse(argc, argv);
+// The peer's run once the flags are read.
+haul::Outcome Run(const Args& a) {
   auto bus = haul::can::OpenCanBus(a.bus, {{od::NodeFilter(a.left), od::NodeFilter(a.right)}});
   for (const uint32_t node : {a.left, a.right}) {
     bus->Send(
@@ -82,19 +73,33 @@ int main(int argc, char** argv) {
     if (clock.NowNs() - start > 3000000000) {
       std::printf("haul-sim-peer: no closed_loop_control heartbeat (left %d, right %d)\n", left,
                   right);
-      return 1;
+      return haul::kExitRuntime;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   std::printf("haul-sim-peer: nodes %u and %u report closed_loop_control\n", a.left, a.right);
   std::fflush(stdout);
+  const float rev_s = static_cast<float>(a.rev_s);
   const int64_t drive_start = clock.NowNs();
   while (clock.NowNs() - drive_start < static_cast<int64_t>(a.seconds * 1e9)) {
-    bus->Send(od::EncodeSetInputVel(a.left, {a.rev_s, 0.0f}));
-    bus->Send(od::EncodeSetInputVel(a.right, {-a.rev_s, 0.0f}));  // mirrored right motor
+    bus->Send(od::EncodeSetInputVel(a.left, {rev_s, 0.0f}));
+    bus->Send(od::EncodeSetInputVel(a.right, {-rev_s, 0.0f}));  // mirrored right motor
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  std::printf("haul-sim-peer: streamed Set_Input_Vel %g rev/s for %g s, now silent\n", a.rev_s,
+  std::printf("haul-sim-peer: streamed Set_Input_Vel %g rev/s for %g s, now silent\n", rev_s,
               a.seconds);
-  return 0;
+  return haul::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  int left = 1, right = 2;
+  haul::Flags flags = MakeFlags(&a, &left, &right);
+  return haul::RunMain(flags, argc, argv, [&](const haul::StopSignal&) {
+    a.left = static_cast<uint32_t>(left);
+    a.right = static_cast<uint32_t>(right);
+    return Run(a);
+  });
 }

@@ -73,7 +73,8 @@ set +e
 [[ $? -eq 2 ]] && grep -q "unknown flag '--speed'" "$work/bad.log" || fail "unknown flag: $(cat "$work/bad.log")"
 "$sim_bin" --config "$work/team.yaml" --scenario "$work/scenario.yaml" --bus unixbus:x \
   --duration-s soon >/dev/null 2>"$work/bad.log"
-[[ $? -eq 2 ]] && grep -q "duration-s: expected a number" "$work/bad.log" || fail "bad value: $(cat "$work/bad.log")"
+[[ $? -eq 2 ]] && grep -qF -- "--duration-s: expected a number in 0.001..1e+07 s, got 'soon'" "$work/bad.log" ||
+  fail "bad value: $(cat "$work/bad.log")"
 echo "start: [0, 0, 0]
 motors: {watchdog_timeout_s: -1}" >"$work/bad.yaml"
 "$sim_bin" --config "$work/team.yaml" --scenario "$work/bad.yaml" --bus unixbus:x \

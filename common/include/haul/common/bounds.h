@@ -93,6 +93,12 @@ inline constexpr Bound kNoiseRad{0.0, 10.0, "rad"};
 inline constexpr Bound kNoiseRadps{0.0, 100.0, "rad/s"};
 inline constexpr Bound kWheelAtRestRadps{1e-6, 100.0, "rad/s"};
 
+// ---- ids and addresses ----
+inline constexpr Bound kDomainId{0.0, 232.0, ""};  // DDS domain ids RTPS can map to ports
+inline constexpr Bound kUdpPort{1.0, 65535.0, ""};
+inline constexpr Bound kCanNodeId{0.0, 63.0, ""};  // ODrive CAN Simple: 6 bits
+inline constexpr Bound kSeed{0.0, 9007199254740992.0, ""};  // 2^53: every seed a number can spell
+
 // ---- counts ----
 inline constexpr Bound kRobots{1.0, 256.0, "robots"};
 inline constexpr Bound kObstacles{0.0, 10000.0, "obstacles"};

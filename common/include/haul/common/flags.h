@@ -29,6 +29,11 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Whole numbers as Flags::Integer reads them: false, with `error` set ("expected a whole number
+// in 0..232, got '1.5'"), when `text` is not one within `bound`.
+bool ParseWhole(const std::string& text, const Bound& bound, long long* value, std::string* error);
+
+
 class Flags {
  public:
   // Reads one value; returns "" when it is good, else what is wrong with it ("expected
@@ -48,9 +53,18 @@ class Flags {
   // A finite number within `bound` ("expected a number in 0.001..1e+06 s, got 'x'").
   Flags& Number(const std::string& name, const std::string& meta, double* out, const Bound& bound,
                 const std::string& help);
-  // A whole number (digits, optional sign; no '.', no exponent) within `bound`.
-  Flags& Integer(const std::string& name, const std::string& meta, int* out, const Bound& bound,
-                 const std::string& help);
+  // A whole number (digits, optional sign; no '.', no exponent) within `bound`, into an integer
+  // of any width (the bound must fit it).
+  template <class I>
+  Flags& Integer(const std::string& name, const std::string& meta, I* out, const Bound& bound,
+                 const std::string& help) {
+    return Custom(name, meta, [out, bound](const std::string& v) {
+      long long whole = 0;
+      std::string error;
+      if (ParseWhole(v, bound, &whole, &error)) *out = static_cast<I>(whole);
+      return error;
+    }, help);
+  }
   // A flag without a value.
   Flags& Switch(const std::string& name, bool* out, const std::string& help);
   // Any other value, read by `read`.
@@ -93,9 +107,5 @@ class Flags {
   std::vector<std::string>* operands_ = nullptr;
   std::vector<Flag> flags_;
 };
-
-// Whole numbers as Flags::Integer reads them: false, with `error` set ("expected a whole number
-// in 0..232, got '1.5'"), when `text` is not one within `bound`.
-bool ParseWhole(const std::string& text, const Bound& bound, long long* value, std::string* error);
 
 }  // namespace haul
