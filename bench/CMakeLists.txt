@@ -58,5 +58,10 @@ haul_warnings(haul_drill_rogue)
 # haul-drill finds the rogue next to itself.
 add_dependencies(haul_drill_cli haul_drill_rogue)
 haul_add_test(bench_drill_test SOURCES test/drill_test.cc LIBS haul_drill)
+# haul-config-keys: the config files' key tables from their schemas (tests/docs/keys_test.sh).
+add_executable(haul_config_keys src/keys_main.cc)
+set_target_properties(haul_config_keys PROPERTIES OUTPUT_NAME haul-config-keys)
+target_link_libraries(haul_config_keys PRIVATE haul_drill)
+haul_warnings(haul_config_keys)
 target_compile_definitions(bench_drill_test PRIVATE
   HAUL_DRILL_DIR="${PROJECT_SOURCE_DIR}/tests/drills")

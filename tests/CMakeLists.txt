@@ -47,6 +47,11 @@ if(HAUL_BUILD_TESTS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh ${CMAKE_BINARY_DIR}
             ${PROJECT_SOURCE_DIR})
   set_tests_properties(bad_input_test PROPERTIES TIMEOUT 300 LABELS "integration;cli")
+  # Issue 17: the READMEs' key tables are the loaders' schemas.
+  add_test(NAME config_keys_doc_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/keys_test.sh
+            $<TARGET_FILE:haul_config_keys> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(config_keys_doc_test PROPERTIES TIMEOUT 60 LABELS "unit;docs")
 endif()
 
 # Each module's cross-process tests live in a folder of their own.

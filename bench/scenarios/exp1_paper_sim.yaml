@@ -10,13 +10,13 @@ time_step_s: 8
 system_radius_m: 0.5
 safety_margin_m: 0.25
 obstacles:
-  - {x: 1.0, y: 0.4, radius: 0.0}
-  - {x: 2.0, y: -0.4, radius: 0.0}
-  - {x: 3.0, y: -0.6, radius: 0.0}
-  - {x: 4.0, y: 0.7, radius: 0.0}
-  - {x: 5.0, y: 0.4, radius: 0.0}
+  - {x_m: 1.0, y_m: 0.4, radius_m: 0.0}
+  - {x_m: 2.0, y_m: -0.4, radius_m: 0.0}
+  - {x_m: 3.0, y_m: -0.6, radius_m: 0.0}
+  - {x_m: 4.0, y_m: 0.7, radius_m: 0.0}
+  - {x_m: 5.0, y_m: 0.4, radius_m: 0.0}
 formation:
-  - {x: 0.3, y: 0.3}
-  - {x: -0.3, y: 0.3}
-  - {x: -0.3, y: -0.3}
-  - {x: 0.3, y: -0.3}
+  - {x_m: 0.3, y_m: 0.3}
+  - {x_m: -0.3, y_m: 0.3}
+  - {x_m: -0.3, y_m: -0.3}
+  - {x_m: 0.3, y_m: -0.3}

@@ -7,8 +7,8 @@ steps: 20
 preset: paper-table
 time_step_s: 8
 formation:
-  - {x: 1.0, y: 1.0}
-  - {x: -1.0, y: 1.0}
-  - {x: -1.0, y: -1.0}
-  - {x: 1.0, y: -1.0}
+  - {x_m: 1.0, y_m: 1.0}
+  - {x_m: -1.0, y_m: 1.0}
+  - {x_m: -1.0, y_m: -1.0}
+  - {x_m: 1.0, y_m: -1.0}
 robot: {wheel_radius_m: 0.033, wheel_separation_m: 0.287, max_wheel_speed_radps: 7.8}

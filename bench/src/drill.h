@@ -95,6 +95,8 @@ struct DrillSpec {
 
 // Throws haul::ConfigError "<file>: <key>: <what>, got <value>" for a bad drill file.
 DrillSpec LoadDrill(const std::string& path);
+// The drill file's schema as documentation rows.
+std::vector<FieldDoc> DrillFields();
 // The drill files of a folder (*.yaml), sorted by name.
 std::vector<std::string> ListDrillFiles(const std::string& dir);
 

@@ -11,6 +11,8 @@
 #include <stdexcept>
 
 #include "drill.h"
+#include "haul/common/flags.h"
+#include "haul/common/schema.h"
 #include "haul/common/yaml_config.h"
 #include "haul/sim/plant_scenario.h"
 
@@ -54,68 +56,235 @@ void CheckMarker(const YamlNode& node) {
   }
 }
 
-DrillCriteria ReadCriteria(const YamlNode& c) {
-  c.ExpectKeys({"outcome", "max_distance_to_goal_m", "collision_free", "max_inter_robot_error_m",
-                "max_detect_s", "max_safe_s", "max_recover_s", "no_crash", "watchdog_stop",
-                "rearmed", "rogue"});
-  DrillCriteria k;
-  if (const auto o = c.OptionalChild("outcome")) {
-    const std::string v = o->AsString();
-    if (v == "goal") {
-      k.outcome = DrillOutcome::kGoal;
-    } else if (v == "stopped") {
-      k.outcome = DrillOutcome::kStopped;
-    } else if (v == "goal_or_stopped") {
-      k.outcome = DrillOutcome::kGoalOrStopped;
-    } else {
-      o->Fail("expected goal, stopped or goal_or_stopped, got " + o->Describe());
-    }
-  }
-  auto value = [&c](const char* key, std::optional<DrillValue>* out) {
-    if (const auto n = c.OptionalChild(key)) *out = ReadValue(*n);
-  };
-  value("max_distance_to_goal_m", &k.max_distance_to_goal_m);
-  value("max_inter_robot_error_m", &k.max_inter_robot_error_m);
-  value("max_detect_s", &k.max_detect_s);
-  value("max_safe_s", &k.max_safe_s);
-  value("max_recover_s", &k.max_recover_s);
-  if (c.Has("collision_free")) k.collision_free = c.Child("collision_free").AsBool();
-  if (c.Has("no_crash")) k.no_crash = c.Child("no_crash").AsBool();
-  if (const auto w = c.OptionalChild("watchdog_stop")) {
-    w->ExpectKeys({"robot", "max_s"});
-    k.watchdog_robot = static_cast<uint32_t>(w->Child("robot").AsBoundedInteger(bounds::kRobotId));
-    k.watchdog_max_s = ReadValue(w->Child("max_s"));
-  }
-  if (const auto r = c.OptionalChild("rearmed")) {
-    r->ExpectKeys({"robot"});
-    k.rearmed_robot = static_cast<uint32_t>(r->Child("robot").AsBoundedInteger(bounds::kRobotId));
-  }
-  if (const auto r = c.OptionalChild("rogue")) {
-    r->ExpectKeys({"min_counted_fraction", "wheels_still_before_planner"});
-    if (const auto f = r->OptionalChild("min_counted_fraction")) {
-      k.rogue_min_counted_fraction = ReadValue(*f);
-    }
-    if (r->Has("wheels_still_before_planner")) {
-      k.rogue_wheels_still = r->Child("wheels_still_before_planner").AsBool();
-    }
-  }
-  return k;
+// A map of key paths to values, in the file's order.
+std::vector<std::pair<std::string, DrillValue>> ReadOverrides(const YamlNode& node) {
+  std::vector<std::pair<std::string, DrillValue>> out;
+  for (const std::string& k : node.Keys()) out.emplace_back(k, ReadValue(node.Child(k)));
+  return out;
 }
 
-std::vector<std::pair<std::string, DrillValue>> ReadOverrides(const YamlNode& root,
-                                                              const char* key) {
-  std::vector<std::pair<std::string, DrillValue>> out;
-  const auto node = root.OptionalChild(key);
-  if (!node) return out;
-  node->ExpectMap();
-  // YamlNode has no key iteration: read the keys with yaml-cpp, then each value through YamlNode
-  // for its messages.
-  const YAML::Node raw = YAML::LoadFile(root.source())[key];
-  for (const auto& kv : raw) {
-    const std::string k = kv.first.as<std::string>();
-    out.emplace_back(k, ReadValue(node->Child(k)));
+constexpr NamedValue<DrillOutcome> kOutcomeNames[] = {{DrillOutcome::kGoal, "goal"},
+                                                      {DrillOutcome::kStopped, "stopped"},
+                                                      {DrillOutcome::kGoalOrStopped,
+                                                       "goal_or_stopped"}};
+constexpr NamedValue<DrillFrom> kFromNames[] = {{DrillFrom::kFault, "fault"},
+                                                {DrillFrom::kLastMocapFrame, "last_mocap_frame"}};
+
+using Criteria = DrillCriteria;
+
+// An optional DrillValue member: a number as written, or an expression of the drill variables.
+Schema<Criteria>::Reader ValueInto(std::optional<DrillValue> Criteria::*m) {
+  return [m](const YamlNode& n, Criteria* c) { c->*m = ReadValue(n); };
+}
+Schema<Criteria>::Reader BoolInto(std::optional<bool> Criteria::*m) {
+  return [m](const YamlNode& n, Criteria* c) { c->*m = n.AsBool(); };
+}
+
+void ReadOutcome(const YamlNode& n, Criteria* c) {
+  DrillOutcome o{};
+  if (!FindValue(kOutcomeNames, n.AsString(), &o)) {
+    n.Fail("expected one of " + KnownNames(kOutcomeNames) + ", got " + n.Describe());
   }
-  return out;
+  c->outcome = o;
+}
+
+void ReadWatchdogStop(const YamlNode& n, Criteria* c) {
+  n.ExpectKeys({"robot", "max_s"});
+  c->watchdog_robot = static_cast<uint32_t>(n.Child("robot").AsBoundedInteger(bounds::kRobotId));
+  c->watchdog_max_s = ReadValue(n.Child("max_s"));
+}
+
+void ReadRearmed(const YamlNode& n, Criteria* c) {
+  n.ExpectKeys({"robot"});
+  c->rearmed_robot = static_cast<uint32_t>(n.Child("robot").AsBoundedInteger(bounds::kRobotId));
+}
+
+void ReadRogueCriteria(const YamlNode& n, Criteria* c) {
+  n.ExpectKeys({"min_counted_fraction", "wheels_still_before_planner"});
+  if (const auto f = n.OptionalChild("min_counted_fraction")) {
+    c->rogue_min_counted_fraction = ReadValue(*f);
+  }
+  if (n.Has("wheels_still_before_planner")) {
+    c->rogue_wheels_still = n.Child("wheels_still_before_planner").AsBool();
+  }
+}
+
+Schema<Criteria> CriteriaSchema() {
+  using C = Criteria;
+  const char* kValue = "number or expression";
+  Schema<C> s;
+  s.Custom("outcome", ReadOutcome, "one of", KnownNames(kOutcomeNames), "", "goal (planner exit 0), stopped (exit 3 with every wheel at rest at the end) or "
+              "goal_or_stopped")
+      .Custom("max_distance_to_goal_m", ValueInto(&C::max_distance_to_goal_m), kValue, "m", "",
+              "from the truth's last sample")
+      .Custom("collision_free", BoolInto(&C::collision_free), "bool", "true, false", "",
+              "no obstacle entered (truth)")
+      .Custom("max_inter_robot_error_m", ValueInto(&C::max_inter_robot_error_m), kValue, "m", "",
+              "robots still carrying the payload")
+      .Custom("max_detect_s", ValueInto(&C::max_detect_s), kValue, "s", "", "fault to detect")
+      .Custom("max_safe_s", ValueInto(&C::max_safe_s), kValue, "s", "", "fault to safe state")
+      .Custom("max_recover_s", ValueInto(&C::max_recover_s), kValue, "s", "", "fault to recovery")
+      .Custom("no_crash", BoolInto(&C::no_crash), "bool", "true, false", "",
+              "no process crashed (the schedule's kills excepted)")
+      .Custom("watchdog_stop", ReadWatchdogStop, "section", "{robot, max_s}", "",
+              "the robot's wheels stopped by its controllers' own watchdog within max_s")
+      .Custom("rearmed", ReadRearmed, "section", "{robot}", "",
+              "the restarted agent re-armed both of the robot's axes")
+      .Custom("rogue", ReadRogueCriteria, "section",
+              "{min_counted_fraction, wheels_still_before_planner}", "",
+              "the agent counted at least min_counted_fraction of each kind of rogue command; "
+              "the robot's wheels did not move while the rogue alone spoke to it");
+  return s;
+}
+
+void ReadSimEvents(const YamlNode& n, DrillSpec* s) {
+  for (const YamlNode& e : n.Elements()) {
+    e.ExpectMap();
+    e.Bounded("time_s", bounds::kEventTimeS);
+    s->sim_event_types.push_back(e.String("type"));
+  }
+}
+
+std::string CheckAction(const std::string& a) {
+  return a == "kill" || a == "restart" ? "" : "kill or restart";
+}
+
+std::string CheckProcess(const std::string& p) {
+  return p == "haul-planner" || p == "haul-mocap-bridge" || p.rfind("haul-agent-", 0) == 0
+             ? ""
+             : "haul-planner, haul-mocap-bridge or haul-agent-<id>";
+}
+
+template <class T>
+typename Schema<T>::Reader CheckedText(std::string T::*m, std::string (*check)(const std::string&)) {
+  return [m, check](const YamlNode& n, T* t) {
+    const std::string what = check(n.AsString());
+    if (!what.empty()) n.Fail("expected " + what + ", got " + n.Describe());
+    t->*m = n.AsString();
+  };
+}
+
+Schema<DrillProcessAction> ProcessSchema() {
+  using P = DrillProcessAction;
+  Schema<P> s;
+  s.Number("time_s", &P::time_s, bounds::kEventTimeS, "since haul-sim started", Need::kRequired)
+      .Custom("action", CheckedText<P>(&P::action, CheckAction), "one of", "kill, restart", "",
+              "SIGKILL the process's group, or start it again with the same arguments and log "
+              "(as systemd's Restart=)", Need::kRequired)
+      .Custom("process", CheckedText<P>(&P::process, CheckProcess), "text",
+              "haul-planner, haul-mocap-bridge, haul-agent-<id>", "", "the process",
+              Need::kRequired);
+  return s;
+}
+
+void ReadRogueRate(const YamlNode& n, DrillRogue* r) {
+  r->rate_hz = n.AsBounded(bounds::kCommandRateHz);
+  if (r->rate_hz > 1000) n.Fail("expected at most 1000, got " + n.Describe());
+}
+
+Schema<DrillRogue> RogueSchema() {
+  using R = DrillRogue;
+  Schema<R> s;
+  s.Integer("robot", &R::robot, bounds::kRobotId, "the robot it writes to", Need::kRequired)
+      .Number("time_s", &R::time_s, bounds::kEventTimeS, "when it starts", Need::kRequired)
+      .Number("duration_s", &R::duration_s, bounds::kDurationS, "how long", Need::kRequired)
+      .Custom("rate_hz", ReadRogueRate, "number", "0.1..1000 Hz", "30", "commands per second");
+  return s;
+}
+
+void ReadDetect(const YamlNode& n, DrillSpec* s) {
+  CheckMarker(n);
+  s->detect = n.AsString();
+}
+
+void ReadRecover(const YamlNode& n, DrillSpec* s) {
+  CheckMarker(n);
+  s->recover = n.AsString();
+}
+
+std::string CheckSafe(const std::string& v) {
+  return v == "commanded_stop" || v == "setpoints_zero" || v == "wheels_stopped"
+             ? ""
+             : "commanded_stop, setpoints_zero or wheels_stopped";
+}
+
+void ReadSafeRobots(const YamlNode& n, DrillSpec* s) {
+  for (const YamlNode& r : n.Elements()) {
+    s->safe_robots.push_back(static_cast<uint32_t>(r.AsBoundedInteger(bounds::kRobotId)));
+  }
+}
+
+void ReadWheelAtRest(const YamlNode& n, DrillSpec* s) {
+  s->wheel_at_rest_radps = {n.Describe(), n.AsBounded(bounds::kWheelAtRestRadps)};
+}
+
+Schema<DrillSpec> MeasureSchema() {
+  using D = DrillSpec;
+  Schema<D> s;
+  s.Enum("from", &D::from, kFromNames, "fault: the injected fault as applied (events log or the launcher's timeline); "
+         "last_mocap_frame: the last frame that reached the drill before the silence")
+      .Custom("detect", ReadDetect, "marker", "planner:STATE, agent[ID]:..., sim:KIND", "",
+              "planner:<state> (PlanStatus entered it), agent:<flag> or agent<id>:<flag> "
+              "(RobotStatus raised fault, stale, bad_command; back after a silence), "
+              "sim:<events-log text>, launcher:<timeline text>: the first at or after from")
+      .Custom("safe", CheckedText<D>(&D::safe, CheckSafe), "one of",
+              "commanded_stop, setpoints_zero, wheels_stopped", "", "commanded_stop: the first planner tick whose commands are STOP for every robot "
+              "still commanded; setpoints_zero: every Set_Input_Vel on the bus is 0; "
+              "wheels_stopped: truth, every wheel below wheel_at_rest_radps")
+      .Custom("safe_robots", ReadSafeRobots, "list", "robot ids", "every robot",
+              "whose setpoints and wheels the safe tests look at")
+      .Custom("recover", ReadRecover, "marker", "as detect", "", "a marker as detect, the first after detect")
+      .Custom("wheel_at_rest_radps", ReadWheelAtRest, "number",
+              DescribeBound(bounds::kWheelAtRestRadps), "0.05",
+              "a wheel slower than this is still");
+  return s;
+}
+
+// A file named relative to the drill file.
+Schema<DrillSpec>::Reader FileInto(std::string DrillSpec::*m, const std::string& path) {
+  return [m, path](const YamlNode& n, DrillSpec* d) {
+    d->*m = ResolveRelativeTo(path, n.AsString());
+  };
+}
+
+Schema<DrillSpec>::Reader OverridesInto(
+    std::vector<std::pair<std::string, DrillValue>> DrillSpec::*m) {
+  return [m](const YamlNode& n, DrillSpec* d) { d->*m = ReadOverrides(n); };
+}
+
+void DrillFields(Schema<DrillSpec>* s, const std::string& path) {
+  using D = DrillSpec;
+  s->Text("drill", &D::name, "name (the report folder)", Need::kRequired)
+      .Text("description", &D::description, "one line")
+      .Custom("team", FileInto(&D::team_file, path), "file", "relative to the drill file", "",
+              "the base team file (--team replaces it for every drill)", Need::kRequired)
+      .Custom("scenario", FileInto(&D::scenario_file, path), "file", "relative to the drill file",
+              "", "the base plant scenario (--scenario replaces it)", Need::kRequired)
+      .Number("timeout_s", &D::timeout_s, bounds::kDurationS, "the run's limit (haul-launch --timeout-s)")
+      .Custom("team_overrides", OverridesInto(&D::team_overrides), "map",
+              "dotted.key: value", "",
+              "set in the run's copy of the team file; robots[*].key sets it for every robot; a "
+              "value is a number, a word or an expression of the variables, evaluated on the base "
+              "files (a team override also sees the scenario overrides)")
+      .Custom("scenario_overrides", OverridesInto(&D::scenario_overrides), "map",
+              "dotted.key: value", "",
+              "set in the run's copy of the scenario, as team_overrides")
+      .Custom("sim_events", ReadSimEvents, "list", "plant scenario events", "",
+              "haul-sim events appended to the scenario's (sim/scenarios/README.md)")
+      .List("processes", &D::processes, ProcessSchema(), "process kills and restarts")
+      .Nested<DrillRogue>("rogue", RogueSchema(), [](DrillRogue r, D* d) { d->rogue = r; },
+                          "start haul-drill-rogue, a rogue RobotCommand writer")
+      .Number("planner_start_s", &D::planner_start_s, bounds::kEventTimeS,
+              "start haul-planner this long after haul-sim (0: with the others)")
+      .Section("measure", [](D& d) -> D& { return d; }, MeasureSchema(), "what is timed: detect, safe and recover, from the fault",
+               Need::kRequired)
+      .Section("criteria", &D::criteria, CriteriaSchema(), "what passes", Need::kRequired);
+}
+
+Schema<DrillSpec> DrillSchema(const std::string& path) {
+  Schema<DrillSpec> s;
+  DrillFields(&s, path);
+  return s;
 }
 
 void CheckRobot(const YamlNode& node, uint32_t id, const TeamConfig& team) {
@@ -124,116 +293,49 @@ void CheckRobot(const YamlNode& node, uint32_t id, const TeamConfig& team) {
   }
 }
 
-}  // namespace
-
-DrillSpec LoadDrill(const std::string& path) {
-  const YamlNode root = YamlNode::LoadFile(path);
-  root.ExpectKeys({"drill", "description", "team", "scenario", "timeout_s", "team_overrides",
-                   "scenario_overrides", "sim_events", "processes", "rogue", "planner_start_s",
-                   "measure", "criteria"});
-  DrillSpec s;
-  s.file = path;
-  s.name = root.String("drill");
-  s.description = root.StringOr("description", "");
-  s.team_file = ResolveRelativeTo(path, root.String("team"));
-  s.scenario_file = ResolveRelativeTo(path, root.String("scenario"));
-  s.timeout_s = root.BoundedOr("timeout_s", bounds::kDurationS, s.timeout_s);
-  s.planner_start_s = root.BoundedOr("planner_start_s", bounds::kEventTimeS, 0.0);
-  s.team_overrides = ReadOverrides(root, "team_overrides");
-  s.scenario_overrides = ReadOverrides(root, "scenario_overrides");
-  if (const auto events = root.OptionalChild("sim_events")) {
-    for (const YamlNode& e : events->Elements()) {
-      e.ExpectMap();
-      e.Bounded("time_s", bounds::kEventTimeS);
-      s.sim_event_types.push_back(e.String("type"));
-    }
-  }
-  if (const auto list = root.OptionalChild("processes")) {
-    for (const YamlNode& p : list->Elements()) {
-      p.ExpectKeys({"time_s", "action", "process"});
-      DrillProcessAction a{p.Bounded("time_s", bounds::kEventTimeS), p.String("action"),
-                           p.String("process")};
-      if (a.action != "kill" && a.action != "restart") {
-        p.Child("action").Fail("expected kill or restart, got " + p.Child("action").Describe());
-      }
-      if (a.process != "haul-planner" && a.process != "haul-mocap-bridge" &&
-          a.process.rfind("haul-agent-", 0) != 0) {
-        p.Child("process").Fail("expected haul-planner, haul-mocap-bridge or haul-agent-<id>, got " +
-                                p.Child("process").Describe());
-      }
-      s.processes.push_back(a);
-    }
-  }
-  if (const auto r = root.OptionalChild("rogue")) {
-    r->ExpectKeys({"robot", "time_s", "duration_s", "rate_hz"});
-    DrillRogue rogue;
-    rogue.robot = static_cast<uint32_t>(r->Child("robot").AsBoundedInteger(bounds::kRobotId));
-    rogue.time_s = r->Bounded("time_s", bounds::kEventTimeS);
-    rogue.duration_s = r->Bounded("duration_s", bounds::kDurationS);
-    rogue.rate_hz = r->BoundedOr("rate_hz", bounds::kCommandRateHz, rogue.rate_hz);
-    if (rogue.rate_hz > 1000) r->Child("rate_hz").Fail("expected at most 1000, got " + r->Child("rate_hz").Describe());
-    s.rogue = rogue;
-  }
-  const YamlNode m = root.Child("measure");
-  m.ExpectKeys({"from", "detect", "safe", "safe_robots", "recover", "wheel_at_rest_radps"});
-  const std::string from = m.StringOr("from", "fault");
-  if (from == "fault") {
-    s.from = DrillFrom::kFault;
-  } else if (from == "last_mocap_frame") {
-    s.from = DrillFrom::kLastMocapFrame;
-  } else {
-    m.Child("from").Fail("expected fault or last_mocap_frame, got " + m.Child("from").Describe());
-  }
-  if (m.Has("detect")) {
-    CheckMarker(m.Child("detect"));
-    s.detect = m.String("detect");
-  }
-  if (m.Has("recover")) {
-    CheckMarker(m.Child("recover"));
-    s.recover = m.String("recover");
-  }
-  if (m.Has("safe")) {
-    s.safe = m.String("safe");
-    if (s.safe != "commanded_stop" && s.safe != "setpoints_zero" && s.safe != "wheels_stopped") {
-      m.Child("safe").Fail("expected commanded_stop, setpoints_zero or wheels_stopped, got " +
-                           m.Child("safe").Describe());
-    }
-  }
-  if (const auto robots = m.OptionalChild("safe_robots")) {
-    for (const YamlNode& r : robots->Elements()) {
-      s.safe_robots.push_back(static_cast<uint32_t>(r.AsBoundedInteger(bounds::kRobotId)));
-    }
-  }
-  if (const auto w = m.OptionalChild("wheel_at_rest_radps")) {
-    s.wheel_at_rest_radps = {w->Describe(), w->AsBounded(bounds::kWheelAtRestRadps)};
-  }
-  s.criteria = ReadCriteria(root.Child("criteria"));
-  // Robot ids named by the drill must exist in its (base) team.
-  const TeamConfig team = LoadTeamConfig(s.team_file);
-  if (s.rogue) CheckRobot(root.Child("rogue").Child("robot"), s.rogue->robot, team);
-  if (s.criteria.watchdog_robot) {
-    CheckRobot(root.Child("criteria").Child("watchdog_stop").Child("robot"),
-               *s.criteria.watchdog_robot, team);
-  }
-  if (s.criteria.rearmed_robot) {
-    CheckRobot(root.Child("criteria").Child("rearmed").Child("robot"), *s.criteria.rearmed_robot,
-               team);
-  }
-  for (size_t i = 0; i < s.safe_robots.size(); ++i) {
-    CheckRobot(m.Child("safe_robots").Elements()[i], s.safe_robots[i], team);
-  }
+void CheckAgentProcesses(const YamlNode& root, const DrillSpec& s, const TeamConfig& team) {
   for (size_t i = 0; i < s.processes.size(); ++i) {
     const std::string& p = s.processes[i].process;
     if (p.rfind("haul-agent-", 0) != 0) continue;
     const YamlNode node = root.Child("processes").Elements()[i].Child("process");
-    char* end = nullptr;
-    const unsigned long id = std::strtoul(p.c_str() + 11, &end, 10);
-    if (*end != '\0' || team.FindRobot(static_cast<uint32_t>(id)) == nullptr) {
+    long long id = 0;
+    std::string error;
+    if (!ParseWhole(p.substr(11), bounds::kRobotId, &id, &error) ||
+        team.FindRobot(static_cast<uint32_t>(id)) == nullptr) {
       node.Fail("no robot for " + node.Describe() + " in " + team.source);
     }
   }
+}
+
+// Robot ids named by the drill must exist in its (base) team.
+void CheckRobots(const YamlNode& root, const DrillSpec& s) {
+  const TeamConfig team = LoadTeamConfig(s.team_file);
+  const YamlNode criteria = root.Child("criteria");
+  if (s.rogue) CheckRobot(root.Child("rogue").Child("robot"), s.rogue->robot, team);
+  if (s.criteria.watchdog_robot) {
+    CheckRobot(criteria.Child("watchdog_stop").Child("robot"), *s.criteria.watchdog_robot, team);
+  }
+  if (s.criteria.rearmed_robot) {
+    CheckRobot(criteria.Child("rearmed").Child("robot"), *s.criteria.rearmed_robot, team);
+  }
+  for (size_t i = 0; i < s.safe_robots.size(); ++i) {
+    CheckRobot(root.Child("measure").Child("safe_robots").Elements()[i], s.safe_robots[i], team);
+  }
+  CheckAgentProcesses(root, s, team);
+}
+
+}  // namespace
+
+DrillSpec LoadDrill(const std::string& path) {
+  const YamlNode root = YamlNode::LoadFile(path);
+  DrillSpec s;
+  DrillSchema(path).ReadInto(root, &s);
+  s.file = path;
+  CheckRobots(root, s);
   return s;
 }
+
+std::vector<FieldDoc> DrillFields() { return DrillSchema("").Document(); }
 
 std::vector<std::string> ListDrillFiles(const std::string& dir) {
   std::vector<std::string> files;

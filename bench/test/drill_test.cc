@@ -77,7 +77,7 @@ TEST(LoadDrill, ABadFileNamesTheFileTheKeyAndTheValue) {
                 .find("measure.detect: expected a marker"),
             std::string::npos);
   EXPECT_NE(LoadError(Drill("measure: {}\ncriteria: {outcome: maybe}\n"))
-                .find("criteria.outcome: expected goal, stopped or goal_or_stopped, got maybe"),
+                .find("criteria.outcome: expected one of goal, stopped, goal_or_stopped, got maybe"),
             std::string::npos);
   EXPECT_NE(LoadError(Drill("processes: [{time_s: 1, action: kill, process: haul-agent-9}]\n"
                             "measure: {}\ncriteria: {}\n"))
@@ -167,8 +167,7 @@ TEST(WriteDrillFiles, AnOverrideTheTeamFileRefusesNamesTheDrillFile) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("bad_value.yaml: the run's files are invalid"),
               std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("planner.on_robot_loss: expected stop, replan or wait, "
-                                         "got retry"),
+    EXPECT_NE(std::string(e.what()).find("planner.on_robot_loss: expected one of stop, replan, wait, got retry"),
               std::string::npos);
   }
 }

@@ -19,9 +19,6 @@ namespace {
   throw ConfigError(c.source + ": " + key + ": " + what);
 }
 
-constexpr Bound kCanNodeId{0, 63, ""};
-constexpr Bound kDomainId{0, 232, ""};
-constexpr Bound kUdpPort{1, 65535, ""};
 constexpr Bound kPlannerSteps{1, 100000, "steps"};
 
 template <class T>
@@ -56,9 +53,9 @@ Schema<CanConfig> CanSchema() {
   s.Custom("interface", CheckedText<CanConfig>(&CanConfig::interface, CheckCanBus), "text",
            "IFACE, socketcan:IFACE, unixbus:NAME", "can0",
            "CAN bus: SocketCAN (can0 on hardware, vcan0 in tests) or the userspace unixbus")
-      .Integer("left_node_id", &CanConfig::left_node_id, kCanNodeId,
+      .Integer("left_node_id", &CanConfig::left_node_id, bounds::kCanNodeId,
                "left motor controller's CAN node id, unique per bus")
-      .Integer("right_node_id", &CanConfig::right_node_id, kCanNodeId,
+      .Integer("right_node_id", &CanConfig::right_node_id, bounds::kCanNodeId,
                "right motor controller's CAN node id, unique per bus")
       .Enum("protocol", &CanConfig::protocol, kCanProtocolNames, "motor-controller protocol");
   return s;
@@ -111,8 +108,7 @@ typename Schema<T>::Reader RosNamespace(Member<T> m) {
 void ReadFormation(const YamlNode& n, RobotConfig* r) {
   if (n.IsScalar() && n.AsString() == "auto") return r->formation_m.reset();
   if (!n.IsMap()) n.Fail("expected 'auto' or {x_m: .., y_m: ..}, got " + n.Describe());
-  n.ExpectKeys({"x_m", "y_m"});
-  r->formation_m = Vec2{n.Bounded("x_m", bounds::kOffsetM), n.Bounded("y_m", bounds::kOffsetM)};
+  r->formation_m = OffsetSchema().Read(n);
 }
 
 void RobotDrive(Schema<RobotConfig>* s) {
@@ -222,14 +218,6 @@ Schema<PlannerSettings> PlannerSchema() {
   return s;
 }
 
-Schema<Obstacle> ObstacleSchema() {
-  Schema<Obstacle> s;
-  s.Number("x_m", &Obstacle::x_m, bounds::kPositionM, "centre, world frame", Need::kRequired)
-      .Number("y_m", &Obstacle::y_m, bounds::kPositionM, "centre, world frame", Need::kRequired)
-      .Number("radius_m", &Obstacle::radius_m, bounds::kRadiusM, "0: a point obstacle");
-  return s;
-}
-
 void ReadStuckHandshake(const YamlNode& n, DdsSecuritySettings* s) {
   s->restart_stuck_handshake_s = n.AsBounded(bounds::kStuckHandshakeS);
   if (s->restart_stuck_handshake_s != 0.0 && s->restart_stuck_handshake_s < 1.0) {
@@ -250,7 +238,7 @@ Schema<DdsSecuritySettings> SecuritySchema() {
 Schema<DdsSettings> DdsSchema() {
   using D = DdsSettings;
   Schema<D> s;
-  s.Integer("domain_id", &D::domain_id, kDomainId, "every process of one team uses the same")
+  s.Integer("domain_id", &D::domain_id, bounds::kDomainId, "every process of one team uses the same")
       .Text("profiles_file", &D::profiles_file, "QoS profiles, relative to the team file")
       .Text("participant_profile", &D::participant_profile,
             "haul_participant (LAN), haul_participant_loopback (one host) or "
@@ -297,8 +285,8 @@ void MocapNetworkFields(Schema<MocapSettings>* s) {
       .Custom("multicast_group", CheckedText<M>(&M::multicast_group, CheckMulticastGroup),
               "text", "224.0.0.0..239.255.255.255", "239.255.42.99",
               "Motive > Streaming > Multicast Interface")
-      .Integer("command_port", &M::command_port, kUdpPort, "Motive's command port")
-      .Integer("data_port", &M::data_port, kUdpPort,
+      .Integer("command_port", &M::command_port, bounds::kUdpPort, "Motive's command port")
+      .Integer("data_port", &M::data_port, bounds::kUdpPort,
                "Motive's data port (multicast, and the unicast listening port)");
 }
 
@@ -471,6 +459,21 @@ void ValidateRos2Mocap(const TeamConfig& c, const std::map<std::string, std::str
 }
 
 }  // namespace
+
+Schema<Obstacle> ObstacleSchema() {
+  Schema<Obstacle> s;
+  s.Number("x_m", &Obstacle::x_m, bounds::kPositionM, "centre, world frame", Need::kRequired)
+      .Number("y_m", &Obstacle::y_m, bounds::kPositionM, "centre, world frame", Need::kRequired)
+      .Number("radius_m", &Obstacle::radius_m, bounds::kRadiusM, "0: a point obstacle");
+  return s;
+}
+
+Schema<Vec2> OffsetSchema() {
+  Schema<Vec2> s;
+  s.Number("x_m", &Vec2::x_m, bounds::kOffsetM, "payload frame", Need::kRequired)
+      .Number("y_m", &Vec2::y_m, bounds::kOffsetM, "payload frame", Need::kRequired);
+  return s;
+}
 
 const char* ToString(CanProtocol protocol) { return NameOf(kCanProtocolNames, protocol).data(); }
 bool FromString(const std::string& text, CanProtocol* protocol) {

@@ -1,5 +1,7 @@
 #include "haul/common/yaml_config.h"
 
+#include <algorithm>
+
 #include <yaml-cpp/yaml.h>
 
 #include <sys/stat.h>
@@ -158,6 +160,17 @@ std::optional<YamlNode> YamlNode::OptionalChild(const std::string& key) const {
   ExpectMap();
   if (!Has(key)) return std::nullopt;
   return Child(key);
+}
+
+std::vector<std::string> YamlNode::Keys() const {
+  ExpectMap();
+  std::vector<std::string> keys;
+  for (const auto& kv : *node_) {
+    const std::string key = kv.first.as<std::string>("");
+    if (std::find(keys.begin(), keys.end(), key) != keys.end()) Child(key).Fail("duplicate key");
+    keys.push_back(key);
+  }
+  return keys;
 }
 
 std::vector<YamlNode> YamlNode::Elements() const {

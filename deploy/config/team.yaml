@@ -1,5 +1,5 @@
 # haul team configuration: read by haul-planner, every haul-agent, haul-mocap-bridge and haul-sim.
-# One schema for all of them (common/include/haul/common/team_config.h). Every key is checked on
+# One schema for all of them (every key, bound and default: deploy/config/README.md). Every key is checked on
 # load: an unknown key, a wrong type, a NaN or an out-of-range value stops the process with
 # "<file>: <key path>: <what>, got <value>". Units are in the key names.
 #

@@ -4,6 +4,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "haul/common/schema.h"
 #include "haul/common/yaml_config.h"
 #include "haul/mocap_bridge/natnet.h"
 #include "haul/mocap_bridge/sources.h"
@@ -13,7 +14,7 @@
 namespace haul::sim {
 namespace {
 
-constexpr planner::NamedValue<PlantEventType> kEventTypes[] = {
+constexpr NamedValue<PlantEventType> kEventTypes[] = {
     {PlantEventType::kPush, "push"},
     {PlantEventType::kControllerSilent, "controller_silent"},
     {PlantEventType::kControllerError, "controller_error"},
@@ -22,7 +23,7 @@ constexpr planner::NamedValue<PlantEventType> kEventTypes[] = {
     {PlantEventType::kCanDrop, "can_drop"},
     {PlantEventType::kRobotRemoved, "robot_removed"},
 };
-constexpr planner::NamedValue<WheelSide> kSides[] = {{WheelSide::kLeft, "left"},
+constexpr NamedValue<WheelSide> kSides[] = {{WheelSide::kLeft, "left"},
                                                      {WheelSide::kRight, "right"}};
 
 // Runs `parse` on the node's string and turns its std::invalid_argument into the node's error.
@@ -36,221 +37,235 @@ auto ParseNamed(const YamlNode& node, Parse parse) {
   }
 }
 
-double ReadFraction(const YamlNode& parent, const char* key, double fallback, bool allow_one) {
-  const auto child = parent.OptionalChild(key);
-  if (!child) return fallback;
-  const double v = child->AsNonNegativeNumber();
-  if (v > 1.0 || (!allow_one && v == 1.0)) {
-    child->Fail(std::string("expected a number in [0, 1") + (allow_one ? "]" : ")") + ", got " +
-                child->Describe());
-  }
-  return v;
-}
-
-std::vector<Vec2> ReadFormation(const YamlNode& root, const TeamConfig& team) {
-  std::vector<Vec2> formation;
-  if (const auto list = root.OptionalChild("formation")) {
-    for (const YamlNode& r : list->Elements()) {
-      r.ExpectKeys({"x_m", "y_m"});
-      formation.push_back({r.Bounded("x_m", bounds::kOffsetM), r.Bounded("y_m", bounds::kOffsetM)});
+// A fraction in [0, 1] (`allow_one`) or [0, 1).
+template <class T>
+typename Schema<T>::Reader Fraction(double T::*m, bool allow_one) {
+  return [m, allow_one](const YamlNode& n, T* t) {
+    const double v = n.AsNonNegativeNumber();
+    if (v > 1.0 || (!allow_one && v == 1.0)) {
+      n.Fail(std::string("expected a number in [0, 1") + (allow_one ? "]" : ")") + ", got " +
+             n.Describe());
     }
-    if (formation.size() != team.robots.size()) {
-      list->Fail("expected " + std::to_string(team.robots.size()) + " offsets (one per robot of " +
-                 team.source + "), got " + std::to_string(formation.size()));
+    t->*m = v;
+  };
+}
+
+void ReadUpAxis(const YamlNode& n, PlantMocapOptions* m) {
+  const std::string text = n.AsString();
+  if (text != "y" && text != "z") n.Fail("expected y or z, got " + n.Describe());
+  m->up_axis = text == "y" ? MocapUpAxis::kY : MocapUpAxis::kZ;
+}
+
+void ReadNatNetVersion(const YamlNode& n, PlantMocapOptions* m) {
+  const auto version = ParseNamed(n, mocap::ParseNatNetVersion);
+  if (!mocap::IsSupported(version)) n.Fail("expected a version in 3.0..4.x, got " + n.Describe());
+  m->natnet_version = n.AsString();
+}
+
+Schema<PlantMocapOptions> MocapSchema() {
+  using M = PlantMocapOptions;
+  Schema<M> s;
+  s.Number("rate_hz", &M::rate_hz, bounds::kMocapRateHz, "frame rate")
+      .Number("position_noise_m", &M::position_noise_m, bounds::kNoiseM,
+              "std. dev. of the noise on x and y (W) per body and frame; also sent as the mean "
+              "marker error")
+      .Number("yaw_noise_rad", &M::yaw_noise_rad, bounds::kNoiseRad, "std. dev. of the heading noise")
+      .Number("latency_s", &M::latency_s, bounds::kLatencyS,
+              "capture to send; reported in the camera timestamps")
+      .Custom("dropout_probability", Fraction<M>(&M::dropout_probability, false), "number",
+              "[0, 1)", "0", "each frame lost on its own with this probability")
+      .Custom("up_axis", ReadUpAxis, "one of", "y, z", "y", "`y` (Motive's default) or `z`: the axis streamed as up")
+      .Custom("natnet_version", ReadNatNetVersion, "text", "3.0..4.x", M{}.natnet_version,
+              "frame layout (3.x and 4.1+ layouts)")
+      .Number("payload_height_m", &M::payload_height_m, bounds::kHeightM,
+              "payload body height (the up coordinate)")
+      .Number("robot_height_m", &M::robot_height_m, bounds::kHeightM,
+              "robot body height (the up coordinate)");
+  return s;
+}
+
+Schema<PlantMotorOptions> MotorSchema() {
+  using M = PlantMotorOptions;
+  Schema<M> s;
+  s.Number("lag_s", &M::lag_s, bounds::kShortTimeS, "first-order lag of the wheel behind the ramp")
+      .Number("wheel_speed_noise_radps", &M::wheel_speed_noise_radps, bounds::kNoiseRadps,
+              "wheel-speed noise, per tick while driven")
+      .Custom("slip_fraction", Fraction<M>(&M::slip_fraction, false), "number", "[0, 1)", "0",
+              "share of the rim speed lost on the ground")
+      .Number("vel_ramp_rev_s2", &M::vel_ramp_rev_s2, bounds::kVelRampRevS2,
+              "ODrive vel_ramp_rate (motor turns/s^2); 0: no ramp")
+      .Number("watchdog_timeout_s", &M::watchdog_timeout_s, bounds::kShortTimeS,
+              "axis watchdog; 0 disables it")
+      .Number("heartbeat_period_s", &M::heartbeat_period_s, bounds::kPeriodS, "cyclic Heartbeat period")
+      .Number("encoder_period_s", &M::encoder_period_s, bounds::kPeriodS,
+              "cyclic Get_Encoder_Estimates period");
+  return s;
+}
+
+// A robot id of the team, into the event.
+Schema<PlantEvent>::Reader TeamRobot(const TeamConfig& team) {
+  return [&team](const YamlNode& n, PlantEvent* e) {
+    const int64_t id = n.AsInteger();
+    if (id < 1 || !team.FindRobot(static_cast<uint32_t>(id))) {
+      n.Fail("no robot " + n.Describe() + " in " + team.source);
     }
-    return formation;
-  }
-  for (const RobotConfig& r : team.robots) {
-    if (!r.formation_m) {
-      root.Fail("formation: required because " + team.source + " has formation auto for robot " +
-                std::to_string(r.id));
+    e->robot_id = static_cast<uint32_t>(id);
+  };
+}
+
+// An 11-bit id that is no controller's of the team.
+Schema<PlantEvent>::Reader ForeignCanId(const TeamConfig& team) {
+  return [&team](const YamlNode& n, PlantEvent* e) {
+    const int64_t id = n.AsInteger();
+    if (id < 0 || id > 0x7FF) n.Fail("expected an 11-bit id 0..2047, got " + n.Describe());
+    const uint32_t node_id = can::odrive::NodeOf(static_cast<uint32_t>(id));
+    for (const RobotConfig& r : team.robots) {
+      if (r.can.left_node_id == node_id || r.can.right_node_id == node_id) {
+        n.Fail("id " + n.Describe() + " belongs to robot " + std::to_string(r.id) +
+               "'s controller (node " + std::to_string(node_id) + "); a flood must be foreign");
+      }
     }
-    formation.push_back(*r.formation_m);
+    e->can_id = static_cast<uint32_t>(id);
+  };
+}
+
+constexpr Bound kAxisError{1, 4294967295.0, "(ODrive axis error bits)"};
+
+// The keys every event has; `type` is read before the schema of its type is chosen.
+Schema<PlantEvent> EventBase() {
+  Schema<PlantEvent> s;
+  s.Number("time_s", &PlantEvent::time_s, bounds::kEventTimeS, "when it happens",
+           Need::kRequired)
+      .Enum("type", &PlantEvent::type, kEventTypes, "what happens", Need::kRequired);
+  return s;
+}
+
+// The keys of each event type.
+Schema<PlantEvent> EventSchema(PlantEventType type, const TeamConfig& team) {
+  using E = PlantEvent;
+  Schema<E> s = EventBase();
+  const bool controller =
+      type == PlantEventType::kControllerSilent || type == PlantEventType::kControllerError;
+  if (type == PlantEventType::kPush) {
+    s.Number("dx_m", [](E& e) -> double& { return e.push_W.x_m; }, bounds::kOffsetM, "push: shift")
+        .Number("dy_m", [](E& e) -> double& { return e.push_W.y_m; }, bounds::kOffsetM, "push: shift");
   }
-  return formation;
-}
-
-std::vector<double> ReadStartYaws(const YamlNode& root, size_t robots, double fallback) {
-  const auto node = root.OptionalChild("robot_start_yaw_rad");
-  if (!node) return std::vector<double>(robots, fallback);
-  if (node->IsScalar()) return std::vector<double>(robots, node->AsBounded(bounds::kAngleRad));
-  node->AsNumbers(robots);  // shape first
-  std::vector<double> yaws;
-  for (const YamlNode& e : node->Elements()) yaws.push_back(e.AsBounded(bounds::kAngleRad));
-  return yaws;
-}
-
-std::vector<Obstacle> ReadObstacles(const YamlNode& root, const TeamConfig& team) {
-  const auto list = root.OptionalChild("obstacles");
-  if (!list) return team.obstacles;
-  std::vector<Obstacle> obstacles;
-  if (list->IsNull()) return obstacles;
-  for (const YamlNode& o : list->Elements()) {
-    o.ExpectKeys({"x_m", "y_m", "radius_m"});
-    obstacles.push_back({o.Bounded("x_m", bounds::kPositionM), o.Bounded("y_m", bounds::kPositionM),
-                         o.BoundedOr("radius_m", bounds::kRadiusM, 0.0)});
+  if (controller || type == PlantEventType::kRobotRemoved) {
+    s.Custom("robot", TeamRobot(team), "integer", "a robot id of the team", "", "the robot",
+             Need::kRequired);
   }
-  return obstacles;
-}
-
-PlantMocapOptions ReadMocap(const YamlNode& root) {
-  PlantMocapOptions m;
-  const auto node = root.OptionalChild("mocap");
-  if (!node) return m;
-  node->ExpectKeys({"rate_hz", "position_noise_m", "yaw_noise_rad", "latency_s",
-                    "dropout_probability", "up_axis", "natnet_version", "payload_height_m",
-                    "robot_height_m"});
-  m.rate_hz = node->BoundedOr("rate_hz", bounds::kMocapRateHz, m.rate_hz);
-  m.position_noise_m = node->BoundedOr("position_noise_m", bounds::kNoiseM, m.position_noise_m);
-  m.yaw_noise_rad = node->BoundedOr("yaw_noise_rad", bounds::kNoiseRad, m.yaw_noise_rad);
-  m.latency_s = node->BoundedOr("latency_s", bounds::kLatencyS, m.latency_s);
-  m.dropout_probability = ReadFraction(*node, "dropout_probability", 0.0, false);
-  m.payload_height_m = node->BoundedOr("payload_height_m", bounds::kHeightM, m.payload_height_m);
-  m.robot_height_m = node->BoundedOr("robot_height_m", bounds::kHeightM, m.robot_height_m);
-  if (const auto up = node->OptionalChild("up_axis")) {
-    const std::string text = up->AsString();
-    if (text != "y" && text != "z") up->Fail("expected y or z, got " + up->Describe());
-    m.up_axis = text == "y" ? MocapUpAxis::kY : MocapUpAxis::kZ;
+  if (controller) s.Enum("side", &E::side, kSides, "which controller", Need::kRequired);
+  if (type == PlantEventType::kControllerError) {
+    s.Integer("axis_error", &E::axis_error, kAxisError, "the error it reports", Need::kRequired);
   }
-  if (const auto v = node->OptionalChild("natnet_version")) {
-    const auto version = ParseNamed(*v, mocap::ParseNatNetVersion);
-    if (!mocap::IsSupported(version))
-      v->Fail("expected a version in 3.0..4.x, got " + v->Describe());
-    m.natnet_version = v->AsString();
+  const bool timed = type == PlantEventType::kMocapDropout || type == PlantEventType::kCanFlood ||
+                     type == PlantEventType::kCanDrop;
+  if (type == PlantEventType::kControllerSilent) {
+    s.Number("duration_s", &E::duration_s, bounds::kEventTimeS, "0: for good");
   }
-  return m;
-}
-
-PlantMotorOptions ReadMotors(const YamlNode& root) {
-  PlantMotorOptions m;
-  const auto node = root.OptionalChild("motors");
-  if (!node) return m;
-  node->ExpectKeys({"lag_s", "wheel_speed_noise_radps", "slip_fraction", "vel_ramp_rev_s2",
-                    "watchdog_timeout_s", "heartbeat_period_s", "encoder_period_s"});
-  m.lag_s = node->BoundedOr("lag_s", bounds::kShortTimeS, m.lag_s);
-  m.wheel_speed_noise_radps =
-      node->BoundedOr("wheel_speed_noise_radps", bounds::kNoiseRadps, m.wheel_speed_noise_radps);
-  m.slip_fraction = ReadFraction(*node, "slip_fraction", m.slip_fraction, false);
-  m.vel_ramp_rev_s2 = node->BoundedOr("vel_ramp_rev_s2", bounds::kVelRampRevS2, m.vel_ramp_rev_s2);
-  m.watchdog_timeout_s =
-      node->BoundedOr("watchdog_timeout_s", bounds::kShortTimeS, m.watchdog_timeout_s);
-  m.heartbeat_period_s =
-      node->BoundedOr("heartbeat_period_s", bounds::kPeriodS, m.heartbeat_period_s);
-  m.encoder_period_s = node->BoundedOr("encoder_period_s", bounds::kPeriodS, m.encoder_period_s);
-  return m;
-}
-
-void ReadRobot(const YamlNode& e, const TeamConfig& team, PlantEvent* event) {
-  const YamlNode robot = e.Child("robot");
-  const int64_t id = robot.AsInteger();
-  if (id < 1 || !team.FindRobot(static_cast<uint32_t>(id))) {
-    robot.Fail("no robot " + robot.Describe() + " in " + team.source);
+  if (type == PlantEventType::kCanFlood) {
+    s.Number("rate_hz", &E::rate_hz, bounds::kFloodRateHz, "frames per second", Need::kRequired);
   }
-  event->robot_id = static_cast<uint32_t>(id);
-}
-
-void ReadController(const YamlNode& e, const TeamConfig& team, PlantEvent* event) {
-  ReadRobot(e, team, event);
-  event->side = ParseNamed(e.Child("side"), WheelSideFromName);
-}
-
-uint32_t ReadFloodId(const YamlNode& e, const TeamConfig& team) {
-  const auto node = e.OptionalChild("can_id");
-  if (!node) return 0x7FF;
-  const int64_t id = node->AsInteger();
-  if (id < 0 || id > 0x7FF) node->Fail("expected an 11-bit id 0..2047, got " + node->Describe());
-  const uint32_t node_id = can::odrive::NodeOf(static_cast<uint32_t>(id));
-  for (const RobotConfig& r : team.robots) {
-    if (r.can.left_node_id == node_id || r.can.right_node_id == node_id) {
-      node->Fail("id " + node->Describe() + " belongs to robot " + std::to_string(r.id) +
-                 "'s controller (node " + std::to_string(node_id) + "); a flood must be foreign");
-    }
+  if (type == PlantEventType::kCanDrop) {
+    s.Custom("fraction", Fraction<E>(&E::fraction, true), "number", "[0, 1]", "",
+             "share of frames lost", Need::kRequired);
   }
-  return static_cast<uint32_t>(id);
-}
-
-// The keys each event type takes besides time_s and type.
-void ReadEventFields(const YamlNode& e, const TeamConfig& team, PlantEvent* ev) {
-  switch (ev->type) {
-    case PlantEventType::kPush:
-      e.ExpectKeys({"time_s", "type", "dx_m", "dy_m"});
-      ev->push_W = {e.BoundedOr("dx_m", bounds::kOffsetM, 0.0),
-                    e.BoundedOr("dy_m", bounds::kOffsetM, 0.0)};
-      break;
-    case PlantEventType::kControllerSilent:
-      e.ExpectKeys({"time_s", "type", "robot", "side", "duration_s"});
-      ReadController(e, team, ev);
-      ev->duration_s = e.BoundedOr("duration_s", bounds::kEventTimeS, 0.0);
-      break;
-    case PlantEventType::kControllerError: {
-      e.ExpectKeys({"time_s", "type", "robot", "side", "axis_error"});
-      ReadController(e, team, ev);
-      const YamlNode bits = e.Child("axis_error");
-      const int64_t v = bits.AsInteger();
-      if (v < 1 || v > 0xFFFFFFFFll) bits.Fail("expected 1..4294967295, got " + bits.Describe());
-      ev->axis_error = static_cast<uint32_t>(v);
-      break;
-    }
-    case PlantEventType::kMocapDropout:
-      e.ExpectKeys({"time_s", "type", "duration_s"});
-      ev->duration_s = e.Bounded("duration_s", bounds::kDurationS);
-      break;
-    case PlantEventType::kCanFlood:
-      e.ExpectKeys({"time_s", "type", "rate_hz", "duration_s", "can_id"});
-      ev->rate_hz = e.Bounded("rate_hz", bounds::kFloodRateHz);
-      ev->duration_s = e.Bounded("duration_s", bounds::kDurationS);
-      ev->can_id = ReadFloodId(e, team);
-      break;
-    case PlantEventType::kCanDrop:
-      e.ExpectKeys({"time_s", "type", "fraction", "duration_s"});
-      if (!e.Has("fraction")) e.Child("fraction");  // "missing required key"
-      ev->fraction = ReadFraction(e, "fraction", 0.0, true);
-      ev->duration_s = e.Bounded("duration_s", bounds::kDurationS);
-      break;
-    case PlantEventType::kRobotRemoved:
-      e.ExpectKeys({"time_s", "type", "robot"});
-      ReadRobot(e, team, ev);
-      break;
+  if (timed) s.Number("duration_s", &E::duration_s, bounds::kDurationS, "how long", Need::kRequired);
+  if (type == PlantEventType::kCanFlood) {
+    s.Custom("can_id", ForeignCanId(team), "integer", "0..2047, no controller's", "2047",
+             "the flood's 11-bit id");
   }
+  return s;
 }
 
-std::vector<PlantEvent> ReadEvents(const YamlNode& root, const TeamConfig& team) {
-  std::vector<PlantEvent> events;
-  const auto list = root.OptionalChild("events");
-  if (!list || list->IsNull()) return events;
-  for (const YamlNode& e : list->Elements()) {
+void ReadEvents(const YamlNode& n, const TeamConfig& team, PlantScenario* s) {
+  if (n.IsNull()) return;
+  for (const YamlNode& e : n.Elements()) {
     e.ExpectMap();
-    PlantEvent ev;
-    ev.time_s = e.Bounded("time_s", bounds::kEventTimeS);
-    ev.type = ParseNamed(e.Child("type"), PlantEventTypeFromName);
-    ReadEventFields(e, team, &ev);
-    events.push_back(ev);
+    PlantEvent type_only;
+    type_only.type = ParseNamed(e.Child("type"), PlantEventTypeFromName);
+    s->events.push_back(EventSchema(type_only.type, team).Read(e));
   }
-  std::stable_sort(events.begin(), events.end(),
+  std::stable_sort(s->events.begin(), s->events.end(),
                    [](const PlantEvent& a, const PlantEvent& b) { return a.time_s < b.time_s; });
-  return events;
+}
+
+void ReadFormation(const YamlNode& n, const TeamConfig& team, PlantScenario* s) {
+  for (const YamlNode& r : n.Elements()) s->formation_P.push_back(OffsetSchema().Read(r));
+  if (s->formation_P.size() != team.robots.size()) {
+    n.Fail("expected " + std::to_string(team.robots.size()) + " offsets (one per robot of " +
+           team.source + "), got " + std::to_string(s->formation_P.size()));
+  }
+}
+
+void ReadStartYaws(const YamlNode& n, size_t robots, PlantScenario* s) {
+  s->robot_start_yaw_rad.clear();
+  if (n.IsScalar()) {
+    s->robot_start_yaw_rad.assign(robots, n.AsBounded(bounds::kAngleRad));
+    return;
+  }
+  n.AsNumbers(robots);  // shape first
+  for (const YamlNode& e : n.Elements()) s->robot_start_yaw_rad.push_back(e.AsBounded(bounds::kAngleRad));
+}
+
+void ReadTick(const YamlNode& n, PlantScenario* s) {
+  const double v = n.AsNumber();
+  if (!(v >= 0.0005 && v <= 0.01)) n.Fail("expected a tick in 0.0005..0.01 s, got " + n.Describe());
+  s->tick_s = v;
+}
+
+void ReadObstacles(const YamlNode& n, PlantScenario* s) {
+  s->obstacles.clear();  // given: these, not the team file's
+  if (n.IsNull()) return;
+  for (const YamlNode& o : n.Elements()) s->obstacles.push_back(ObstacleSchema().Read(o));
+}
+
+Schema<PlantScenario> PlantSchema(const TeamConfig& team) {
+  using P = PlantScenario;
+  Schema<P> s;
+  s.Custom("description", [](const YamlNode& n, P*) { n.AsString(); }, "text", "", "",
+           "free text")
+      .Custom("start", [](const YamlNode& n, P* p) {
+        const std::vector<double> v =
+            n.AsBoundedNumbers({bounds::kPositionM, bounds::kPositionM, bounds::kAngleRad});
+        p->start_W = {v[0], v[1], v[2]};
+      }, "pose", "[x_m, y_m, yaw_rad]", "", "payload centroid at time 0, world frame W", Need::kRequired)
+      .Custom("formation", [&team](const YamlNode& n, P* p) { ReadFormation(n, team, p); }, "list",
+              "{x_m, y_m} per robot", "the team file's", "true robot offsets in the payload frame, one per robot in config order; required "
+              "when the config says `auto`")
+      .Custom("robot_start_yaw_rad", [&team](const YamlNode& n, P* p) {
+        ReadStartYaws(n, team.robots.size(), p);
+      }, "number or list", DescribeBound(bounds::kAngleRad), "the payload yaw",
+              "one number for every robot, or a list with one per robot")
+      .Custom("obstacles", ReadObstacles, "list", "{x_m, y_m, radius_m}", "the team file's",
+              "physical obstacles, for reporting: `obstacle_entered` / `obstacle_left` lines when "
+              "the payload centroid or a robot centre crosses an edge, and closest approaches at "
+              "exit; `[]` for none")
+      .Section("mocap", &P::mocap, MocapSchema(), "the simulated mocap system")
+      .Section("motors", &P::motors, MotorSchema(), "the simulated ODrive axes")
+      .Custom("events", [&team](const YamlNode& n, P* p) { ReadEvents(n, team, p); }, "list",
+              KnownNames(kEventTypes), "", "scheduled events (below), each applied at the first tick at or after its `time_s`")
+      .Custom("tick_s", ReadTick, "number", "0.0005..0.01 s", "0.001", "the real-time tick: mocap and cyclic CAN frames go out on the first tick at or "
+              "after they are due; coarser ticks cost fewer system calls");
+  return s;
 }
 
 PlantScenario Read(const YamlNode& root, const TeamConfig& team) {
-  root.ExpectKeys({"description", "start", "formation", "robot_start_yaw_rad", "obstacles", "mocap",
-                   "motors", "events", "tick_s"});
   PlantScenario s;
   s.source = root.source();
-  const std::vector<double> start = root.Child("start").AsBoundedNumbers(
-      {bounds::kPositionM, bounds::kPositionM, bounds::kAngleRad});
-  s.start_W = {start[0], start[1], start[2]};
-  s.formation_P = ReadFormation(root, team);
-  s.robot_start_yaw_rad = ReadStartYaws(root, team.robots.size(), s.start_W.yaw_rad);
-  s.obstacles = ReadObstacles(root, team);
-  s.mocap = ReadMocap(root);
-  s.motors = ReadMotors(root);
-  s.events = ReadEvents(root, team);
-  if (const auto tick = root.OptionalChild("tick_s")) {
-    const double v = tick->AsNumber();
-    if (!(v >= 0.0005 && v <= 0.01)) {
-      tick->Fail("expected a tick in 0.0005..0.01 s, got " + tick->Describe());
+  s.obstacles = team.obstacles;
+  PlantSchema(team).ReadInto(root, &s);
+  if (!root.Has("formation")) {
+    for (const RobotConfig& r : team.robots) {
+      if (!r.formation_m) {
+        root.Fail("formation: required because " + team.source +
+                  " has formation auto for robot " + std::to_string(r.id));
+      }
+      s.formation_P.push_back(*r.formation_m);
     }
-    s.tick_s = v;
+  }
+  if (!root.Has("robot_start_yaw_rad")) {
+    s.robot_start_yaw_rad.assign(team.robots.size(), s.start_W.yaw_rad);
   }
   return s;
 }
@@ -258,18 +273,26 @@ PlantScenario Read(const YamlNode& root, const TeamConfig& team) {
 }  // namespace
 
 std::string_view PlantEventTypeName(PlantEventType type) {
-  return planner::NameOf(kEventTypes, type);
+  return NameOf(kEventTypes, type);
 }
 PlantEventType PlantEventTypeFromName(std::string_view name) {
-  return planner::ValueOf(kEventTypes, name, "event type");
+  return ValueOf(kEventTypes, name, "event type");
 }
-std::string_view WheelSideName(WheelSide side) { return planner::NameOf(kSides, side); }
+std::string_view WheelSideName(WheelSide side) { return NameOf(kSides, side); }
 WheelSide WheelSideFromName(std::string_view name) {
-  return planner::ValueOf(kSides, name, "wheel side");
+  return ValueOf(kSides, name, "wheel side");
 }
 
 PlantScenario LoadPlantScenario(const std::string& file_path, const TeamConfig& team) {
   return Read(YamlNode::LoadFile(file_path), team);
+}
+
+std::vector<FieldDoc> PlantScenarioFields(const TeamConfig& team) {
+  std::vector<FieldDoc> rows = PlantSchema(team).Document();
+  for (const NamedValue<PlantEventType>& t : kEventTypes) {
+    EventSchema(t.value, team).Document("events[" + std::string(t.name) + "].", &rows);
+  }
+  return rows;
 }
 
 PlantScenario ParsePlantScenario(const std::string& yaml_text, const std::string& source_name,

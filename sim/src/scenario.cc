@@ -3,14 +3,24 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "haul/common/schema.h"
+#include "haul/common/team_config.h"  // OffsetSchema
 #include "haul/common/yaml_config.h"
 #include "haul/planner/checks.h"
 
 namespace haul::sim {
 namespace {
 
-constexpr planner::NamedValue<LoopMode> kLoopModes[] = {{LoopMode::kStep, "step"},
+constexpr NamedValue<LoopMode> kLoopModes[] = {{LoopMode::kStep, "step"},
                                                         {LoopMode::kContinuous, "continuous"}};
+
+// The file as written, before the scenario derives from it (the robots from robot + formation,
+// the bubble, the team's speed limits).
+struct ScenarioFile {
+  Scenario s;
+  planner::RobotSpec robot;     // robot: the defaults every formation entry takes
+  std::vector<Vec2> formation;  // formation: offsets in the payload frame
+};
 
 Pose2 ReadPose(const YamlNode& node) {
   const std::vector<double> v =
@@ -18,176 +28,195 @@ Pose2 ReadPose(const YamlNode& node) {
   return {v[0], v[1], v[2]};
 }
 
-std::array<double, 3> ReadSigmas(const YamlNode& parent, const char* key,
-                                 const std::array<double, 3>& fallback) {
-  const auto child = parent.OptionalChild(key);
-  if (!child) return fallback;
+std::array<double, 3> ReadSigmas(const YamlNode& node) {
   const std::vector<double> v =
-      child->AsBoundedNumbers({bounds::kSigma, bounds::kSigma, bounds::kSigma});
+      node.AsBoundedNumbers({bounds::kSigma, bounds::kSigma, bounds::kSigma});
   return {v[0], v[1], v[2]};
 }
 
-int ReadPositiveInt(const YamlNode& parent, const char* key, int fallback) {
-  const auto child = parent.OptionalChild(key);
-  if (!child) return fallback;
-  const int64_t value = child->AsInteger();
-  if (value < 1 || value > 1000000) {
-    child->Fail("expected an integer in [1, 1000000], got " + child->Describe());
-  }
-  return static_cast<int>(value);
+Schema<planner::Obstacle> ObstacleSchema() {
+  using O = planner::Obstacle;
+  Schema<O> s;
+  s.Number("x_m", [](O& o) -> double& { return o.center_W.x_m; }, bounds::kPositionM,
+           "centre, world frame", Need::kRequired)
+      .Number("y_m", [](O& o) -> double& { return o.center_W.y_m; }, bounds::kPositionM,
+              "centre, world frame", Need::kRequired)
+      .Number("radius_m", &O::radius_m, bounds::kRadiusM, "0: a point obstacle");
+  return s;
 }
 
-std::vector<planner::Obstacle> ReadObstacles(const YamlNode& root) {
-  std::vector<planner::Obstacle> obstacles;
-  const auto list = root.OptionalChild("obstacles");
-  if (!list || list->IsNull()) return obstacles;
-  for (const YamlNode& o : list->Elements()) {
-    o.ExpectKeys({"x", "y", "radius"});
-    obstacles.push_back({{o.Bounded("x", bounds::kPositionM), o.Bounded("y", bounds::kPositionM)},
-                         o.BoundedOr("radius", bounds::kRadiusM, 0.0)});
-  }
-  return obstacles;
+Schema<planner::RobotSpec> RobotDefaultsSchema() {
+  using R = planner::RobotSpec;
+  Schema<R> s;
+  s.Number("wheel_radius_m", &R::wheel_radius_m, bounds::kWheelRadiusM, "wheel radius")
+      .Number("wheel_separation_m", &R::wheel_separation_m, bounds::kWheelSeparationM,
+              "distance between the wheel contact points")
+      .Number("max_wheel_speed_radps", &R::max_wheel_speed_radps, bounds::kWheelSpeedRadps,
+              "wheel speed limit");
+  return s;
 }
 
-planner::RobotSpec ReadRobotDefaults(const YamlNode& root) {
-  planner::RobotSpec spec;
-  const auto robot = root.OptionalChild("robot");
-  if (!robot) return spec;
-  robot->ExpectKeys({"wheel_radius_m", "wheel_separation_m", "max_wheel_speed_radps"});
-  spec.wheel_radius_m =
-      robot->BoundedOr("wheel_radius_m", bounds::kWheelRadiusM, spec.wheel_radius_m);
-  spec.wheel_separation_m =
-      robot->BoundedOr("wheel_separation_m", bounds::kWheelSeparationM, spec.wheel_separation_m);
-  spec.max_wheel_speed_radps = robot->BoundedOr("max_wheel_speed_radps", bounds::kWheelSpeedRadps,
-                                                spec.max_wheel_speed_radps);
-  return spec;
-}
+constexpr Bound kIterations{1, 1000000, "iterations"};
 
-std::vector<planner::RobotSpec> ReadFormation(const YamlNode& root) {
-  const planner::RobotSpec defaults = ReadRobotDefaults(root);
-  const YamlNode list = root.Child("formation");
-  std::vector<planner::RobotSpec> robots;
-  for (const YamlNode& r : list.Elements()) {
-    r.ExpectKeys({"x", "y"});
-    planner::RobotSpec spec = defaults;
-    spec.offset_P = {r.Bounded("x", bounds::kOffsetM), r.Bounded("y", bounds::kOffsetM)};
-    robots.push_back(spec);
-  }
-  if (robots.empty()) list.Fail("expected at least one robot, got an empty list");
-  return robots;
-}
-
-void ReadSolver(const YamlNode& root, planner::SolverOptions* s) {
-  const auto node = root.OptionalChild("solver");
-  if (!node) return;
-  node->ExpectKeys({"max_iterations", "function_tolerance", "gradient_tolerance",
-                    "parameter_tolerance", "linear_solver", "time_budget_s", "threads"});
-  s->max_iterations = ReadPositiveInt(*node, "max_iterations", s->max_iterations);
-  s->function_tolerance =
-      node->BoundedOr("function_tolerance", bounds::kSolverTolerance, s->function_tolerance);
-  s->gradient_tolerance =
-      node->BoundedOr("gradient_tolerance", bounds::kSolverTolerance, s->gradient_tolerance);
-  s->parameter_tolerance =
-      node->BoundedOr("parameter_tolerance", bounds::kSolverTolerance, s->parameter_tolerance);
-  s->time_budget_s = node->BoundedOr("time_budget_s", bounds::kSolverBudgetS, s->time_budget_s);
-  if (node->Has("threads")) {
-    s->num_threads = static_cast<int>(node->Child("threads").AsBoundedInteger(bounds::kThreads));
-  }
-  if (const auto solver = node->OptionalChild("linear_solver")) {
-    try {
-      s->linear_solver = planner::LinearSolverFromName(solver->AsString());
-    } catch (const std::invalid_argument& e) {
-      solver->Fail(e.what());
-    }
-  }
-}
-
-void ReadNoise(const YamlNode& root, planner::NoiseSigmas* n) {
-  const auto node = root.OptionalChild("noise");
-  if (!node) return;
-  node->ExpectKeys({"state", "terminal", "control", "motion", "obstacle", "speed_limit"});
-  n->state = ReadSigmas(*node, "state", n->state);
-  n->terminal = ReadSigmas(*node, "terminal", n->terminal);
-  n->control = ReadSigmas(*node, "control", n->control);
-  n->motion = ReadSigmas(*node, "motion", n->motion);
-  n->obstacle = node->BoundedOr("obstacle", bounds::kSigma, n->obstacle);
-  n->speed_limit = node->BoundedOr("speed_limit", bounds::kSigma, n->speed_limit);
-}
-
-void ReadSim(const YamlNode& root, TeamSimOptions* s) {
-  if (const auto d = root.OptionalChild("disturbance")) {
-    d->ExpectKeys({"time_s", "dx", "dy"});
-    s->disturbance = Disturbance{
-        d->Bounded("time_s", bounds::kEventTimeS),
-        {d->BoundedOr("dx", bounds::kOffsetM, 0.0), d->BoundedOr("dy", bounds::kOffsetM, 0.0)}};
-  }
-  const auto node = root.OptionalChild("sim");
-  if (!node) return;
-  node->ExpectKeys({"dt_s", "motor_time_constant_s", "wheel_speed_noise_radps", "seed"});
-  s->dt_s = node->BoundedOr("dt_s", bounds::kSimDtS, s->dt_s);
-  s->motor_time_constant_s =
-      node->BoundedOr("motor_time_constant_s", bounds::kShortTimeS, s->motor_time_constant_s);
-  s->wheel_speed_noise_radps =
-      node->BoundedOr("wheel_speed_noise_radps", bounds::kNoiseRadps, s->wheel_speed_noise_radps);
-  const int64_t seed = node->IntegerOr("seed", static_cast<int64_t>(s->seed));
-  if (seed < 0) node->Child("seed").Fail("expected an integer >= 0, got " + std::to_string(seed));
-  s->seed = static_cast<uint64_t>(seed);
-}
-
-void ReadLoop(const YamlNode& root, LoopOptions* l) {
-  const auto node = root.OptionalChild("loop");
-  if (!node) return;
-  node->ExpectKeys({"mode", "tick_s", "goal_tolerance_m", "max_extra_steps"});
-  if (const auto mode = node->OptionalChild("mode")) {
-    try {
-      l->mode = LoopModeFromName(mode->AsString());
-    } catch (const std::invalid_argument& e) {
-      mode->Fail(e.what());
-    }
-  }
-  l->tick_s = node->BoundedOr("tick_s", bounds::kLoopTickS, l->tick_s);
-  l->goal_tolerance_m =
-      node->BoundedOr("goal_tolerance_m", bounds::kToleranceM, l->goal_tolerance_m);
-  if (node->Has("max_extra_steps")) {
-    l->max_extra_steps =
-        static_cast<int>(node->Child("max_extra_steps").AsBoundedInteger(bounds::kExtraSteps));
-  }
-}
-
-planner::Preset ReadPreset(const YamlNode& root) {
-  const YamlNode node = root.Child("preset");
+void ReadLinearSolver(const YamlNode& n, planner::SolverOptions* s) {
   try {
-    return planner::PresetFromName(node.AsString());
+    s->linear_solver = planner::LinearSolverFromName(n.AsString());
   } catch (const std::invalid_argument& e) {
-    node.Fail(e.what());
+    n.Fail(e.what());
   }
 }
 
-void ReadPlanner(const YamlNode& root, Scenario* s) {
-  s->preset = ReadPreset(root);
-  planner::ProblemOptions& p = s->planner.problem;
-  p.noise = planner::PresetNoise(s->preset);
-  s->planner.solver = planner::PresetSolverOptions(s->preset);
-  ReadNoise(root, &p.noise);
-  ReadSolver(root, &s->planner.solver);
-  p.time_step_s = root.BoundedOr("time_step_s", bounds::kStepTimeS, p.time_step_s);
-  p.safety_margin_m = root.BoundedOr("safety_margin_m", bounds::kMarginM, p.safety_margin_m);
-  s->system_radius_m =
-      root.BoundedOr("system_radius_m", bounds::kSystemRadiusM, s->system_radius_m);
-  s->robot_radius_m = root.BoundedOr("robot_radius_m", bounds::kRadiusM, s->robot_radius_m);
-  p.system_radius_m = BubbleRadius(s->system_radius_m, s->robot_radius_m, s->robots);
-  p.max_speed_mps = planner::TeamMaxSpeed(s->robots);
-  p.max_yaw_rate_radps = planner::TeamMaxYawRate(s->robots);
-  s->planner.prior_to_previous_solution = root.BoolOr("prior_to_previous_solution", false);
-  p.route_around_obstacles = root.BoolOr("route_around_obstacles", p.route_around_obstacles);
-  if (const auto rounds = root.OptionalChild("max_penalty_rounds")) {
-    const int64_t value = rounds->AsInteger();
-    if (value < 0 || value > 20)
-      rounds->Fail("expected an integer in [0, 20], got " + rounds->Describe());
-    p.max_penalty_rounds = static_cast<int>(value);
+Schema<planner::SolverOptions> SolverSchema() {
+  using S = planner::SolverOptions;
+  Schema<S> s;
+  s.Integer("max_iterations", &S::max_iterations, kIterations, "Levenberg-Marquardt iterations")
+      .Number("function_tolerance", &S::function_tolerance, bounds::kSolverTolerance,
+              "Ceres function tolerance")
+      .Number("gradient_tolerance", &S::gradient_tolerance, bounds::kSolverTolerance,
+              "Ceres gradient tolerance")
+      .Number("parameter_tolerance", &S::parameter_tolerance, bounds::kSolverTolerance,
+              "Ceres parameter tolerance")
+      .Custom("linear_solver", ReadLinearSolver, "one of", "sparse_normal_cholesky, sparse_normal_cholesky_eigen, dense_normal_cholesky, dense_qr",
+              std::string(planner::LinearSolverName(S{}.linear_solver)),
+              "the linear solver of each iteration")
+      .Number("time_budget_s", &S::time_budget_s, bounds::kSolverBudgetS,
+              "wall-time limit of one solve")
+      .Integer("threads", &S::num_threads, bounds::kThreads, "Ceres threads");
+  return s;
+}
+
+Schema<planner::NoiseSigmas> NoiseSchema() {
+  using N = planner::NoiseSigmas;
+  auto sigmas = [](std::array<double, 3> N::*m) {
+    return [m](const YamlNode& n, N* t) { t->*m = ReadSigmas(n); };
+  };
+  const std::string range = "3 sigmas, " + DescribeBound(bounds::kSigma);
+  Schema<N> s;
+  s.Custom("state", sigmas(&N::state), "list", range, "", "pose prior: x, y (m), yaw (rad)")
+      .Custom("terminal", sigmas(&N::terminal), "list", range, "", "prior on C_N toward the goal")
+      .Custom("control", sigmas(&N::control), "list", range, "", "speed prior: vx, vy, w")
+      .Custom("motion", sigmas(&N::motion), "list", range, "", "motion model: x, y, yaw")
+      .Number("obstacle", &N::obstacle, bounds::kSigma, "obstacle factor")
+      .Number("speed_limit", &N::speed_limit, bounds::kSigma, "speed-limit factor");
+  return s;
+}
+
+
+Schema<TeamSimOptions> SimSchema() {
+  using T = TeamSimOptions;
+  Schema<T> s;
+  s.Number("dt_s", &T::dt_s, bounds::kSimDtS, "integration sub-step")
+      .Number("motor_time_constant_s", &T::motor_time_constant_s, bounds::kShortTimeS,
+              "first-order wheel lag; 0: ideal motors")
+      .Number("wheel_speed_noise_radps", &T::wheel_speed_noise_radps, bounds::kNoiseRadps,
+              "additive wheel-speed noise std per wheel and sub-step")
+      .Integer("seed", &T::seed, haul::bounds::kSeed, "RNG seed");
+  return s;
+}
+
+Schema<Disturbance> DisturbanceSchema() {
+  Schema<Disturbance> s;
+  s.Number("time_s", &Disturbance::time_s, bounds::kEventTimeS, "simulated time of the push",
+           Need::kRequired)
+      .Number("dx_m", [](Disturbance& d) -> double& { return d.shift_W.x_m; }, bounds::kOffsetM,
+              "world-frame shift of the payload and robots")
+      .Number("dy_m", [](Disturbance& d) -> double& { return d.shift_W.y_m; }, bounds::kOffsetM,
+              "world-frame shift");
+  return s;
+}
+
+Schema<LoopOptions> LoopSchema() {
+  using L = LoopOptions;
+  Schema<L> s;
+  s.Enum("mode", &L::mode, kLoopModes,
+           "step (the paper's loop) or continuous (re-plan every tick_s)")
+      .Number("tick_s", &L::tick_s, bounds::kLoopTickS, "continuous mode: re-plan period")
+      .Number("goal_tolerance_m", &L::goal_tolerance_m, bounds::kToleranceM,
+              "the mission stops once the centroid is this close")
+      .Integer("max_extra_steps", &L::max_extra_steps, bounds::kExtraSteps,
+               "one-step re-plans to the goal allowed after the last step");
+  return s;
+}
+
+void ReadPreset(const YamlNode& n, ScenarioFile* f) {
+  try {
+    f->s.preset = planner::PresetFromName(n.AsString());
+  } catch (const std::invalid_argument& e) {
+    n.Fail(e.what());
   }
-  std::string error;
-  if (!s->planner.IsValid(&error)) root.Fail(error);
+  f->s.planner.problem.noise = planner::PresetNoise(f->s.preset);
+  f->s.planner.solver = planner::PresetSolverOptions(f->s.preset);
+}
+
+constexpr Bound kPenaltyRounds{0, 20, "rounds"};
+
+void TaskFields(Schema<ScenarioFile>* s) {
+  using F = ScenarioFile;
+  s->Text("name", [](F& f) -> std::string& { return f.s.name; }, "label in the report (default: the file path)")
+      .Custom("start", [](const YamlNode& n, F* f) { f->s.task.start_W = ReadPose(n); }, "pose",
+              "[x_m, y_m, yaw_rad]", "", "start pose of the payload centroid (world frame)", Need::kRequired)
+      .Custom("goal", [](const YamlNode& n, F* f) { f->s.task.goal_W = ReadPose(n); }, "pose",
+              "[x_m, y_m, yaw_rad]", "", "goal pose; the reference heading turns from the start's to the goal's",
+              Need::kRequired)
+      .Integer("steps", [](F& f) -> int& { return f.s.task.steps; }, bounds::kSteps,
+               "horizon length N (waypoints 0..N)", Need::kRequired)
+      .Custom("preset", ReadPreset, "one of", "paper-table, reference-code", "",
+              "the noise and solver preset (Presets, below); noise and solver override it",
+              Need::kRequired)
+      .List("obstacles", [](F& f) -> std::vector<planner::Obstacle>& { return f.s.task.obstacles; },
+            ObstacleSchema(), "circular obstacles")
+      .Section("robot", &F::robot, RobotDefaultsSchema(),
+               "every robot's wheels (default: TurtleBot3 Waffle Pi)")
+      .List("formation", &F::formation, OffsetSchema(),
+            "robot offsets in the payload frame, at least one robot", Need::kRequired)
+      .Nested<Disturbance>("disturbance", DisturbanceSchema(),
+                           [](Disturbance d, F* f) { f->s.sim.disturbance = d; },
+                           "a one-off push of payload and robots by (dx_m, dy_m) at simulated time "
+                           "time_s");
+}
+
+void PlannerFields(Schema<ScenarioFile>* s) {
+  using F = ScenarioFile;
+  s->Number("time_step_s", [](F& f) -> double& { return f.s.planner.problem.time_step_s; },
+            bounds::kStepTimeS, "Ts of the motion model and of each executed step")
+      .Number("system_radius_m", [](F& f) -> double& { return f.s.system_radius_m; },
+              bounds::kSystemRadiusM,
+              "radius of the payload disc; the safety bubble is the larger of this and the "
+              "outermost robot (offset + robot_radius_m)")
+      .Number("robot_radius_m", [](F& f) -> double& { return f.s.robot_radius_m; },
+              bounds::kRadiusM, "footprint radius of a robot")
+      .Number("safety_margin_m", [](F& f) -> double& { return f.s.planner.problem.safety_margin_m; },
+              bounds::kMarginM, "added to the bubble and to each obstacle's radius")
+      .Section("solver", [](F& f) -> planner::SolverOptions& { return f.s.planner.solver; },
+               SolverSchema(), "overrides of the preset's Ceres settings")
+      .Section("noise", [](F& f) -> planner::NoiseSigmas& { return f.s.planner.problem.noise; },
+               NoiseSchema(),
+               "overrides of the preset's sigmas (standard deviations)")
+      .Section("sim", [](F& f) -> TeamSimOptions& { return f.s.sim; }, SimSchema(),
+               "the kinematic simulation")
+      .Section("loop", [](F& f) -> LoopOptions& { return f.s.loop; }, LoopSchema(),
+               "the mission loop")
+      .Bool("prior_to_previous_solution",
+            [](F& f) -> bool& { return f.s.planner.prior_to_previous_solution; },
+            "true reproduces the authors' code, whose state prior pulls toward the previous "
+            "solution (false: toward the reference)")
+      .Bool("route_around_obstacles",
+            [](F& f) -> bool& { return f.s.planner.problem.route_around_obstacles; },
+            "when obstacles block the straight start-goal line, the priors' reference goes "
+            "around them (grid A*, shortened, resampled by arc length); false is the paper's "
+            "straight reference, which can only weave")
+      .Integer("max_penalty_rounds",
+               [](F& f) -> int& { return f.s.planner.problem.max_penalty_rounds; },
+               kPenaltyRounds,
+               "re-solves with ten-fold stiffer obstacle terms while a solution cuts more than "
+               "1 mm into a safety radius; 0 keeps the paper's purely soft obstacle terms");
+}
+
+Schema<ScenarioFile> ScenarioSchema() {
+  Schema<ScenarioFile> s;
+  TaskFields(&s);
+  PlannerFields(&s);
+  return s;
 }
 
 // A mission the offline run cannot finish in useful time is refused before it starts, at the
@@ -204,47 +233,37 @@ void CheckCost(const YamlNode& root, const Scenario& s) {
   at.Fail(error);
 }
 
-Scenario Parse(const YamlNode& root) {
-  root.ExpectKeys({"name",
-                   "start",
-                   "goal",
-                   "steps",
-                   "preset",
-                   "obstacles",
-                   "formation",
-                   "disturbance",
-                   "time_step_s",
-                   "system_radius_m",
-                   "robot_radius_m",
-                   "safety_margin_m",
-                   "robot",
-                   "solver",
-                   "noise",
-                   "sim",
-                   "loop",
-                   "prior_to_previous_solution",
-                   "route_around_obstacles",
-                   "max_penalty_rounds"});
-  Scenario s;
-  s.name = root.StringOr("name", root.source());
-  s.task.start_W = ReadPose(root.Child("start"));
-  s.task.goal_W = ReadPose(root.Child("goal"));
-  s.task.steps = static_cast<int>(root.Child("steps").AsBoundedInteger(bounds::kSteps));
-  s.task.obstacles = ReadObstacles(root);
-  s.robots = ReadFormation(root);
-  ReadPlanner(root, &s);
-  ReadSim(root, &s.sim);
-  ReadLoop(root, &s.loop);
+// What the scenario derives from the file.
+Scenario Finish(const YamlNode& root, ScenarioFile f) {
+  Scenario& s = f.s;
+  if (s.name.empty()) s.name = root.source();
+  if (f.formation.empty()) root.Child("formation").Fail("expected at least one robot, got an empty list");
+  for (const Vec2& offset : f.formation) {
+    s.robots.push_back(f.robot);
+    s.robots.back().offset_P = offset;
+  }
+  planner::ProblemOptions& p = s.planner.problem;
+  p.system_radius_m = BubbleRadius(s.system_radius_m, s.robot_radius_m, s.robots);
+  p.max_speed_mps = planner::TeamMaxSpeed(s.robots);
+  p.max_yaw_rate_radps = planner::TeamMaxYawRate(s.robots);
+  std::string error;
+  if (!s.planner.IsValid(&error)) root.Fail(error);
   CheckCost(root, s);
   return s;
 }
 
+Scenario Parse(const YamlNode& root) {
+  ScenarioFile f;
+  ScenarioSchema().ReadInto(root, &f);
+  return Finish(root, std::move(f));
+}
+
 }  // namespace
 
-std::string_view LoopModeName(LoopMode mode) { return planner::NameOf(kLoopModes, mode); }
+std::string_view LoopModeName(LoopMode mode) { return NameOf(kLoopModes, mode); }
 
 LoopMode LoopModeFromName(std::string_view name) {
-  return planner::ValueOf(kLoopModes, name, "loop mode");
+  return ValueOf(kLoopModes, name, "loop mode");
 }
 
 std::string MissionCostError(const Scenario& s) {
@@ -274,6 +293,8 @@ double BubbleRadius(double system_radius_m, double robot_radius_m,
 }
 
 Scenario LoadScenario(const std::string& file_path) { return Parse(YamlNode::LoadFile(file_path)); }
+
+std::vector<FieldDoc> ScenarioFields() { return ScenarioSchema().Document(); }
 
 Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name) {
   return Parse(YamlNode::LoadString(yaml_text, source_name));

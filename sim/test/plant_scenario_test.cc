@@ -117,7 +117,7 @@ TEST(PlantScenario, RejectsBadFilesNamingTheField) {
             std::string::npos);
   EXPECT_NE(ErrorOf("start: [0, 0, 0]\n"
                     "events: [{time_s: 1, type: controller_silent, robot: 1, side: middle}]\n")
-                .find("events[0].side: unknown wheel side 'middle'"),
+                .find("events[0].side: expected one of left, right, got middle"),
             std::string::npos);
   EXPECT_NE(ErrorOf("start: [0, 0, 0]\n"
                     "events: [{time_s: 1, type: can_flood, rate_hz: 10, duration_s: 1,"

@@ -14,7 +14,7 @@ const char* const kMinimal = R"(start: [0, 0, 0]
 goal: [3, 0, 0]
 steps: 10
 preset: paper-table
-formation: [{x: 0.3, y: 0.3}, {x: -0.3, y: -0.3}]
+formation: [{x_m: 0.3, y_m: 0.3}, {x_m: -0.3, y_m: -0.3}]
 )";
 
 std::string ErrorOf(const std::string& text) {
@@ -41,8 +41,8 @@ TEST(Scenario, MinimalFileGetsPresetAndDefaults) {
 
 TEST(Scenario, ReadsEveryOptionalSection) {
   const Scenario s = ParseScenario(std::string(kMinimal) + R"(name: full
-obstacles: [{x: 1, y: 0.5, radius: 0.1}, {x: 2, y: -1}]
-disturbance: {time_s: 30, dx: 0.0, dy: 0.4}
+obstacles: [{x_m: 1, y_m: 0.5, radius_m: 0.1}, {x_m: 2, y_m: -1}]
+disturbance: {time_s: 30, dx_m: 0.0, dy_m: 0.4}
 robot: {wheel_radius_m: 0.05, wheel_separation_m: 0.3, max_wheel_speed_radps: 10}
 robot_radius_m: 0.3
 solver: {max_iterations: 50, linear_solver: dense_qr, time_budget_s: 0.01, threads: 2}
@@ -75,7 +75,7 @@ max_penalty_rounds: 0
 TEST(Scenario, RejectsUnknownKeysNamingThem) {
   EXPECT_EQ(ErrorOf(std::string(kMinimal) + "stpes: 4\n").rfind("s.yaml: stpes: unknown key", 0),
             0u);
-  EXPECT_EQ(ErrorOf(std::string(kMinimal) + "obstacles: [{x: 1, y: 2, r: 3}]\n")
+  EXPECT_EQ(ErrorOf(std::string(kMinimal) + "obstacles: [{x_m: 1, y_m: 2, r: 3}]\n")
                 .rfind("s.yaml: obstacles[0].r: unknown key", 0),
             0u);
   EXPECT_EQ(
@@ -106,11 +106,11 @@ TEST(Scenario, RejectsBadFilesNamingTheField) {
        "s.yaml: preset: unknown preset 'paper' (known: paper-table, reference-code)"},
       {WithLine("formation", "formation: []"),
        "s.yaml: formation: expected at least one robot, got an empty list"},
-      {WithLine("formation", "formation: [{x: 0}]"),
-       "s.yaml: formation[0].y: missing required key"},
-      {base + "obstacles: [{x: 1, y: 2, radius: -1}]\n",
-       "s.yaml: obstacles[0].radius: expected 0..100 m, got -1"},
-      {base + "disturbance: {dx: 0.4}\n", "s.yaml: disturbance.time_s: missing required key"},
+      {WithLine("formation", "formation: [{x_m: 0}]"),
+       "s.yaml: formation[0].y_m: missing required key"},
+      {base + "obstacles: [{x_m: 1, y_m: 2, radius_m: -1}]\n",
+       "s.yaml: obstacles[0].radius_m: expected 0..100 m, got -1"},
+      {base + "disturbance: {dx_m: 0.4}\n", "s.yaml: disturbance.time_s: missing required key"},
       {base + "time_step_s: 0\n", "s.yaml: time_step_s: expected 0.001..3600 s, got 0"},
       {base + "solver: {linear_solver: cholmod}\n",
        "s.yaml: solver.linear_solver: unknown linear solver 'cholmod' (known: "
@@ -118,9 +118,9 @@ TEST(Scenario, RejectsBadFilesNamingTheField) {
       {base + "noise: {motion: [1, 0, 1]}\n",
        "s.yaml: noise.motion[1]: expected 1e-09..1e+06, got 0"},
       {base + "loop: {mode: fast}\n",
-       "s.yaml: loop.mode: unknown loop mode 'fast' (known: step, continuous)"},
+       "s.yaml: loop.mode: expected one of step, continuous, got fast"},
       {base + "max_penalty_rounds: -1\n",
-       "s.yaml: max_penalty_rounds: expected an integer in [0, 20], got -1"},
+       "s.yaml: max_penalty_rounds: expected 0..20 rounds, got -1"},
       {base + "robot: {wheel_radius_m: -0.03}\n",
        "s.yaml: robot.wheel_radius_m: expected 0.001..1 m, got -0.03"},
   };
@@ -135,10 +135,10 @@ TEST(Scenario, ExtremeValuesAreRefusedWithUnitAndShortValue) {
   const std::string base = kMinimal;
   EXPECT_EQ(ErrorOf(base + "sim: {dt_s: 1e-12}\n"),
             "s.yaml: sim.dt_s: expected 0.0001..1 s, got 1e-12");
-  EXPECT_EQ(ErrorOf(base + "obstacles: [{x: 1e6, y: 0}]\n"),
-            "s.yaml: obstacles[0].x: expected -1000..1000 m, got 1e+06");
-  EXPECT_EQ(ErrorOf(base + "obstacles: [{x: 1e308, y: 0}]\n"),
-            "s.yaml: obstacles[0].x: expected -1000..1000 m, got 1e+308");
+  EXPECT_EQ(ErrorOf(base + "obstacles: [{x_m: 1e6, y_m: 0}]\n"),
+            "s.yaml: obstacles[0].x_m: expected -1000..1000 m, got 1e+06");
+  EXPECT_EQ(ErrorOf(base + "obstacles: [{x_m: 1e308, y_m: 0}]\n"),
+            "s.yaml: obstacles[0].x_m: expected -1000..1000 m, got 1e+308");
   EXPECT_EQ(ErrorOf(base + "loop: {mode: continuous, tick_s: 1e-9}\n"),
             "s.yaml: loop.tick_s: expected 0.0001..3600 s, got 1e-09");
   EXPECT_EQ(ErrorOf(base + "time_step_s: 3600\nloop: {mode: continuous, tick_s: 0.001}\n"),

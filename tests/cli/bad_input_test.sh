@@ -49,11 +49,11 @@ variant rate.yaml "s/^  control_rate_hz: 50\$/  control_rate_hz: 1e-20/"
 expect 2 "planner.control_rate_hz: expected 0.1..1000 Hz, got 1e-20" \
   "$bin/planner/haul-planner" --config "$work/rate.yaml" --max-duration-s 1
 # D5: offline missions that never end or crash.
-printf 'start: [0, 0, 0]\ngoal: [3, 0, 0]\nsteps: 10\npreset: paper-table\nformation: [{x: 0.3, y: 0.3}]\nsim: {dt_s: 1e-12}\n' >"$work/dt.yaml"
+printf 'start: [0, 0, 0]\ngoal: [3, 0, 0]\nsteps: 10\npreset: paper-table\nformation: [{x_m: 0.3, y_m: 0.3}]\nsim: {dt_s: 1e-12}\n' >"$work/dt.yaml"
 expect 2 "sim.dt_s: expected 0.0001..1 s, got 1e-12" \
   "$bin/bench/haul-bench" run --scenario "$work/dt.yaml" --quiet
-sed 's|sim: {dt_s: 1e-12}|obstacles: [{x: 1e308, y: 0}]|' "$work/dt.yaml" >"$work/far.yaml"
-expect 2 "obstacles[0].x: expected -1000..1000 m, got 1e+308" \
+sed 's|sim: {dt_s: 1e-12}|obstacles: [{x_m: 1e308, y_m: 0}]|' "$work/dt.yaml" >"$work/far.yaml"
+expect 2 "obstacles[0].x_m: expected -1000..1000 m, got 1e+308" \
   "$bin/bench/haul-bench" run --scenario "$work/far.yaml" --quiet
 expect 2 "--steps: expected a whole number in 1..10000 steps, got '100000000'" \
   "$bin/bench/haul-bench" run --scenario "$src/bench/scenarios/exp1_paper_sim.yaml" \

@@ -13,14 +13,14 @@ atexit.register(shutil.rmtree, TMP, True)
 import subprocess, re
 bench=BUILD+'/bench/haul-bench'; sim=BUILD+'/sim/haul-sim'
 values=['1e39','-1e39','.nan','.inf','-.inf','1e-300','1e308','1'+'0'*308,'abc']
-scen='start: [0, 0, 0]\ngoal: [3, 0, 0]\nsteps: 10\npreset: paper-table\nformation: [{x: 0.3, y: 0.3}, {x: -0.3, y: -0.3}]\n'
+scen='start: [0, 0, 0]\ngoal: [3, 0, 0]\nsteps: 10\npreset: paper-table\nformation: [{x_m: 0.3, y_m: 0.3}, {x_m: -0.3, y_m: -0.3}]\n'
 skeys=[('start[0]','start: [V, 0, 0]','start'),('goal[1]','goal: [3, V, 0]','goal'),('steps','steps: V','steps'),
- ('obstacles[0].x','obstacles: [{x: V, y: 0}]',None),('obstacles[0].radius','obstacles: [{x: 1, y: 0, radius: V}]',None),
- ('formation[0].x','formation: [{x: V, y: 0.3}]','formation'),('time_step_s','time_step_s: V',None),
+ ('obstacles[0].x_m','obstacles: [{x_m: V, y_m: 0}]',None),('obstacles[0].radius_m','obstacles: [{x_m: 1, y_m: 0, radius_m: V}]',None),
+ ('formation[0].x_m','formation: [{x_m: V, y_m: 0.3}]','formation'),('time_step_s','time_step_s: V',None),
  ('system_radius_m','system_radius_m: V',None),('safety_margin_m','safety_margin_m: V',None),('robot_radius_m','robot_radius_m: V',None),
  ('sim.dt_s','sim: {dt_s: V}',None),('sim.motor_time_constant_s','sim: {motor_time_constant_s: V}',None),('sim.wheel_speed_noise_radps','sim: {wheel_speed_noise_radps: V}',None),
  ('loop.tick_s','loop: {mode: continuous, tick_s: V}',None),('loop.goal_tolerance_m','loop: {goal_tolerance_m: V}',None),
- ('disturbance.dx','disturbance: {time_s: 1, dx: V}',None),('disturbance.time_s','disturbance: {time_s: V}',None),
+ ('disturbance.dx_m','disturbance: {time_s: 1, dx_m: V}',None),('disturbance.time_s','disturbance: {time_s: V}',None),
  ('noise.obstacle','noise: {obstacle: V}',None),('noise.state[0]','noise: {state: [V, 1, 1]}',None),
  ('solver.time_budget_s','solver: {time_budget_s: V}',None),('solver.function_tolerance','solver: {function_tolerance: V}',None),
  ('robot.wheel_radius_m','robot: {wheel_radius_m: V}',None),('robot.max_wheel_speed_radps','robot: {max_wheel_speed_radps: V}',None)]

@@ -15,6 +15,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <type_traits>
+#include <utility>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,6 +41,18 @@ struct FieldDoc {
 // The documentation rows as a Markdown table.
 std::string MarkdownTable(const std::vector<FieldDoc>& rows);
 
+// Where a field lives in T: a member pointer (&Robot::gear_ratio) or a callable from T& to the
+// member's reference ([](Scenario& s) -> double& { return s.task.time_step_s; }).
+template <class T, class F>
+decltype(auto) FieldOf(F at, T& t) {
+  return std::invoke(at, t);
+}
+// Reading a field of a const T (defaults, bounds checks): the accessor only reads it.
+template <class T, class F>
+decltype(auto) FieldOf(F at, const T& t) {
+  return std::invoke(at, const_cast<T&>(t));
+}
+
 template <class T>
 class Schema {
  public:
@@ -49,49 +63,55 @@ class Schema {
   using Documenter = std::function<void(const std::string& key, std::vector<FieldDoc>* rows)>;
 
   // A finite number within `bound`.
-  Schema& Number(const char* key, double T::*m, const Bound& bound, const char* doc,
+  template <class F>
+  Schema& Number(const char* key, F m, const Bound& bound, const char* doc,
                  Need need = Need::kOptional) {
-    Field f = Base(key, need, "number", DescribeBound(bound), ShortNumber(T{}.*m), doc);
-    f.read = [m, bound](const YamlNode& n, T* t) { t->*m = n.AsBounded(bound); };
-    f.check = [m, bound](const T& t, std::string*) { return BoundError(t.*m, bound); };
+    Field f = Base(key, need, "number", DescribeBound(bound), ShortNumber(FieldOf(m, T{})), doc);
+    f.read = [m, bound](const YamlNode& n, T* t) { FieldOf(m, *t) = n.AsBounded(bound); };
+    f.check = [m, bound](const T& t, std::string*) { return BoundError(FieldOf(m, t), bound); };
     return Add(std::move(f));
   }
 
   // A whole number within `bound`, into an integer member of any width.
-  template <class I>
-  Schema& Integer(const char* key, I T::*m, const Bound& bound, const char* doc,
+  template <class F>
+  Schema& Integer(const char* key, F m, const Bound& bound, const char* doc,
                   Need need = Need::kOptional) {
+    using I = std::decay_t<decltype(FieldOf(m, std::declval<T&>()))>;
     Field f = Base(key, need, "integer", DescribeBound(bound),
-                   ShortNumber(static_cast<double>(T{}.*m)), doc);
+                   ShortNumber(static_cast<double>(FieldOf(m, T{}))), doc);
     f.read = [m, bound](const YamlNode& n, T* t) {
-      t->*m = static_cast<I>(n.AsBoundedInteger(bound));
+      FieldOf(m, *t) = static_cast<I>(n.AsBoundedInteger(bound));
     };
     f.check = [m, bound](const T& t, std::string*) {
-      return BoundError(static_cast<double>(t.*m), bound);
+      return BoundError(static_cast<double>(FieldOf(m, t)), bound);
     };
     return Add(std::move(f));
   }
 
-  Schema& Bool(const char* key, bool T::*m, const char* doc) {
-    Field f = Base(key, Need::kOptional, "bool", "true, false", T{}.*m ? "true" : "false", doc);
-    f.read = [m](const YamlNode& n, T* t) { t->*m = n.AsBool(); };
+  template <class F>
+  Schema& Bool(const char* key, F m, const char* doc) {
+    Field f = Base(key, Need::kOptional, "bool", "true, false",
+                   FieldOf(m, T{}) ? "true" : "false", doc);
+    f.read = [m](const YamlNode& n, T* t) { FieldOf(m, *t) = n.AsBool(); };
     return Add(std::move(f));
   }
 
   // A non-empty text.
-  Schema& Text(const char* key, std::string T::*m, const char* doc, Need need = Need::kOptional) {
-    Field f = Base(key, need, "text", "", T{}.*m, doc);
-    f.read = [m](const YamlNode& n, T* t) { t->*m = n.AsString(); };
+  template <class F>
+  Schema& Text(const char* key, F m, const char* doc, Need need = Need::kOptional) {
+    Field f = Base(key, need, "text", "", FieldOf(m, T{}), doc);
+    f.read = [m](const YamlNode& n, T* t) { FieldOf(m, *t) = n.AsString(); };
     return Add(std::move(f));
   }
 
   // One of the names of `table`: "expected one of stop, replan, wait, got 'halt'".
-  template <class E, size_t N>
-  Schema& Enum(const char* key, E T::*m, const NamedValue<E> (&table)[N], const char* doc) {
-    Field f = Base(key, Need::kOptional, "one of", KnownNames(table),
-                   std::string(NameOf(table, T{}.*m)), doc);
+  template <class E, size_t N, class F>
+  Schema& Enum(const char* key, F m, const NamedValue<E> (&table)[N], const char* doc,
+               Need need = Need::kOptional) {
+    Field f = Base(key, need, "one of", KnownNames(table),
+                   std::string(NameOf(table, static_cast<E>(FieldOf(m, T{})))), doc);
     f.read = [m, &table](const YamlNode& n, T* t) {
-      if (!FindValue(table, n.AsString(), &(t->*m))) {
+      if (!FindValue(table, n.AsString(), &FieldOf(m, *t))) {
         n.Fail("expected one of " + KnownNames(table) + ", got " + n.Describe());
       }
     };
@@ -99,15 +119,15 @@ class Schema {
   }
 
   // A map read by `sub` into a member.
-  template <class U>
-  Schema& Section(const char* key, U T::*m, const Schema<U>& sub, const char* doc,
+  template <class U, class F>
+  Schema& Section(const char* key, F m, const Schema<U>& sub, const char* doc,
                   Need need = Need::kOptional) {
     auto shared = std::make_shared<const Schema<U>>(sub);
     Field f = Base(key, need, "section", "", "", doc);
-    f.read = [m, shared](const YamlNode& n, T* t) { shared->ReadInto(n, &(t->*m)); };
+    f.read = [m, shared](const YamlNode& n, T* t) { shared->ReadInto(n, &FieldOf(m, *t)); };
     f.check = [m, shared](const T& t, std::string* at) {
       std::string below;
-      const std::string error = shared->FirstError(t.*m, &below);
+      const std::string error = shared->FirstError(FieldOf(m, t), &below);
       *at = "." + below;
       return error;
     };
@@ -118,18 +138,34 @@ class Schema {
   }
 
   // A list of maps, each read by `sub`.
-  template <class U>
-  Schema& List(const char* key, std::vector<U> T::*m, const Schema<U>& sub, const char* doc,
+  template <class U, class F>
+  Schema& List(const char* key, F m, const Schema<U>& sub, const char* doc,
                Need need = Need::kOptional) {
     auto shared = std::make_shared<const Schema<U>>(sub);
     Field f = Base(key, need, "list", "", "", doc);
     f.read = [m, shared](const YamlNode& n, T* t) {
       if (n.IsNull()) return;  // "obstacles:" with nothing under it: none
-      for (const YamlNode& e : n.Elements()) (t->*m).push_back(shared->Read(e));
+      for (const YamlNode& e : n.Elements()) FieldOf(m, *t).push_back(shared->Read(e));
     };
-    f.check = [m, shared](const T& t, std::string* at) { return ListError(t.*m, *shared, at); };
+    f.check = [m, shared](const T& t, std::string* at) {
+      return ListError(FieldOf(m, t), *shared, at);
+    };
     f.document = [shared](const std::string& k, std::vector<FieldDoc>* rows) {
       shared->Document(k + "[].", rows);
+    };
+    return Add(std::move(f));
+  }
+
+  // A map read by `sub` into a fresh U, then handed to `store` (for a value that is not a plain
+  // member: an optional, or one that a later step derives from).
+  template <class U>
+  Schema& Nested(const char* key, const Schema<U>& sub, std::function<void(U, T*)> store,
+                 const char* doc, Need need = Need::kOptional) {
+    auto shared = std::make_shared<const Schema<U>>(sub);
+    Field f = Base(key, need, "section", "", "", doc);
+    f.read = [shared, store](const YamlNode& n, T* t) { store(shared->Read(n), t); };
+    f.document = [shared](const std::string& k, std::vector<FieldDoc>* rows) {
+      shared->Document(k + ".", rows);
     };
     return Add(std::move(f));
   }

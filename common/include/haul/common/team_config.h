@@ -1,6 +1,7 @@
 #pragma once
 // The team configuration (deploy/config/team.yaml): one schema, one loader, one Validate(),
-// used by every haul process. Field names carry their units; see team.yaml for documentation.
+// used by every haul process. Field names carry their units; the key table (deploy/config/
+// README.md) is printed from the loader's schema.
 
 #include <cstdint>
 #include <optional>
@@ -202,6 +203,10 @@ TeamConfig ParseTeamConfig(const std::string& yaml_text, const std::string& sour
 // Cross-field checks (unique ids, bodies and CAN node ids, sane limits). Throws ConfigError
 // naming `config.source` and the offending key.
 void Validate(const TeamConfig& config);
+
+// The schemas other files reuse: an obstacle {x_m, y_m, radius_m} and an offset {x_m, y_m}.
+Schema<Obstacle> ObstacleSchema();
+Schema<Vec2> OffsetSchema();
 
 // The team file's schema as documentation rows (every key, its type, range, default, meaning).
 std::vector<FieldDoc> TeamConfigFields();

@@ -63,6 +63,8 @@ class YamlNode {
   // The child at `key`; throws "missing required key" when absent.
   YamlNode Child(const std::string& key) const;
   std::optional<YamlNode> OptionalChild(const std::string& key) const;
+  // The keys of a map node, in the file's order (throws unless a map; refuses repeated keys).
+  std::vector<std::string> Keys() const;
   // Elements of a sequence node (throws unless a sequence).
   std::vector<YamlNode> Elements() const;
 

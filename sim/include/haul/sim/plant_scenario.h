@@ -94,4 +94,7 @@ PlantScenario LoadPlantScenario(const std::string& file_path, const TeamConfig& 
 PlantScenario ParsePlantScenario(const std::string& yaml_text, const std::string& source_name,
                                  const TeamConfig& team);
 
+// The plant scenario's schema as documentation rows; events[TYPE].KEY for each event type.
+std::vector<FieldDoc> PlantScenarioFields(const TeamConfig& team);
+
 }  // namespace haul::sim

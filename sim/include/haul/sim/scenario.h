@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "haul/common/schema.h"
 #include "haul/planner/formation.h"
 #include "haul/planner/planner.h"
 #include "haul/planner/problem.h"
@@ -58,5 +59,8 @@ std::string MissionCostError(const Scenario& scenario);
 
 Scenario LoadScenario(const std::string& file_path);
 Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name);
+
+// The offline scenario file's schema as documentation rows.
+std::vector<FieldDoc> ScenarioFields();
 
 }  // namespace haul::sim

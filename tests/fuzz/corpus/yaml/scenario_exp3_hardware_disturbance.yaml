@@ -8,9 +8,9 @@ steps: 20
 preset: paper-table
 time_step_s: 8
 formation:
-  - {x: 0.31060, y: 0.36372}
-  - {x: -0.26792, y: 0.39740}
-  - {x: -0.26877, y: -0.36785}
-  - {x: 0.27132, y: -0.39033}
+  - {x_m: 0.31060, y_m: 0.36372}
+  - {x_m: -0.26792, y_m: 0.39740}
+  - {x_m: -0.26877, y_m: -0.36785}
+  - {x_m: 0.27132, y_m: -0.39033}
 robot: {wheel_radius_m: 0.033, wheel_separation_m: 0.287, max_wheel_speed_radps: 7.8}
-disturbance: {time_s: 30.0, dx: 0.0, dy: 0.4}
+disturbance: {time_s: 30.0, dx_m: 0.0, dy_m: 0.4}
