@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "haul/common/team_config.h"
+#include "haul/idl/messages.h"
 #include "launch.h"
 
 namespace haul::bench {
@@ -138,12 +139,12 @@ struct DrillSetpoint {  // one Set_Input_Vel seen on the bus
   double vel_rev_s = 0.0;
 };
 
-struct AgentCounts {  // haul-agent's summary line at exit
+struct AgentCounts {  // the command counts of the last RobotStatus the drill heard
   bool found = false;
-  uint64_t accepted = 0, malformed = 0, out_of_range = 0, expired = 0, sequence = 0;
+  msg::CommandCounts commands;
 };
 
-struct RogueCounts {  // haul-drill-rogue's summary line at exit
+struct RogueCounts {  // haul-drill-rogue's report (--report FILE, JSON)
   bool found = false;
   uint64_t nan = 0, out_of_range = 0, expired = 0;
 };
@@ -222,8 +223,9 @@ class PlanStateChanges {
 
 // Parses haul-agent's "commands: N accepted, ..." summary and haul-drill-rogue's "sent ..."
 // line from a log's text (the last such line counts).
-AgentCounts ParseAgentCounts(const std::string& log_text);
-RogueCounts ParseRogueCounts(const std::string& log_text);
+// haul-drill-rogue's report: {"robot": R, "nan": N, "out_of_range": M, "expired": K}. Not
+// found when the file is missing; throws std::runtime_error naming the file when it is bad.
+RogueCounts ReadRogueReport(const std::string& path);
 
 int DrillMain(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 std::string DrillUsage();

@@ -5,7 +5,10 @@
 #include <limits>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "drill.h"
+#include "haul/common/yaml_config.h"
 #include "json_writer.h"
 
 namespace haul::bench {
@@ -302,8 +305,8 @@ DrillMeasures MeasureDrill(const DrillSpec& spec, const DrillRecord& r) {
         "rogue sent " + std::to_string(r.rogue.nan) + " NaN, " +
         std::to_string(r.rogue.out_of_range) + " out-of-range, " + std::to_string(r.rogue.expired) +
         " expired; agent " + std::to_string(spec.rogue->robot) + " counted " +
-        std::to_string(a.malformed) + " malformed, " + std::to_string(a.out_of_range) +
-        " out of range, " + std::to_string(a.expired) + " expired (" + std::to_string(a.accepted) +
+        std::to_string(a.commands.malformed) + " malformed, " + std::to_string(a.commands.out_of_range) +
+        " out of range, " + std::to_string(a.commands.expired) + " expired (" + std::to_string(a.commands.accepted) +
         " accepted); alone with the rogue for " + Fixed(to - from, 2) +
         " s: " + std::to_string(samples) + " truth samples and " + std::to_string(setpoints) +
         " setpoints of its wheels, " + (m.rogue_wheels_still ? "all zero" : "NOT all zero"));
@@ -376,7 +379,7 @@ DrillVerdict JudgeDrill(const DrillSpec& spec, const DrillRecord& r, const Drill
                               : AgentCounts{};
     if (!r.rogue.found || !a.found) {
       miss(std::string("rogue.min_counted_fraction: ") + (r.rogue.found ? "agent" : "rogue") +
-           " summary line not found in its log");
+           (r.rogue.found ? " counts not heard on its RobotStatus" : " report not written"));
     } else {
       auto check = [&](const char* kind, uint64_t sent, uint64_t counted) {
         if (sent == 0) {
@@ -387,9 +390,9 @@ DrillVerdict JudgeDrill(const DrillSpec& spec, const DrillRecord& r, const Drill
                ")");
         }
       };
-      check("NaN (malformed)", r.rogue.nan, a.malformed);
-      check("out-of-range", r.rogue.out_of_range, a.out_of_range);
-      check("expired", r.rogue.expired, a.expired);
+      check("NaN (malformed)", r.rogue.nan, a.commands.malformed);
+      check("out-of-range", r.rogue.out_of_range, a.commands.out_of_range);
+      check("expired", r.rogue.expired, a.commands.expired);
     }
   }
   if (spec.rogue && c.rogue_wheels_still && *c.rogue_wheels_still && !m.rogue_wheels_still) {
@@ -451,49 +454,16 @@ std::string DrillJson(const std::vector<DrillReport>& reports) {
   return w.str() + "\n";
 }
 
-namespace {
-
-// The number just before `label` in `line` ("12 malformed" -> 12), or 0.
-uint64_t CountBefore(const std::string& line, const std::string& label) {
-  const size_t at = line.find(" " + label);
-  if (at == std::string::npos) return 0;
-  size_t start = at;
-  while (start > 0 && std::isdigit(static_cast<unsigned char>(line[start - 1]))) --start;
-  return std::strtoull(line.substr(start, at - start).c_str(), nullptr, 10);
-}
-
-std::string LastLineWith(const std::string& text, const std::string& marker) {
-  std::string found;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) {
-    if (line.find(marker) != std::string::npos) found = line;
-  }
-  return found;
-}
-
-}  // namespace
-
-AgentCounts ParseAgentCounts(const std::string& log_text) {
-  const std::string line = LastLineWith(log_text, ": commands: ");
-  AgentCounts c;
-  if (line.empty()) return c;
-  c.found = true;
-  c.accepted = CountBefore(line, "accepted,");
-  c.malformed = CountBefore(line, "malformed,");
-  c.out_of_range = CountBefore(line, "out of range,");
-  c.expired = CountBefore(line, "expired,");
-  c.sequence = CountBefore(line, "out of sequence,");
-  return c;
-}
-
-RogueCounts ParseRogueCounts(const std::string& log_text) {
-  const std::string line = LastLineWith(log_text, "haul-drill-rogue: sent ");
+RogueCounts ReadRogueReport(const std::string& path) {
   RogueCounts c;
-  if (line.empty()) return c;
+  if (access(path.c_str(), F_OK) != 0) return c;
+  const YamlNode report = YamlNode::LoadFile(path);  // JSON is YAML
+  report.ExpectKeys({"robot", "nan", "out_of_range", "expired"});
+  const Bound kCount{0, 1e15, "commands"};
+  c.nan = static_cast<uint64_t>(report.Child("nan").AsBoundedInteger(kCount));
+  c.out_of_range = static_cast<uint64_t>(report.Child("out_of_range").AsBoundedInteger(kCount));
+  c.expired = static_cast<uint64_t>(report.Child("expired").AsBoundedInteger(kCount));
   c.found = true;
-  c.nan = CountBefore(line, "NaN,");
-  c.out_of_range = CountBefore(line, "out-of-range,");
-  c.expired = CountBefore(line, "expired");
   return c;
 }
 

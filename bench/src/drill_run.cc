@@ -85,11 +85,20 @@ class Observer {
     return mocap_ns_;
   }
 
+  // The command counts of each robot's last status heard (none: no status heard).
+  std::map<uint32_t, AgentCounts> agent_counts() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::map<uint32_t, AgentCounts> out;
+    for (const auto& [id, a] : agents_) out[id] = {true, a.commands};
+    return out;
+  }
+
  private:
   static dds::ParticipantOptions Options(const TeamConfig& team) {
     dds::ParticipantOptions o;
     o.domain_id = team.dds.domain_id;
     o.profiles_file = team.dds.profiles_file;
+    o.participant_profile = team.dds.participant_profile;  // discovers as the team does
     o.name = "haul-drill";
     return o;
   }
@@ -124,6 +133,7 @@ class Observer {
     const std::string source = "agent" + std::to_string(s.robot_id);
     std::lock_guard<std::mutex> lock(mutex_);
     Agent& a = agents_[s.robot_id];
+    a.commands = s.commands;  // the latest agent process's counts
     if (a.last_ns > 0 && now - a.last_ns > 200000000) events_.push_back({now, source, "back"});
     a.last_ns = now;
     for (int k = 0; k < 3; ++k) {
@@ -142,6 +152,7 @@ class Observer {
   struct Agent {
     int64_t last_ns = 0;
     bool flags[3] = {false, false, false};
+    msg::CommandCounts commands;
   };
   TeamConfig team_;
   mutable std::mutex mutex_;
@@ -198,13 +209,6 @@ class BusRecorder {
   std::vector<Setpoint> setpoints_;
   uint64_t frames_ = 0;
 };
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 std::string ExeDir() {
   char buffer[4096];
@@ -351,7 +355,7 @@ DrillReport RunDrill(const Cli& cli, DrillSpec spec, const std::string& bus, std
     run.extras.push_back(
         {"haul-drill-rogue",
          {rogue, "--config", team_file, "--robot", std::to_string(spec.rogue->robot), "--rate-hz",
-          rate, "--duration-s", duration}});
+          rate, "--duration-s", duration, "--report", report.out_dir + "/logs/rogue.json"}});
     run.actions.push_back({ScheduledAction::Kind::kStart, spec.rogue->time_s, "haul-drill-rogue"});
   }
 
@@ -387,11 +391,8 @@ DrillReport RunDrill(const Cli& cli, DrillSpec spec, const std::string& bus, std
   record.truth = result.truth;
   record.planner_exit = result.planner_exit;
   record.processes = result.processes;
-  for (const RobotConfig& r : record.team.robots) {
-    record.agent_counts[r.id] =
-        ParseAgentCounts(ReadText(logs + "/haul-agent-" + std::to_string(r.id) + ".log"));
-  }
-  record.rogue = ParseRogueCounts(ReadText(logs + "/haul-drill-rogue.log"));
+  record.agent_counts = observer.agent_counts();
+  record.rogue = ReadRogueReport(logs + "/rogue.json");
 
   report.measures = MeasureDrill(spec, record);
   report.verdict = JudgeDrill(spec, record, report.measures);

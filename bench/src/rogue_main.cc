@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -29,6 +30,7 @@ struct RogueArgs {
   int robot_id = 0;
   double rate_hz = 30.0;
   double duration_s = 5.0;
+  std::string report;  // JSON counts at exit, for haul-drill
 };
 
 haul::Flags RogueFlags(RogueArgs* a) {
@@ -39,6 +41,9 @@ haul::Flags RogueFlags(RogueArgs* a) {
               "commands per second (default 30)")
       .Number("--duration-s", "S", &a->duration_s, haul::bounds::kDurationS,
               "how long to send (default 5)")
+      .Text("--report", "FILE", &a->report,
+            "at exit, write {\"robot\", \"nan\", \"out_of_range\", \"expired\"}: the commands "
+            "sent, as JSON")
       .Footer("\nA rogue RobotCommand writer (bad-commands drill).\n"
               "exit: 0 done or stopped by a signal, 1 DDS failure, 2 usage or team file\n");
   return flags;
@@ -83,6 +88,16 @@ void SendRogue(const RogueArgs& a, const haul::RobotConfig& robot,
   }
 }
 
+// The counts as data, for haul-drill (the line above is for people).
+void WriteReport(const RogueArgs& a, const uint64_t sent[3]) {
+  std::FILE* f = std::fopen(a.report.c_str(), "w");
+  if (f == nullptr) throw std::runtime_error("--report: cannot write '" + a.report + "'");
+  std::fprintf(f, "{\"robot\": %d, \"nan\": %llu, \"out_of_range\": %llu, \"expired\": %llu}\n",
+               a.robot_id, static_cast<unsigned long long>(sent[0]),
+               static_cast<unsigned long long>(sent[1]), static_cast<unsigned long long>(sent[2]));
+  if (std::fclose(f) != 0) throw std::runtime_error("--report: cannot write '" + a.report + "'");
+}
+
 haul::Outcome RunRogue(const RogueArgs& a, const haul::StopSignal& stop) {
   const haul::TeamConfig team = haul::LoadTeamConfig(a.config);
   const haul::RobotConfig* robot = team.FindRobot(static_cast<uint32_t>(a.robot_id));
@@ -92,6 +107,7 @@ haul::Outcome RunRogue(const RogueArgs& a, const haul::StopSignal& stop) {
   haul::dds::ParticipantOptions po;
   po.domain_id = team.dds.domain_id;
   po.profiles_file = team.dds.profiles_file;
+  po.participant_profile = team.dds.participant_profile;  // discovers as the team does
   po.name = "haul-drill-rogue";
   haul::dds::Participant participant(po);
   // The robot's own command topic: the only one its agent reads.
@@ -111,6 +127,7 @@ haul::Outcome RunRogue(const RogueArgs& a, const haul::StopSignal& stop) {
               "robot %d\n",
               static_cast<unsigned long long>(sent[0]), static_cast<unsigned long long>(sent[1]),
               static_cast<unsigned long long>(sent[2]), a.robot_id);
+  if (!a.report.empty()) WriteReport(a, sent);
   return haul::kExitOk;
 }
 

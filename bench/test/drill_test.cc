@@ -338,7 +338,8 @@ TEST(MeasureDrill, TheRogueAloneMustNotMoveAWheel) {
   }
   r.setpoints = {{2.0, 3, 0.0f}, {2.0, 4, 0.0f}};
   r.rogue = {true, 30, 30, 30};
-  r.agent_counts[2] = {true, 0, 30, 29, 30, 0};
+  r.agent_counts[2].found = true;
+  r.agent_counts[2].commands = {0, 30, 29, 30, 0, 0};  // accepted, malformed, range, expired
   const DrillMeasures still = MeasureDrill(spec, r);
   EXPECT_TRUE(JudgeDrill(spec, r, still).passed);
   EXPECT_NE(still.notes.back().find("alone with the rogue for 3.00 s: 150 truth samples and 2 "
@@ -346,7 +347,7 @@ TEST(MeasureDrill, TheRogueAloneMustNotMoveAWheel) {
             std::string::npos)
       << still.notes.back();
   r.setpoints.push_back({3.0, 4, 0.1f});  // one non-zero setpoint while the rogue spoke
-  r.agent_counts[2].out_of_range = 20;
+  r.agent_counts[2].commands.out_of_range = 20;
   const DrillVerdict v = JudgeDrill(spec, r, MeasureDrill(spec, r));
   ASSERT_EQ(v.missed.size(), 2u);
   EXPECT_EQ(v.missed[0],
@@ -365,25 +366,17 @@ TEST(PlanStateChanges, ARestartedPlannerThatSaysRunningAtOnceIsANewEvent) {
   EXPECT_TRUE(changes.Take(200, "goal"));
 }
 
-TEST(DrillLogs, ParsesTheAgentsAndTheRoguesSummaries) {
-  const AgentCounts a = ParseAgentCounts(
-      "haul-agent[2]: commands: 5 accepted, 1 malformed, 2 out of range, 3 expired, 0 out of "
-      "sequence, 9 for other robots; frames: ...\n---- haul-launch: haul-agent-2 restarted ----\n"
-      "haul-agent[2]: commands: 1500 accepted, 40 malformed, 41 out of range, 42 expired, 7 out "
-      "of sequence, 9 for other robots; frames: 3000 sent\n");
-  EXPECT_TRUE(a.found);
-  EXPECT_EQ(a.accepted, 1500u);
-  EXPECT_EQ(a.malformed, 40u);
-  EXPECT_EQ(a.out_of_range, 41u);
-  EXPECT_EQ(a.expired, 42u);
-  EXPECT_EQ(a.sequence, 7u);
-  const RogueCounts r = ParseRogueCounts(
-      "haul-drill-rogue: sent 10 NaN, 11 out-of-range, 12 expired commands for robot 2\n");
+TEST(DrillLogs, ReadsTheRoguesReport) {
+  const std::string path = ::testing::TempDir() + "/rogue.json";
+  std::ofstream(path) << "{\"robot\": 2, \"nan\": 10, \"out_of_range\": 11, \"expired\": 12}\n";
+  const RogueCounts r = ReadRogueReport(path);
   EXPECT_TRUE(r.found);
   EXPECT_EQ(r.nan, 10u);
   EXPECT_EQ(r.out_of_range, 11u);
   EXPECT_EQ(r.expired, 12u);
-  EXPECT_FALSE(ParseAgentCounts("nothing here").found);
+  EXPECT_FALSE(ReadRogueReport(path + ".missing").found);
+  std::ofstream(path) << "{\"robot\": 2, \"nan\": -1, \"out_of_range\": 0, \"expired\": 0}\n";
+  EXPECT_THROW(ReadRogueReport(path), ConfigError);
 }
 
 TEST(DrillReports, TableAndJsonCarryTheFigures) {

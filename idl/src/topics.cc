@@ -91,6 +91,13 @@ struct Traits<RobotStatus> {
     out.odom_pose(internal::ToWire(m.odom_pose));
     out.last_command_sequence(m.last_command_sequence);
     out.command_age_ns(m.command_age_ns);
+    w::CommandCounts& c = out.commands();
+    c.accepted(m.commands.accepted);
+    c.malformed(m.commands.malformed);
+    c.out_of_range(m.commands.out_of_range);
+    c.expired(m.commands.expired);
+    c.out_of_sequence(m.commands.out_of_sequence);
+    c.other_robot(m.commands.other_robot);
   }
   static RobotStatus FromWire(const Wire& in) {
     RobotStatus m;
@@ -103,6 +110,9 @@ struct Traits<RobotStatus> {
     m.odom_pose = internal::FromWire(in.odom_pose());
     m.last_command_sequence = in.last_command_sequence();
     m.command_age_ns = in.command_age_ns();
+    const w::CommandCounts& c = in.commands();
+    m.commands = {c.accepted(), c.malformed(), c.out_of_range(), c.expired(), c.out_of_sequence(),
+                  c.other_robot()};
     return m;
   }
 };

@@ -209,13 +209,22 @@ TEST(Topics, TeamStatusSubscriberDropsAStatusNamingAnotherRobot) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   EXPECT_GT(team.MisaddressedSamples(), 0u);
+  s.commands = {7, 6, 5, 4, 3, 2};  // the counts travel field for field
   for (int i = 0; i < 50 && inbox.WaitFor(1, std::chrono::milliseconds(20)).empty(); ++i) {
     s.robot_id = 2;
     robot2.Publish(s);
   }
   const auto got = inbox.WaitFor(1, std::chrono::seconds(5));
   ASSERT_FALSE(got.empty());
-  for (const RobotStatus& g : got) EXPECT_EQ(g.robot_id, 2u);
+  for (const RobotStatus& g : got) {
+    EXPECT_EQ(g.robot_id, 2u);
+    EXPECT_EQ(g.commands.accepted, 7u);
+    EXPECT_EQ(g.commands.malformed, 6u);
+    EXPECT_EQ(g.commands.out_of_range, 5u);
+    EXPECT_EQ(g.commands.expired, 4u);
+    EXPECT_EQ(g.commands.out_of_sequence, 3u);
+    EXPECT_EQ(g.commands.other_robot, 2u);
+  }
 }
 
 TEST(Participant, MissingProfilesFileIsNamed) {

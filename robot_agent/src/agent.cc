@@ -182,6 +182,9 @@ class Agent::State {
     s.odom_pose = odometry_.pose();
     s.last_command_sequence = has_command_ ? command_.sequence_number : 0;
     s.command_age_ns = has_command_ ? now - command_rx_ns_ : -1;
+    s.commands = {counters_.accepted,          counters_.rejected_malformed,
+                  counters_.rejected_out_of_range, counters_.rejected_expired,
+                  counters_.rejected_sequence, counters_.other_robot};
     return s;
   }
 

@@ -288,6 +288,7 @@ TEST_F(AgentTest, ExpiredCommandIsRejectedCountedAndFlagged) {
   agent_.OnCommand(c, now_);
   RunFor(0.1);
   EXPECT_EQ(agent_.counters().rejected_expired, 1u);
+  EXPECT_EQ(Status().commands.expired, 1u) << "the status carries the counts";
   EXPECT_EQ(LastWheel(1), 0.0);
   EXPECT_NE(Status().fault_bits & msg::kFaultBadCommand, 0u);
   EXPECT_NE(log_.find("rejected command 1: expired 100.0 ms ago"), std::string::npos) << log_;
@@ -301,6 +302,8 @@ TEST_F(AgentTest, CommandNotNewerThanTheLastIsRejected) {
   agent_.OnCommand(Command(5, 0.2, 0.0), now_);
   agent_.OnCommand(Command(4, 0.2, 0.0), now_);
   EXPECT_EQ(agent_.counters().rejected_sequence, 2u);
+  EXPECT_EQ(Status().commands.out_of_sequence, 2u);
+  EXPECT_EQ(Status().commands.accepted, 1u);
   EXPECT_EQ(Status().last_command_sequence, 5u);
   Tick();
   EXPECT_NE(log_.find("rejected command 5: sequence 5 is not after 5"), std::string::npos) << log_;
@@ -322,6 +325,7 @@ TEST_F(AgentTest, NonFiniteCommandIsRejectedAndTheMotorsStaySafe) {
   agent_.OnCommand(Command(++seq_, 0.1, std::numeric_limits<double>::infinity()), now_);
   Tick();
   EXPECT_EQ(agent_.counters().rejected_malformed, 2u);
+  EXPECT_EQ(Status().commands.malformed, 2u);
   EXPECT_DOUBLE_EQ(LastWheel(1), before);
   for (const Sent& s : sent_) {
     if (const auto v = od::DecodeSetInputVel(s.frame)) {
@@ -339,6 +343,7 @@ TEST_F(AgentTest, OutOfRangeCommandIsRejectedWithTheLimitNamed) {
   agent_.OnCommand(Command(1, 0.0, 2.5), now_);
   Tick();
   EXPECT_EQ(agent_.counters().rejected_out_of_range, 1u);
+  EXPECT_EQ(Status().commands.out_of_range, 1u);
   EXPECT_NE(log_.find("rejected command 1: twist.angular_radps 2.500 is outside +-1.820 "
                       "(max_angular_radps)"),
             std::string::npos)
@@ -353,6 +358,7 @@ TEST_F(AgentTest, CommandsForOtherRobotsAreIgnored) {
   agent_.OnCommand(c, now_);
   Tick();
   EXPECT_EQ(agent_.counters().other_robot, 1u);
+  EXPECT_EQ(Status().commands.other_robot, 1u);
   EXPECT_EQ(Status().fault_bits, 0u);
   EXPECT_EQ(LastWheel(1), 0.0);
 }

@@ -53,6 +53,16 @@ enum FaultBit : uint32_t {
   kFaultUnsafeSetpoint = 1u << 7,
 };
 
+// What one agent process did with the commands it heard since it started (robot.idl).
+struct CommandCounts {
+  uint64_t accepted = 0;
+  uint64_t malformed = 0;
+  uint64_t out_of_range = 0;
+  uint64_t expired = 0;
+  uint64_t out_of_sequence = 0;
+  uint64_t other_robot = 0;
+};
+
 struct RobotStatus {
   uint32_t robot_id = 0;
   int64_t created_at_ns = 0;
@@ -63,6 +73,7 @@ struct RobotStatus {
   Pose2 odom_pose;
   uint64_t last_command_sequence = 0;
   int64_t command_age_ns = -1;  // -1: no command yet
+  CommandCounts commands;
 };
 
 struct MocapRigidBody {
