@@ -399,25 +399,6 @@ double EvaluateDrillValue(const std::string& text, const std::map<std::string, d
   return total;
 }
 
-namespace {
-
-// The liveliness lease of the data_writer profile `profile` in a Fast DDS XML profiles file.
-std::optional<double> LeaseOf(const std::string& xml, const std::string& profile) {
-  const size_t at = xml.find("profile_name=\"" + profile + "\"");
-  if (at == std::string::npos) return std::nullopt;
-  const size_t end = xml.find("</data_writer>", at);
-  const size_t lease = xml.find("<lease_duration>", at);
-  if (lease == std::string::npos || lease > end) return std::nullopt;
-  auto field = [&](const char* tag) {
-    const std::string open = std::string("<") + tag + ">";
-    const size_t p = xml.find(open, lease);
-    if (p == std::string::npos || p > end) return 0.0;
-    return std::strtod(xml.c_str() + p + open.size(), nullptr);
-  };
-  return field("sec") + field("nanosec") * 1e-9;
-}
-
-}  // namespace
 
 std::map<std::string, double> DrillVariables(const std::string& team_file,
                                              const std::string& scenario_file) {
@@ -446,11 +427,11 @@ std::map<std::string, double> DrillVariables(const std::string& team_file,
   v["watchdog_timeout_s"] = scenario.motors.watchdog_timeout_s;
   v["heartbeat_period_s"] = scenario.motors.heartbeat_period_s;
   if (!team.dds.profiles_file.empty()) {
-    std::ifstream in(team.dds.profiles_file);
-    std::stringstream text;
-    text << in.rdbuf();
-    if (const auto lease = LeaseOf(text.str(), "robot_status_writer")) v["status_lease_s"] = *lease;
-    if (const auto lease = LeaseOf(text.str(), "robot_command_writer")) {
+    const std::string& xml = team.dds.profiles_file;
+    if (const auto lease = dds::WriterLivelinessLeaseS(xml, "robot_status_writer")) {
+      v["status_lease_s"] = *lease;
+    }
+    if (const auto lease = dds::WriterLivelinessLeaseS(xml, "robot_command_writer")) {
       v["command_lease_s"] = *lease;
     }
   }

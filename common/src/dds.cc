@@ -12,6 +12,8 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastrtps/attributes/PublisherAttributes.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <algorithm>
 #include <chrono>
@@ -599,5 +601,22 @@ RawReader::~RawReader() = default;
 int RawReader::MatchedWriters() const { return impl_->MatchedWriters(); }
 std::string RawReader::QosSummary() const { return impl_->QosSummary(); }
 uint64_t RawReader::CallbackErrors() const { return impl_->callback_errors(); }
+
+std::optional<double> WriterLivelinessLeaseS(const std::string& profiles_file,
+                                             const std::string& writer_profile) {
+  namespace xml = eprosima::fastrtps::xmlparser;
+  if (!std::ifstream(profiles_file)) throw DdsError(profiles_file + ": cannot open DDS profiles file");
+  if (xml::XMLProfileManager::loadXMLFile(profiles_file) != xml::XMLP_ret::XML_OK) {
+    throw DdsError(profiles_file + ": Fast DDS rejected this XML profiles file");
+  }
+  eprosima::fastrtps::PublisherAttributes attributes;
+  if (xml::XMLProfileManager::fillPublisherAttributes(writer_profile, attributes, false) !=
+      xml::XMLP_ret::XML_OK) {
+    return std::nullopt;
+  }
+  const eprosima::fastrtps::Duration_t& lease = attributes.qos.m_liveliness.lease_duration;
+  if (lease == eprosima::fastrtps::c_TimeInfinite) return std::nullopt;
+  return static_cast<double>(lease.seconds) + static_cast<double>(lease.nanosec) * 1e-9;
+}
 
 }  // namespace haul::dds

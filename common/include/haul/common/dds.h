@@ -14,6 +14,7 @@
 #include <functional>
 #include <memory>
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -182,5 +183,11 @@ class RawReader {
  private:
   std::unique_ptr<Impl> impl_;
 };
+
+// The liveliness lease of the data_writer profile `writer_profile` in a Fast DDS XML profiles
+// file, in seconds, as Fast DDS itself reads the file; none when the profile sets no finite
+// lease or is not in the file. Throws DdsError when Fast DDS rejects the file.
+std::optional<double> WriterLivelinessLeaseS(const std::string& profiles_file,
+                                             const std::string& writer_profile);
 
 }  // namespace haul::dds
