@@ -27,15 +27,17 @@ for case in "4:$root/sim/scenarios/exp3_team.yaml:$root/sim/scenarios/exp3_demo.
   IFS=: read -r n team scenario <<<"$case"
   echo "latency.sh: $n robots: running the mission (about 35 s) ..." >&2
   "$launch" --config "$team" --scenario "$scenario" --out "$out/$n" \
-    --bus "unixbus:lat$$-$n" --timeout-s 120 >"$out/$n.txt" 2>&1 || true
+    --bus "unixbus:lat$$-$n" --timeout-s 120 \
+    --planner-arg --summary-json --planner-arg "$out/$n.planner.json" >"$out/$n.txt" 2>&1 || true
   m=$out/$n/metrics.json
   if [[ ! -s $m ]]; then
     rows+=("$n|no report (see $out/$n.txt)||||")
     continue
   fi
-  cpu=$(sed -n 's/.*CPU \([0-9.]*\) % of one core.*/\1/p' "$out/$n/logs/haul-planner.log" | tail -n 1)
-  tick=$(sed -n 's/.*tick median \([0-9.]*\) ms p99 \([0-9.]*\) ms.*/\1 \/ \2/p' \
-    "$out/$n/logs/haul-planner.log" | tail -n 1)
+  p=$out/$n.planner.json  # haul-planner --summary-json
+  cpu=$(jq -r '.cpu_percent_of_one_core * 10 | round / 10' "$p" 2>/dev/null)
+  tick=$(jq -r '[.tick_ms.median, .tick_ms.p99] | map(. * 1000 | round / 1000) | join(" / ")' \
+    "$p" 2>/dev/null)
   rows+=("$n|$(jq -r '[.e2e_latency_ms.median, .e2e_latency_ms.p99] | map(. * 1000 | round / 1000) | join(" / ")' "$m")|${cpu:-?}|${tick:-?}|$(jq -r .reached_goal "$m")|$(jq -r '.distance_to_goal_m * 1000 | round / 1000' "$m")")
 done
 echo

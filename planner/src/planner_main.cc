@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <memory>
@@ -42,6 +43,7 @@ struct Args {
   std::string config;
   double max_duration_s = 0.0;  // 0: no limit
   int domain_id = -1;           // -1: the team file's
+  std::string summary_json;     // empty: none
 };
 
 constexpr haul::Bound kMaxDurationS{0.001, 1e6, "s"};
@@ -53,6 +55,8 @@ haul::Flags MakeFlags(Args* a) {
               "stop the team and exit 1 after S seconds (default: no limit)")
       .Integer("--domain", "ID", &a->domain_id, haul::bounds::kDomainId,
                "DDS domain 0..232 (default: dds.domain_id of the team file)")
+      .Text("--summary-json", "FILE", &a->summary_json,
+            "at exit, write the loop's timing summary (the summary line's figures) as JSON")
       .Footer("exit: 0 goal reached, 3 stopped by a fault, 2 usage/config/formation error, 1 other\n");
   return flags;
 }
@@ -81,6 +85,34 @@ struct LoopStats {
                  haul::Quantile(solve_ms, 0.99), overruns, wall_s > 0 ? 100.0 * cpu_s / wall_s : 0.0);
   }
 };
+
+// A figure as JSON: null when it was not measured.
+std::string JsonNumber(double v) {
+  if (!std::isfinite(v)) return "null";
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.6g", v);
+  return text;
+}
+
+// The summary line's figures as data, for tools (bench/e2e/latency.sh): they must not parse it.
+void WriteSummaryJson(const std::string& path, const LoopStats& s, int solves, int exit_code) {
+  using haul::Quantile;
+  const std::string json =
+      "{\"ticks\": " + std::to_string(s.tick_ms.size()) + ", \"wall_s\": " + JsonNumber(s.wall_s) +
+      ", \"tick_ms\": {\"median\": " + JsonNumber(Quantile(s.tick_ms, 0.5)) +
+      ", \"p99\": " + JsonNumber(Quantile(s.tick_ms, 0.99)) +
+      ", \"max\": " + JsonNumber(Quantile(s.tick_ms, 1.0)) + "}, \"solves\": " +
+      std::to_string(solves) + ", \"solve_ms\": {\"median\": " +
+      JsonNumber(Quantile(s.solve_ms, 0.5)) + ", \"p99\": " + JsonNumber(Quantile(s.solve_ms, 0.99)) +
+      "}, \"overruns\": " + std::to_string(s.overruns) + ", \"cpu_percent_of_one_core\": " +
+      JsonNumber(s.wall_s > 0 ? 100.0 * s.cpu_s / s.wall_s : NAN) +
+      ", \"exit\": " + std::to_string(exit_code) + "}\n";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  const bool written = f != nullptr && std::fputs(json.c_str(), f) >= 0;
+  if (f == nullptr || std::fclose(f) != 0 || !written) {
+    std::fprintf(stderr, "haul-planner: --summary-json: cannot write '%s'\n", path.c_str());
+  }
+}
 
 struct Io {
   haul::planner::TeamLinks& links;  // each robot's commands to its haul-agent or ROS 2 base
@@ -201,6 +233,9 @@ haul::Outcome Run(const Args& args, const haul::TeamConfig& config, OnlineContro
   const LoopStats stats = RunLoop(args, config.planner.control_rate_hz, &controller,
                                   {links, status, store, haul::WallClock().NowNs(), stop});
   stats.Print(controller.solves());
+  if (!args.summary_json.empty()) {
+    WriteSummaryJson(args.summary_json, stats, controller.solves(), controller.exit_code());
+  }
   PrintRejected(store.counts(), links.MisaddressedStatuses());
   return {controller.exit_code(), controller.exit_message()};
 }

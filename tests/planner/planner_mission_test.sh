@@ -55,7 +55,8 @@ run() {
   local start=$SECONDS
   rc=0
   timeout 60 "$planner" --config "$work/$planner_file" --domain "$domain" \
-    --max-duration-s 45 >"$work/$name.planner.log" 2>&1 || rc=$?
+    --max-duration-s 45 --summary-json "$work/$name.summary.json" >"$work/$name.planner.log" 2>&1 ||
+    rc=$?
   elapsed=$((SECONDS - start))
   sleep 0.3  # the team integrates the last STOP commands
   kill -TERM "$team_pid" 2>/dev/null || true
@@ -80,7 +81,15 @@ run goal
 grep -q "haul-planner: command writer QoS: best_effort, keep_last 1, deadline 0.1 s, liveliness manual_by_topic lease 0.5 s" \
   "$work/goal.planner.log" || fail "goal: the XML profile was not applied to the command writer"
 grep -q "haul-planner: exit 0: goal reached" "$work/goal.planner.log" || fail "goal: no exit line"
-grep -q "haul-planner: summary: " "$work/goal.planner.log" || fail "goal: no timing summary"
+# The timing summary as data: ticks at about 50 Hz, solves, the exit code.
+python3 - "$work/goal.summary.json" <<'PY' || fail "goal: bad timing summary $(cat "$work/goal.summary.json")"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["exit"] == 0, s
+assert s["ticks"] > 0 and s["solves"] > 0, s
+assert 40 <= s["ticks"] / s["wall_s"] <= 60, s
+assert 0 < s["tick_ms"]["median"] <= s["tick_ms"]["p99"] <= s["tick_ms"]["max"], s
+PY
 expect_at_goal goal
 
 run no_agent --no-agent 2
