@@ -43,6 +43,9 @@ endif()
 
 add_subdirectory(common)
 add_subdirectory(idl)
+# The protocols, each a library of its own inside the component that speaks it first.
+add_subdirectory(robot_agent/can)
+add_subdirectory(mocap_bridge/natnet)
 add_subdirectory(planner)
 add_subdirectory(sim)
 add_subdirectory(robot_agent)

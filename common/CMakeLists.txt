@@ -1,4 +1,5 @@
 add_library(haul_common
+  src/checks.cc
   src/se2.cc
   src/clock.cc
   src/bounds.cc
@@ -23,6 +24,8 @@ target_include_directories(common_handshake_watch_test PRIVATE ${CMAKE_CURRENT_S
 haul_add_test(common_flags_test SOURCES test/flags_test.cc LIBS haul::common)
 haul_add_test(common_schema_test SOURCES test/schema_test.cc LIBS haul::common)
 haul_add_test(common_process_test SOURCES test/process_test.cc LIBS haul::common)
+haul_add_test(common_assert_test SOURCES test/assert_test.cc LIBS haul::common)
+haul_add_test(common_checks_test SOURCES test/checks_test.cc LIBS haul::common)
 haul_add_test(common_se2_test SOURCES test/se2_test.cc LIBS haul::common)
 haul_add_test(common_clock_test SOURCES test/clock_test.cc LIBS haul::common)
 haul_add_test(common_yaml_config_test SOURCES test/yaml_config_test.cc LIBS haul::common)

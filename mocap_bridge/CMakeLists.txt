@@ -1,17 +1,9 @@
-# haul::mocap_bridge: NatNet decoder and encoder, replay sources, the frame mapping to
+# haul::mocap_bridge: the NatNet client session, replay sources, the frame mapping to
 # MocapFrame, the haul-mocap-bridge process and the haul-natnet-replay tool (see README.md).
-
-# The decoder alone, standard library only: the fuzzer compiles it on its own with clang.
-set(HAUL_NATNET_DECODER_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/natnet_decode.cc
-  CACHE INTERNAL "NatNet decoder source, for the fuzzer")
-set(HAUL_MOCAP_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include
-  CACHE INTERNAL "mocap_bridge public headers, for the fuzzer")
+# NatNet itself (decoder, encoder, the Motive stand-in) is haul::natnet (natnet/).
 
 add_library(haul_mocap_bridge
-  src/natnet_decode.cc
-  src/natnet_encode.cc
   src/natnet_session.cc
-  src/natnet_server.cc
   src/natnet_source.cc
   src/source_frame.cc
   src/frame_mapper.cc
@@ -19,11 +11,11 @@ add_library(haul_mocap_bridge
   src/pcap_udp.cc
   src/replay_sources.cc
   src/sources.cc
-  src/udp_socket.cc
 )
 add_library(haul::mocap_bridge ALIAS haul_mocap_bridge)
 target_include_directories(haul_mocap_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(haul_mocap_bridge PUBLIC haul::idl haul::common PRIVATE PkgConfig::PCAP)
+target_link_libraries(haul_mocap_bridge PUBLIC haul::natnet haul::idl haul::common
+                      PRIVATE PkgConfig::PCAP)
 haul_warnings(haul_mocap_bridge)
 
 add_executable(haul_mocap_bridge_main src/main.cc)
@@ -36,8 +28,6 @@ set_target_properties(haul_natnet_replay PROPERTIES OUTPUT_NAME haul-natnet-repl
 target_include_directories(haul_natnet_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(haul_natnet_replay PRIVATE haul::mocap_bridge)
 haul_warnings(haul_natnet_replay)
-
-haul_add_test(mocap_natnet_test SOURCES test/natnet_test.cc LIBS haul::mocap_bridge)
 
 # Speed figures (prints, asserts nothing): decoder frames/s, bridge latency to the DDS write.
 add_executable(haul_mocap_bench bench/mocap_bench.cc)

@@ -1,6 +1,5 @@
 # haul::planner: MR.CAP's centroid factor graph on Ceres, and the per-robot mapping.
 add_library(haul_planner
-  src/checks.cc
   src/problem.cc
   src/factors.cc
   src/planner.cc
@@ -40,10 +39,12 @@ target_include_directories(haul_planner_online
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(haul_planner_online PUBLIC haul::planner haul::idl haul::common)
 haul_warnings(haul_planner_online)
-# TeamWorld: a kinematic team under a payload for the online tests, the fake team of
-# tests/planner and the benchmark.
-add_library(haul_planner_team_world STATIC test/team_world.cc)
-target_include_directories(haul_planner_team_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/test)
+# TeamWorld (test support, haul/planner/testing/team_world.h): a kinematic team under a payload
+# for the online tests, the fake team of tests/planner, the Cyclone peer of tests/ros2 and the
+# benchmark.
+add_library(haul_planner_team_world STATIC testing/src/team_world.cc)
+target_include_directories(haul_planner_team_world
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/testing/include)
 target_link_libraries(haul_planner_team_world PUBLIC haul::idl haul::common)
 haul_warnings(haul_planner_team_world)
 haul_add_test(planner_online_test SOURCES test/online_test.cc
@@ -58,8 +59,9 @@ haul_warnings(haul_planner_main)
 
 # haul-monitor: the operator's terminal view of the live team (the model and screen are
 # DDS-free in haul_team_monitor; the process adds the readers and the terminal).
+# Its header (src/team_monitor.h) is internal: only the process and its test include it.
 add_library(haul_team_monitor STATIC src/team_monitor.cc)
-target_include_directories(haul_team_monitor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(haul_team_monitor PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(haul_team_monitor PUBLIC haul::planner_online haul::idl haul::common)
 haul_warnings(haul_team_monitor)
 add_executable(haul_monitor src/monitor_main.cc)
@@ -67,6 +69,9 @@ set_target_properties(haul_monitor PROPERTIES OUTPUT_NAME haul-monitor)
 target_link_libraries(haul_monitor PRIVATE haul_team_monitor haul::idl haul::common)
 haul_warnings(haul_monitor)
 haul_add_test(planner_team_monitor_test SOURCES test/team_monitor_test.cc LIBS haul_team_monitor)
+if(TARGET planner_team_monitor_test)
+  target_include_directories(planner_team_monitor_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+endif()
 
 # haul-planner-online-bench: OnlineController's tick time in process for 4 and 16 robots.
 add_executable(haul_planner_online_bench test/online_bench.cc)

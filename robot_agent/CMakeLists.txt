@@ -1,20 +1,6 @@
-# robot_agent (issue 5): the agent that runs on each robot, and haul::can, the CAN transports
-# and motor-controller codecs it shares with the plant simulator and the test peers.
-
-# haul::can: CanBus (SocketCAN, unixbus, in-memory), ODrive CAN Simple codec, an ODrive axis
-# model for peers and simulators.
-add_library(haul_can
-  src/can_frame.cc
-  src/can_bus.cc
-  src/socketcan_bus.cc
-  src/unix_bus.cc
-  src/odrive_can_simple.cc
-  src/odrive_axis_sim.cc
-)
-add_library(haul::can ALIAS haul_can)
-target_include_directories(haul_can PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(haul_can PUBLIC haul::common Threads::Threads)
-haul_warnings(haul_can)
+# robot_agent (issue 5): the agent that runs on each robot. The CAN bus and the ODrive codec it
+# drives are haul::can (can/); the simulated ODrive axes its tests play are haul::odrive_sim
+# (sim/).
 
 # haul::robot_agent: the agent's logic (commands, limits, watchdog, protocol seam); no threads,
 # no DDS, no real time.
@@ -34,7 +20,8 @@ add_library(haul_agent_runtime STATIC
   src/realtime.cc
   src/runner.cc
 )
-target_include_directories(haul_agent_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# Its headers (src/cli.h, src/runner.h) are internal: only haul-agent and its CLI test use them.
+target_include_directories(haul_agent_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(haul_agent_runtime PUBLIC haul::robot_agent PRIVATE PkgConfig::SYSTEMD
                       Threads::Threads)
 haul_warnings(haul_agent_runtime)
@@ -47,16 +34,16 @@ haul_warnings(haul_agent)
 # Latency, CPU and memory of a running haul-agent at 50 Hz (prints figures; not a test).
 add_executable(haul_agent_bench bench/agent_bench.cc)
 set_target_properties(haul_agent_bench PROPERTIES OUTPUT_NAME haul-agent-bench)
-target_link_libraries(haul_agent_bench PRIVATE haul::can haul::idl haul::common)
+target_link_libraries(haul_agent_bench PRIVATE haul::can haul::odrive_sim haul::idl haul::common)
 haul_warnings(haul_agent_bench)
 
-haul_add_test(robot_agent_can_codec_test SOURCES test/odrive_can_simple_test.cc LIBS haul::can)
-haul_add_test(robot_agent_can_bus_test SOURCES test/can_bus_test.cc LIBS haul::can)
 haul_add_test(robot_agent_diff_drive_test SOURCES test/diff_drive_test.cc
   LIBS haul::robot_agent)
-haul_add_test(robot_agent_agent_test SOURCES test/agent_test.cc LIBS haul::robot_agent)
+haul_add_test(robot_agent_agent_test SOURCES test/agent_test.cc
+  LIBS haul::robot_agent haul::odrive_sim)
 haul_add_test(robot_agent_cli_test SOURCES test/cli_test.cc LIBS haul_agent_runtime)
 if(TARGET robot_agent_cli_test)
+  target_include_directories(robot_agent_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_definitions(robot_agent_cli_test PRIVATE
     HAUL_TEAM_FILE="${PROJECT_SOURCE_DIR}/deploy/config/team.yaml")
 endif()

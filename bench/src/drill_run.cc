@@ -18,8 +18,8 @@
 #include "haul/common/process.h"
 #include "haul/common/yaml_config.h"
 #include "haul/idl/topics.h"
-#include "haul/robot_agent/can_bus.h"
-#include "haul/robot_agent/odrive_can_simple.h"
+#include "haul/can/can_bus.h"
+#include "haul/can/odrive_can_simple.h"
 #include "json_writer.h"
 
 #ifndef HAUL_DRILL_DIR

@@ -17,15 +17,16 @@
 #include <string>
 #include <thread>
 
+#include "haul/common/assert.h"
 #include "haul/common/clock.h"
 #include "haul/common/process.h"
 #include "haul/idl/topics.h"
 #include "haul/mocap_bridge/frame_mapper.h"
 #include "haul/mocap_bridge/latency.h"
-#include "haul/mocap_bridge/natnet_encoder.h"
-#include "haul/mocap_bridge/natnet_server.h"
 #include "haul/mocap_bridge/natnet_session.h"
 #include "haul/mocap_bridge/sources.h"
+#include "haul/natnet/natnet_encoder.h"
+#include "haul/natnet/natnet_server.h"
 
 namespace {
 
@@ -80,7 +81,8 @@ void BenchDecoder(const m::NatNetVersion& v) {
   double elapsed_s = 0;
   do {
     for (int i = 0; i < 10000; ++i) {
-      if (!m::DecodeNatNetPacket(packet.data(), packet.size(), v, &p).ok()) std::abort();
+      HAUL_ASSERT(m::DecodeNatNetPacket(packet.data(), packet.size(), v, &p).ok(),
+                  "the decoder reads back the frame the encoder wrote");
     }
     n += 10000;
     elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

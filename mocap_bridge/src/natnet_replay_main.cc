@@ -7,9 +7,9 @@
 #include <string>
 
 #include "haul/common/process.h"
-#include "haul/mocap_bridge/natnet_server.h"
 #include "haul/mocap_bridge/pcap_udp.h"
 #include "haul/mocap_bridge/sources.h"
+#include "haul/natnet/natnet_server.h"
 #include "sources_internal.h"
 
 namespace {

@@ -3,10 +3,9 @@
 
 #include <stdexcept>
 
-#include "haul/mocap_bridge/natnet_encoder.h"
-#include "haul/mocap_bridge/pcap_udp.h"
+#include "haul/natnet/natnet_encoder.h"
+#include "haul/natnet/udp_socket.h"
 #include "sources_internal.h"
-#include "udp_socket.h"
 
 namespace haul::mocap {
 namespace {
@@ -67,10 +66,12 @@ class NatNetUdpSource final : public FrameSource {
 
   const SourceFrame& frame() const override { return session_.frame(); }
   int64_t received_mono_ns() const override { return received_ns_; }
-  std::string Stats() const override {
-    return SessionStats(session_) + ", superseded " + std::to_string(superseded_) +
-           " (older frames queued behind a newer one, not published)";
+  SourceCounters counters() const override {
+    SourceCounters c = SessionCounters(session_);
+    c.superseded = superseded_;
+    return c;
   }
+  const char* kind() const override { return "natnet"; }
 
  private:
   void Log(const std::string& line) {

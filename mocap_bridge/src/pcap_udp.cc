@@ -1,6 +1,5 @@
 #include "haul/mocap_bridge/pcap_udp.h"
 
-#include <arpa/inet.h>
 #include <pcap/pcap.h>
 
 #include <algorithm>
@@ -81,21 +80,6 @@ bool PacketTimeNs(const timeval& ts, int64_t* ns) {
 }
 
 }  // namespace
-
-bool ParseIpv4(const std::string& text, uint32_t* address) {
-  in_addr a{};
-  if (inet_pton(AF_INET, text.c_str(), &a) != 1) return false;
-  *address = ntohl(a.s_addr);
-  return true;
-}
-
-std::string FormatIpv4(uint32_t address) {
-  in_addr a{};
-  a.s_addr = htonl(address);
-  char text[INET_ADDRSTRLEN] = {};
-  inet_ntop(AF_INET, &a, text, sizeof(text));
-  return text;
-}
 
 struct PcapUdpReader::Impl {
   // An IPv4 datagram whose fragments are being collected.

@@ -41,12 +41,14 @@ class PcapSource final : public FrameSource {
 
   const SourceFrame& frame() const override { return session_.frame(); }
   int64_t received_mono_ns() const override { return received_ns_; }
-  std::string Stats() const override {
-    return SessionStats(session_) + "; capture: " + std::to_string(other_ports_) +
-           " UDP datagrams on other ports, " + std::to_string(reader_.skipped()) +
-           " packets skipped (not UDP/IPv4), " + std::to_string(reader_.fragments()) +
-           " IP fragments";
+  SourceCounters counters() const override {
+    SourceCounters c = SessionCounters(session_);
+    c.other_ports = other_ports_;
+    c.skipped_packets = reader_.skipped();
+    c.ip_fragments = reader_.fragments();
+    return c;
   }
+  const char* kind() const override { return "pcap"; }
 
  private:
   // Frames go to the data port; the server answers requests from its command port.
@@ -175,9 +177,13 @@ class CsvSource final : public FrameSource {
   }
   const SourceFrame& frame() const override { return frames_[current_]; }
   int64_t received_mono_ns() const override { return received_ns_; }
-  std::string Stats() const override {
-    return "frames " + std::to_string(next_) + " of " + std::to_string(frames_.size());
+  SourceCounters counters() const override {
+    SourceCounters c;
+    c.frames = next_;
+    c.recorded_frames = frames_.size();
+    return c;
   }
+  const char* kind() const override { return "csv"; }
 
  private:
   std::vector<SourceFrame> frames_;

@@ -2,13 +2,12 @@
 
 #include <algorithm>
 #include <chrono>
-#include <regex>
 #include <stdexcept>
 #include <thread>
 
 #include "haul/common/bounds.h"
 #include "haul/common/clock.h"
-#include "haul/mocap_bridge/pcap_udp.h"
+#include "haul/natnet/udp_socket.h"
 #include "sources_internal.h"
 
 namespace haul::mocap {
@@ -59,23 +58,6 @@ std::string ToString(const SourceSpec& s) {
   return "invalid";
 }
 
-NatNetVersion ParseNatNetVersion(const std::string& text) {
-  if (text == "auto") return {};
-  std::smatch m;
-  const std::regex version("([0-9]{1,3})\\.([0-9]{1,3})(?:\\.([0-9]{1,3}))?(?:\\.([0-9]{1,3}))?");
-  NatNetVersion v;
-  if (std::regex_match(text, m, version)) {
-    const auto part = [&](size_t i) { return m[i].matched ? std::stoi(m[i].str()) : 0; };
-    v = {static_cast<uint8_t>(part(1)), static_cast<uint8_t>(part(2)),
-         static_cast<uint8_t>(part(3)), static_cast<uint8_t>(part(4))};
-    if (part(1) < 256 && part(2) < 256 && part(3) < 256 && part(4) < 256 && IsSupported(v)) {
-      return v;
-    }
-  }
-  throw std::invalid_argument("natnet version: expected auto or 3.x / 4.x (such as 4.1), got '" +
-                              text + "'");
-}
-
 std::unique_ptr<FrameSource> MakeSource(const SourceSpec& spec, const SourceOptions& options) {
   switch (spec.kind) {
     case SourceSpec::Kind::kNatNetMulticast:
@@ -89,17 +71,34 @@ std::unique_ptr<FrameSource> MakeSource(const SourceSpec& spec, const SourceOpti
   throw std::invalid_argument("source: unknown kind");
 }
 
-std::string SessionStats(const NatNetSession& session) {
-  std::string out = "frames " + std::to_string(session.frames()) + ", dropped " +
-                    std::to_string(session.dropped_total());
-  std::string reasons;
+SourceCounters SessionCounters(const NatNetSession& session) {
+  SourceCounters c;
+  c.frames = session.frames();
+  c.dropped = session.dropped_total();
   for (size_t i = 1; i < kDecodeErrorCount; ++i) {
     const uint64_t n = session.dropped(static_cast<DecodeError>(i));
-    if (n == 0) continue;
-    reasons += (reasons.empty() ? "" : ", ") + std::string(ToString(static_cast<DecodeError>(i))) +
-               " " + std::to_string(n);
+    if (n > 0) c.dropped_by_reason.emplace_back(ToString(static_cast<DecodeError>(i)), n);
   }
-  return reasons.empty() ? out : out + " (" + reasons + ")";
+  return c;
+}
+
+std::string Describe(const SourceCounters& c, const std::string& kind) {
+  if (kind == "csv") {
+    return "frames " + std::to_string(c.frames) + " of " + std::to_string(c.recorded_frames);
+  }
+  std::string out = "frames " + std::to_string(c.frames) + ", dropped " + std::to_string(c.dropped);
+  std::string reasons;
+  for (const auto& [reason, n] : c.dropped_by_reason) {
+    reasons += (reasons.empty() ? "" : ", ") + reason + " " + std::to_string(n);
+  }
+  if (!reasons.empty()) out += " (" + reasons + ")";
+  if (kind == "pcap") {
+    return out + "; capture: " + std::to_string(c.other_ports) +
+           " UDP datagrams on other ports, " + std::to_string(c.skipped_packets) +
+           " packets skipped (not UDP/IPv4), " + std::to_string(c.ip_fragments) + " IP fragments";
+  }
+  return out + ", superseded " + std::to_string(c.superseded) +
+         " (older frames queued behind a newer one, not published)";
 }
 
 int64_t MonoNowNs() {

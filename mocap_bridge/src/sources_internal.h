@@ -14,7 +14,7 @@ std::unique_ptr<FrameSource> MakePcapSource(const std::string& file, const Sourc
 std::unique_ptr<FrameSource> MakeCsvSource(const std::string& file, const SourceOptions& o);
 
 // "frames 120, dropped 2 (truncated 1, count_overrun 1)".
-std::string SessionStats(const NatNetSession& session);
+SourceCounters SessionCounters(const NatNetSession& session);
 
 // Monotonic nanoseconds (std::chrono::steady_clock).
 int64_t MonoNowNs();

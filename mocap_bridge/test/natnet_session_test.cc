@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "haul/mocap_bridge/natnet_encoder.h"
+#include "haul/natnet/natnet_encoder.h"
 
 namespace haul::mocap {
 namespace {

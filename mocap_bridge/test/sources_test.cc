@@ -11,9 +11,10 @@
 #include <iterator>
 #include <thread>
 
-#include "haul/mocap_bridge/natnet_encoder.h"
-#include "haul/mocap_bridge/natnet_server.h"
 #include "haul/mocap_bridge/pcap_udp.h"
+#include "haul/natnet/natnet_encoder.h"
+#include "haul/natnet/natnet_server.h"
+#include "haul/natnet/udp_socket.h"
 
 namespace haul::mocap {
 namespace {
@@ -150,7 +151,15 @@ TEST(PcapSource, ReplaysFramesAndCountsBadPacketsWithoutStopping) {
   EXPECT_EQ(source->frame().frame_number, 11u);
   EXPECT_EQ(source->frame().bodies[0].x, 0.75);
   EXPECT_EQ(source->Next(1.0), FrameSource::Status::kEnd);
-  EXPECT_EQ(source->Stats(),
+  const SourceCounters c = source->counters();
+  EXPECT_EQ(c.frames, 2u);
+  EXPECT_EQ(c.dropped, 1u);
+  ASSERT_EQ(c.dropped_by_reason.size(), 1u);
+  EXPECT_EQ(c.dropped_by_reason[0], (std::pair<std::string, uint64_t>{"truncated", 1}));
+  EXPECT_EQ(c.other_ports, 1u);
+  EXPECT_EQ(c.skipped_packets, 0u);
+  EXPECT_EQ(c.ip_fragments, 0u);
+  EXPECT_EQ(source->Stats(),  // and the report line says the same
             "frames 2, dropped 1 (truncated 1); capture: 1 UDP datagrams on other ports, 0 "
             "packets skipped (not UDP/IPv4), 0 IP fragments");
   std::remove(path.c_str());
@@ -174,7 +183,7 @@ TEST(PcapSource, ReassemblesAFrameLargerThanTheMtu) {
   ASSERT_EQ(source->Next(1.0), FrameSource::Status::kFrame) << source->Stats();
   ASSERT_EQ(source->frame().bodies.size(), 100u);
   EXPECT_EQ(source->frame().bodies[99].x, 7.0);
-  EXPECT_NE(source->Stats().find(", 3 IP fragments"), std::string::npos) << source->Stats();
+  EXPECT_EQ(source->counters().ip_fragments, 3u) << source->Stats();
   std::remove(path.c_str());
 }
 
@@ -373,11 +382,7 @@ TEST(NatNetUnicastSource, ConnectsLearnsNamesAndReceivesFrames) {
   // A bridge that fell behind publishes the newest frame, not the backlog.
   while (source->Next(0.02) == FrameSource::Status::kFrame) {
   }
-  auto superseded = [&] {
-    const std::string stats = source->Stats();
-    const size_t at = stats.find("superseded ");
-    return at == std::string::npos ? -1 : std::stol(stats.substr(at + 11));
-  };
+  auto superseded = [&] { return static_cast<long>(source->counters().superseded); };
   const long before = superseded();
   for (int32_t k = 100000; k < 100005; ++k) server.Send(EncodeFrameOfData(Frame(k, 0.5f), kV41));
   std::this_thread::sleep_for(std::chrono::milliseconds(50));

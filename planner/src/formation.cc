@@ -1,6 +1,6 @@
 #include "haul/planner/formation.h"
 
-#include "haul/planner/checks.h"
+#include "haul/common/checks.h"
 
 #include <algorithm>
 #include <cmath>

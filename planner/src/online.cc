@@ -5,7 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "haul/planner/checks.h"
+#include "haul/common/checks.h"
+#include "haul/common/names.h"
 #include "online_internal.h"
 
 namespace haul::planner {

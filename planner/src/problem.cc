@@ -1,8 +1,9 @@
 #include "haul/planner/problem.h"
 
 #include "detour.h"
+#include "haul/common/checks.h"
+#include "haul/common/names.h"
 #include "haul/common/team_config.h"
-#include "haul/planner/checks.h"
 
 #include <algorithm>
 #include <cmath>

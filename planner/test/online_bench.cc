@@ -16,7 +16,7 @@
 #include "haul/common/stats.h"
 #include "haul/common/team_config.h"
 #include "haul/planner/online.h"
-#include "team_world.h"
+#include "haul/planner/testing/team_world.h"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "haul/common/clock.h"
-#include "team_world.h"
+#include "haul/planner/testing/team_world.h"
 
 namespace haul::planner {
 namespace {

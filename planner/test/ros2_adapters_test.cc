@@ -9,7 +9,7 @@
 #include <set>
 
 #include "haul/common/clock.h"
-#include "team_world.h"
+#include "haul/planner/testing/team_world.h"
 
 namespace haul::planner {
 namespace {

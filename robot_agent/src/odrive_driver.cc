@@ -4,8 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "haul/can/odrive_can_simple.h"
 #include "haul/robot_agent/motor_driver.h"
-#include "haul/robot_agent/odrive_can_simple.h"
 
 namespace haul::agent {
 namespace {

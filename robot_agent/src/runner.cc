@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "haul/common/clock.h"
+#include "haul/common/stats.h"
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
 #include "haul/idl/topics.h"
@@ -73,13 +74,6 @@ std::string DescribeTransport(const std::string& spec) {
   const can::CanBusSpec s = can::ParseCanBusSpec(spec);
   if (s.transport == "socketcan") return "SocketCAN raw socket on " + s.name;
   return "userspace virtual bus '" + s.name + "' (a shared-memory ring, no kernel CAN)";
-}
-
-int64_t Percentile(std::vector<int64_t> v, double q) {
-  if (v.empty()) return -1;
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
-  return v[k];
 }
 
 // The control loop and its helpers; one per process.
@@ -275,13 +269,14 @@ class Process {
         std::to_string(c.bus_error_frames) + " error frames");
     Say("safety: " + std::to_string(c.unsafe_setpoints) + " unsafe wheel setpoints refused, " +
         std::to_string(c.nonfinite_inputs) + " non-finite CAN inputs dropped");
+    std::vector<double> latencies_us;
+    for (int64_t ns : latencies_ns_) latencies_us.push_back(static_cast<double>(ns) * 1e-3);
     if (!latencies_ns_.empty()) {
       char text[160];
       std::snprintf(text, sizeof(text),
                     "command-to-CAN latency: median %.1f us, p99 %.1f us, max %.1f us over %zu",
-                    static_cast<double>(Percentile(latencies_ns_, 0.5)) * 1e-3,
-                    static_cast<double>(Percentile(latencies_ns_, 0.99)) * 1e-3,
-                    static_cast<double>(Percentile(latencies_ns_, 1.0)) * 1e-3,
+                    haul::Quantile(latencies_us, 0.5), haul::Quantile(latencies_us, 0.99),
+                    haul::Quantile(latencies_us, 1.0),
                     latencies_ns_.size());
       Say(text);
     }

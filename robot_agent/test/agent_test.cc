@@ -7,8 +7,8 @@
 #include <cstdlib>
 #include <limits>
 
-#include "haul/robot_agent/odrive_axis_sim.h"
-#include "haul/robot_agent/odrive_can_simple.h"
+#include "haul/can/odrive_can_simple.h"
+#include "haul/sim/odrive_axis_sim.h"
 
 namespace haul::agent {
 namespace {

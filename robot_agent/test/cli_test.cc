@@ -9,8 +9,8 @@
 #include <thread>
 #include <vector>
 
+#include "haul/can/can_bus.h"
 #include "haul/robot_agent/agent.h"
-#include "haul/robot_agent/can_bus.h"
 
 #include "runner.h"
 

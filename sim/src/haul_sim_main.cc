@@ -14,15 +14,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "haul/can/can_bus.h"
+#include "haul/can/odrive_can_simple.h"
 #include "haul/common/clock.h"
 #include "haul/common/process.h"
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
-#include "haul/mocap_bridge/natnet_encoder.h"
-#include "haul/mocap_bridge/natnet_server.h"
-#include "haul/mocap_bridge/pcap_udp.h"
-#include "haul/robot_agent/can_bus.h"
-#include "haul/robot_agent/odrive_can_simple.h"
+#include "haul/natnet/natnet_encoder.h"
+#include "haul/natnet/natnet_server.h"
+#include "haul/natnet/udp_socket.h"
 #include "haul/sim/plant.h"
 
 namespace {

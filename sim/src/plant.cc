@@ -7,8 +7,9 @@
 #include <random>
 #include <stdexcept>
 
-#include "haul/mocap_bridge/sources.h"
-#include "haul/planner/checks.h"
+#include "haul/common/assert.h"
+#include "haul/common/checks.h"
+#include "haul/natnet/natnet.h"
 #include "haul/sim/team_sim.h"
 #include "plant_axis.h"
 #include "plant_mocap.h"
@@ -75,10 +76,10 @@ std::string Format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
 }  // namespace
 
 bool PlantOptions::IsValid(std::string* error) const {
-  return planner::CheckPositive("plant.integration_step_s", integration_step_s, error) &&
+  return CheckPositive("plant.integration_step_s", integration_step_s, error) &&
          (integration_step_s <= 0.1 ||
-          planner::FailWith(error, "plant.integration_step_s must be <= 0.1, got " +
-                                       planner::FormatValue(integration_step_s)));
+          FailWith(error, "plant.integration_step_s must be <= 0.1, got " +
+                              FormatValue(integration_step_s)));
 }
 
 struct Plant::Impl {
@@ -130,7 +131,8 @@ WheelAxis& Plant::Impl::Axis(uint32_t robot_id, WheelSide side) {
   for (size_t i = 0; i < team.robots.size(); ++i) {
     if (team.robots[i].id == robot_id) return axes[2 * i + static_cast<size_t>(side)];
   }
-  std::abort();  // the scenario loader checked the ids against this team
+  HAUL_UNREACHABLE("robot " + std::to_string(robot_id) +
+                   " is not in the team: the scenario loader checks the ids against it");
 }
 
 void Plant::Impl::ApplyDueEvents() {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "haul/robot_agent/odrive_axis_sim.h"
+#include "haul/sim/odrive_axis_sim.h"
 #include "haul/sim/plant_scenario.h"
 
 namespace haul::sim {

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "haul/mocap_bridge/natnet.h"
+#include "haul/natnet/natnet.h"
 #include "haul/sim/plant_scenario.h"
 
 namespace haul::sim {

@@ -4,12 +4,12 @@
 #include <optional>
 #include <stdexcept>
 
+#include "haul/can/odrive_can_simple.h"
+#include "haul/common/checks.h"
+#include "haul/common/names.h"
 #include "haul/common/schema.h"
 #include "haul/common/yaml_config.h"
-#include "haul/mocap_bridge/natnet.h"
-#include "haul/mocap_bridge/sources.h"
-#include "haul/planner/checks.h"
-#include "haul/robot_agent/odrive_can_simple.h"
+#include "haul/natnet/natnet.h"
 
 namespace haul::sim {
 namespace {

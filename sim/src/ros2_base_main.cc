@@ -16,13 +16,13 @@
 #include <memory>
 #include <string>
 
+#include "haul/can/can_bus.h"
 #include "haul/common/clock.h"
 #include "haul/common/process.h"
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
 #include "haul/idl/cyclone_ros2.h"
 #include "haul/idl/ros2_messages.h"
-#include "haul/robot_agent/can_bus.h"
 #include "haul/sim/ros2_base.h"
 
 namespace {

@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "haul/common/checks.h"
+#include "haul/common/names.h"
 #include "haul/common/schema.h"
 #include "haul/common/team_config.h"  // OffsetSchema
 #include "haul/common/yaml_config.h"
-#include "haul/planner/checks.h"
 
 namespace haul::sim {
 namespace {

@@ -1,6 +1,6 @@
 #include "haul/sim/team_sim.h"
 
-#include "haul/planner/checks.h"
+#include "haul/common/checks.h"
 
 #include <algorithm>
 #include <cmath>
@@ -27,15 +27,13 @@ void Integrate(const Twist2& twist, double dt_s, Pose2* X) {
 }  // namespace
 
 bool TeamSimOptions::IsValid(std::string* error) const {
-  return planner::CheckPositive("sim.dt_s", dt_s, error) &&
-         planner::CheckNonNegative("sim.motor_time_constant_s", motor_time_constant_s, error) &&
-         planner::CheckNonNegative("sim.wheel_speed_noise_radps", wheel_speed_noise_radps, error) &&
-         planner::CheckNonNegative("sim.slip_fraction", slip_fraction, error) &&
+  return CheckPositive("sim.dt_s", dt_s, error) &&
+         CheckNonNegative("sim.motor_time_constant_s", motor_time_constant_s, error) &&
+         CheckNonNegative("sim.wheel_speed_noise_radps", wheel_speed_noise_radps, error) &&
+         CheckNonNegative("sim.slip_fraction", slip_fraction, error) &&
          (slip_fraction < 1.0 ||
-          planner::FailWith(error, "sim.slip_fraction must be < 1, got " +
-                                       planner::FormatValue(slip_fraction))) &&
-         (!disturbance ||
-          planner::CheckNonNegative("disturbance.time_s", disturbance->time_s, error));
+          FailWith(error, "sim.slip_fraction must be < 1, got " + FormatValue(slip_fraction))) &&
+         (!disturbance || CheckNonNegative("disturbance.time_s", disturbance->time_s, error));
 }
 
 Pose2 FitRigid(const std::vector<planner::RobotSpec>& robots, const std::vector<Pose2>& X_WR,

@@ -1,5 +1,5 @@
 // The plant model on explicit time: ODrive axes as the agent expects them, the watchdog and the
-// faults, the kinematics, pushes, and NatNet frames read back with the bridge's decoder.
+// faults, the kinematics, pushes, and NatNet frames read back with the NatNet decoder.
 #include "haul/sim/plant.h"
 
 #include <gtest/gtest.h>
@@ -7,11 +7,11 @@
 #include <cmath>
 #include <string>
 
+#include "haul/can/odrive_can_simple.h"
 #include "haul/common/clock.h"
 #include "haul/mocap_bridge/frame_mapper.h"
-#include "haul/mocap_bridge/natnet_encoder.h"
+#include "haul/natnet/natnet_encoder.h"
 #include "haul/robot_agent/agent.h"
-#include "haul/robot_agent/odrive_can_simple.h"
 #include "plant_test_team.h"
 
 namespace haul::sim {
@@ -282,7 +282,7 @@ TEST(PlantMotion, APushMovesThePayloadByTheVector) {
   EXPECT_TRUE(d.LogHas("0.500 event push dx_m=0.1 dy_m=-0.4"));
 }
 
-// A frame through the bridge's decoder and its z-up conversion.
+// A frame through the NatNet decoder and the bridge's z-up conversion.
 std::vector<Pose2> DecodeToWorld(const mocap::FrameOfData& frame, const mocap::NatNetVersion& v) {
   const std::vector<uint8_t> bytes = mocap::EncodeFrameOfData(frame, v);
   mocap::NatNetPacket packet;

@@ -3,13 +3,14 @@
 # Plays the planner and two ODrive axes against a real haul-agent process.
 add_executable(haul_agent_check agent_check.cc)
 set_target_properties(haul_agent_check PROPERTIES OUTPUT_NAME haul-agent-check)
-target_link_libraries(haul_agent_check PRIVATE haul::can haul::idl haul::common Threads::Threads)
+target_link_libraries(haul_agent_check PRIVATE haul::can haul::odrive_sim haul::idl haul::common
+                      Threads::Threads)
 haul_warnings(haul_agent_check)
 
 # Plays ODrive axes on a bus and prints what the host sent them (notify, stop and security tests).
 add_executable(haul_odrive_peer odrive_peer.cc)
 set_target_properties(haul_odrive_peer PROPERTIES OUTPUT_NAME haul-odrive-peer)
-target_link_libraries(haul_odrive_peer PRIVATE haul::can haul::common)
+target_link_libraries(haul_odrive_peer PRIVATE haul::can haul::odrive_sim haul::common)
 haul_warnings(haul_odrive_peer)
 
 if(HAUL_BUILD_TESTS)
@@ -50,10 +51,10 @@ if(HAUL_BUILD_TESTS)
 
   # The transports' unit tests again where SocketCAN is real (vcan0); the SocketCAN case fails
   # there rather than skip.
-  add_test(NAME robot_agent_can_bus_vcan_test
+  add_test(NAME can_bus_vcan_test
     COMMAND env HAUL_REQUIRE_VCAN=1 bash ${PROJECT_SOURCE_DIR}/tests/vcan/run_in_vcan.sh
-            $<TARGET_FILE:robot_agent_can_bus_test>)
-  set_tests_properties(robot_agent_can_bus_vcan_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120
+            $<TARGET_FILE:can_bus_test>)
+  set_tests_properties(can_bus_vcan_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120
     LABELS "integration;agent;vcan")
 
   # The dry run's output, byte for byte (golden: 0.1 m/s straight on robot 1).

@@ -31,13 +31,13 @@
 #include <thread>
 #include <vector>
 
+#include "haul/can/can_bus.h"
+#include "haul/can/odrive_can_simple.h"
 #include "haul/common/clock.h"
 #include "haul/common/process.h"
 #include "haul/common/team_config.h"
 #include "haul/idl/topics.h"
-#include "haul/robot_agent/can_bus.h"
-#include "haul/robot_agent/odrive_axis_sim.h"
-#include "haul/robot_agent/odrive_can_simple.h"
+#include "haul/sim/odrive_axis_sim.h"
 
 extern char** environ;
 

@@ -11,16 +11,16 @@ endif()
 set(fuzz_flags -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined
                -fno-sanitize-recover=undefined)
 set(src ${PROJECT_SOURCE_DIR})
-set(includes -I${src}/common/include -I${src}/idl/include -I${src}/robot_agent/include
-             -I${src}/robot_agent/src)
+set(includes -I${src}/common/include -I${src}/idl/include -I${src}/robot_agent/can/include
+             -I${src}/robot_agent/include)
 
 # The agent's logic and everything it calls, all instrumented; yaml-cpp and OpenSSL only for
 # the team-config code Validate() lives in.
 set(agent_sources
   ${CMAKE_CURRENT_SOURCE_DIR}/agent_fuzz.cc
   ${src}/robot_agent/src/agent.cc ${src}/robot_agent/src/odrive_driver.cc
-  ${src}/robot_agent/src/diff_drive.cc ${src}/robot_agent/src/odrive_can_simple.cc
-  ${src}/robot_agent/src/can_frame.cc ${src}/idl/src/messages.cc
+  ${src}/robot_agent/src/diff_drive.cc ${src}/robot_agent/can/src/odrive_can_simple.cc
+  ${src}/robot_agent/can/src/can_frame.cc ${src}/idl/src/messages.cc
   ${src}/common/src/se2.cc ${src}/common/src/clock.cc ${src}/common/src/bounds.cc
   ${src}/common/src/team_config.cc ${src}/common/src/yaml_config.cc
   ${src}/common/src/dds_security.cc ${src}/common/src/diff_drive.cc)
@@ -39,7 +39,7 @@ set(yaml_sources
   ${CMAKE_CURRENT_SOURCE_DIR}/yaml_fuzz.cc
   ${src}/common/src/bounds.cc ${src}/common/src/team_config.cc ${src}/common/src/yaml_config.cc
   ${src}/sim/src/scenario.cc ${src}/sim/src/plant_scenario.cc ${src}/bench/src/drill_spec.cc)
-set(yaml_libs haul_sim haul_planner haul_mocap_bridge haul_can haul_idl haul_common)
+set(yaml_libs haul_sim haul_planner haul_mocap_bridge haul_natnet haul_can haul_idl haul_common)
 set(yaml_lib_files)
 foreach(lib ${yaml_libs})
   list(APPEND yaml_lib_files $<TARGET_FILE:${lib}>)
@@ -47,7 +47,8 @@ endforeach()
 set(yaml_fuzzer ${CMAKE_CURRENT_BINARY_DIR}/haul-yaml-fuzzer)
 add_custom_command(OUTPUT ${yaml_fuzzer}
   COMMAND ${HAUL_CLANGXX} ${fuzz_flags} -DHAUL_SOURCE_DIR="${src}" ${includes}
-          -I${src}/sim/include -I${src}/planner/include -I${src}/mocap_bridge/include
+          -I${src}/sim/include -I${src}/planner/include -I${src}/mocap_bridge/natnet/include
+          -I${src}/mocap_bridge/include
           -I${src}/bench/src -I${EIGEN3_INCLUDE_DIR} ${yaml_sources} ${yaml_lib_files}
           -lyaml-cpp -lcrypto -lceres -lglog -lpcap -lfastrtps -lfastcdr -lnlopt -lpthread
           -o ${yaml_fuzzer}

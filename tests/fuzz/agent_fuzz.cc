@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
+#include "haul/can/odrive_can_simple.h"
 #include "haul/common/clock.h"
 #include "haul/common/team_config.h"
 #include "haul/idl/messages.h"
 #include "haul/robot_agent/agent.h"
-#include "haul/robot_agent/odrive_can_simple.h"
 
 namespace {
 

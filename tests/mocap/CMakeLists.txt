@@ -57,15 +57,17 @@ if(HAUL_BUILD_TESTS)
   endif()
   if(HAUL_CLANGXX AND HAUL_CLANG_FUZZER_WORKS)
     set(fuzzer ${CMAKE_CURRENT_BINARY_DIR}/haul-natnet-fuzzer)
-    set(encoder ${PROJECT_SOURCE_DIR}/mocap_bridge/src/natnet_encode.cc)
+    set(encoder ${HAUL_NATNET_ENCODER_SOURCE})
+    set(assert_h ${PROJECT_SOURCE_DIR}/common/include/haul/common/assert.h)
     add_custom_command(OUTPUT ${fuzzer}
       COMMAND ${HAUL_CLANGXX} -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined
-              -fno-sanitize-recover=undefined -I${HAUL_MOCAP_INCLUDE_DIR}
+              -fno-sanitize-recover=undefined -I${HAUL_NATNET_INCLUDE_DIR}
+              -I${PROJECT_SOURCE_DIR}/common/include
               ${CMAKE_CURRENT_SOURCE_DIR}/natnet_fuzz.cc ${HAUL_NATNET_DECODER_SOURCE} ${encoder}
               -o ${fuzzer}
       DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/natnet_fuzz.cc ${HAUL_NATNET_DECODER_SOURCE} ${encoder}
-              ${HAUL_MOCAP_INCLUDE_DIR}/haul/mocap_bridge/natnet.h
-              ${HAUL_MOCAP_INCLUDE_DIR}/haul/mocap_bridge/natnet_encoder.h
+              ${HAUL_NATNET_INCLUDE_DIR}/haul/natnet/natnet.h
+              ${HAUL_NATNET_INCLUDE_DIR}/haul/natnet/natnet_encoder.h ${assert_h}
       COMMENT "clang++ -fsanitize=fuzzer,address,undefined: the NatNet decoder fuzzer"
       VERBATIM)
     add_custom_target(haul_natnet_fuzzer ALL DEPENDS ${fuzzer})

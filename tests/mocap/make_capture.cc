@@ -24,9 +24,9 @@
 #include <utility>
 
 #include "haul/common/process.h"
-#include "haul/mocap_bridge/natnet_encoder.h"
 #include "haul/mocap_bridge/pcap_udp.h"
 #include "haul/mocap_bridge/sources.h"
+#include "haul/natnet/natnet_encoder.h"
 
 namespace {
 

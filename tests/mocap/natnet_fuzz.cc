@@ -5,12 +5,12 @@
 // to the same rigid bodies.
 
 #include <cstdint>
-#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
-#include "haul/mocap_bridge/natnet.h"
-#include "haul/mocap_bridge/natnet_encoder.h"
+#include "haul/common/assert.h"
+#include "haul/natnet/natnet.h"
+#include "haul/natnet/natnet_encoder.h"
 
 namespace {
 
@@ -41,12 +41,14 @@ void CheckFrameRoundTrip(const haul::mocap::FrameOfData& f, const haul::mocap::N
     return;
   }
   haul::mocap::NatNetPacket p;
-  if (!haul::mocap::DecodeNatNetPacket(again.data(), again.size(), v, &p).ok()) std::abort();
-  if (p.frame.rigid_bodies.size() != f.rigid_bodies.size()) std::abort();
+  HAUL_ASSERT(haul::mocap::DecodeNatNetPacket(again.data(), again.size(), v, &p).ok(),
+              "a decoded frame, encoded again, decodes");
+  HAUL_ASSERT(p.frame.rigid_bodies.size() == f.rigid_bodies.size(),
+              "the round trip keeps every rigid body");
   for (size_t i = 0; i < f.rigid_bodies.size(); ++i) {
-    if (std::memcmp(&p.frame.rigid_bodies[i], &f.rigid_bodies[i], sizeof(f.rigid_bodies[i])) != 0) {
-      std::abort();
-    }
+    HAUL_ASSERT(
+        std::memcmp(&p.frame.rigid_bodies[i], &f.rigid_bodies[i], sizeof(f.rigid_bodies[i])) == 0,
+        "the round trip keeps each rigid body's bytes");
   }
 }
 
@@ -60,7 +62,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   haul::mocap::NatNetPacket p;
   const haul::mocap::DecodeStatus s = haul::mocap::DecodeNatNetPacket(
       packet.empty() ? nullptr : packet.data(), packet.size(), v, &p);
-  if (s.ok() != s.message.empty()) std::abort();
+  HAUL_ASSERT(s.ok() == s.message.empty(), "a decode has a message exactly when it fails");
   if (s.ok() && p.message == haul::mocap::NatNetMessage::kFrameOfData)
     CheckFrameRoundTrip(p.frame, v);
   return 0;

@@ -2,7 +2,7 @@
 // benchmark. It publishes MocapFrame as haul-mocap-bridge would (payload and every robot body,
 // 100 Hz) and one RobotStatus per robot as each haul-agent would (50 Hz), takes RobotCommand
 // like the agents (expired and old-sequence commands dropped) and integrates the commanded
-// twists kinematically (planner/test/team_world.h), so the payload moves.
+// twists kinematically (haul/planner/testing/team_world.h), so the payload moves.
 //
 //   haul-fake-team --config FILE --domain ID [--duration-s S] [--no-agent ID] [--hide-body NAME]
 //                  [--stall-at-s S --stall-for-s S] [--robot-yaw-rad A]
@@ -35,7 +35,7 @@
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
 #include "haul/idl/topics.h"
-#include "team_world.h"
+#include "haul/planner/testing/team_world.h"
 
 namespace {
 

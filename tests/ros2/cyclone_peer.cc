@@ -7,8 +7,8 @@
 //     publishes nav_msgs/Odometry on rt/<ns>/odom at 50 Hz (reliable, keep last 10);
 //   - the mocap driver: geometry_msgs/PoseStamped of the payload and every robot on
 //     rt/<mocap ns>/<body>/pose at 100 Hz (best effort, keep last 5, as sensor data).
-// The payload moves with the robots (planner/test/team_world.h), so the planner can only reach
-// its goal if both directions of the exchange work.
+// The payload moves with the robots (haul/planner/testing/team_world.h), so the planner can only
+// reach its goal if both directions of the exchange work.
 //
 //   haul-cyclone-peer --config FILE --domain ID [--duration-s S]
 //                     [--silence-odom ID | --stuck ID] [--silence-at-s S] [--idlc-type-names]
@@ -40,7 +40,7 @@
 #include "haul/common/yaml_config.h"
 #include "haul/idl/cyclone_ros2.h"
 #include "haul/idl/ros2_messages.h"
-#include "team_world.h"
+#include "haul/planner/testing/team_world.h"
 
 namespace {
 

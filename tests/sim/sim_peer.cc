@@ -10,10 +10,10 @@
 #include <string>
 #include <thread>
 
+#include "haul/can/can_bus.h"
+#include "haul/can/odrive_can_simple.h"
 #include "haul/common/clock.h"
 #include "haul/common/process.h"
-#include "haul/robot_agent/can_bus.h"
-#include "haul/robot_agent/odrive_can_simple.h"
 
 namespace {
 

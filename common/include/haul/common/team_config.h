@@ -47,7 +47,7 @@ std::string CanonicalCanBus(const std::string& spec);
 
 struct CanConfig {
   // CAN bus: "can0" / "socketcan:can0" (SocketCAN, vcan0 in tests) or "unixbus:NAME" (the
-  // userspace bus of robot_agent/include/haul/robot_agent/can_bus.h).
+  // userspace bus of haul/can/can_bus.h).
   std::string interface = "can0";
   uint32_t left_node_id = 0;  // motor-controller CAN node ids, 0..63 (ODrive CAN Simple)
   uint32_t right_node_id = 1;

@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <unordered_map>
 
-#include "haul/mocap_bridge/natnet.h"
 #include "haul/mocap_bridge/source_frame.h"
+#include "haul/natnet/natnet.h"
 
 namespace haul::mocap {
 

@@ -63,8 +63,4 @@ class PcapUdpWriter {
   std::unique_ptr<Impl> impl_;
 };
 
-// "127.0.0.1" <-> host-order address; ParseIpv4 returns false on anything else.
-bool ParseIpv4(const std::string& text, uint32_t* address);
-std::string FormatIpv4(uint32_t address);
-
 }  // namespace haul::mocap

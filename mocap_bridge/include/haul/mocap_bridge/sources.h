@@ -15,10 +15,12 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
+#include <utility>
 
 #include "haul/common/team_config.h"
-#include "haul/mocap_bridge/natnet.h"
 #include "haul/mocap_bridge/source_frame.h"
+#include "haul/natnet/natnet.h"
 
 namespace haul::mocap {
 
@@ -33,9 +35,6 @@ struct SourceSpec {
 SourceSpec ParseSourceSpec(const std::string& text);
 std::string ToString(const SourceSpec& spec);
 
-// "auto" -> unknown version; "4.1" -> 4.1.0.0. Throws std::invalid_argument naming the text.
-NatNetVersion ParseNatNetVersion(const std::string& text);
-
 struct SourceOptions {
   MocapSettings mocap;
   double replay_speed = 1.0;
@@ -43,6 +42,23 @@ struct SourceOptions {
   std::function<bool()> stop_requested;
   std::function<void(const std::string&)> log;  // one line per event worth telling
 };
+
+// What a source did, as data (the bridge's end-of-run report prints it with Describe). A
+// count a source does not keep stays 0.
+struct SourceCounters {
+  uint64_t frames = 0;   // frames decoded (NatNet) or read (CSV)
+  uint64_t dropped = 0;  // NatNet packets refused by the decoder, all reasons
+  // (reason, count) for each decoder refusal that happened: "truncated", "count_overrun", ...
+  std::vector<std::pair<std::string, uint64_t>> dropped_by_reason;
+  uint64_t superseded = 0;          // live: older frames queued behind a newer one, not published
+  uint64_t other_ports = 0;         // capture: UDP datagrams on other ports
+  uint64_t skipped_packets = 0;     // capture: packets that are not UDP/IPv4
+  uint64_t ip_fragments = 0;        // capture: IP fragments reassembled
+  uint64_t recorded_frames = 0;     // CSV: frames in the file
+};
+
+// "frames 2, dropped 1 (truncated 1)", then the counts the kind of source keeps.
+std::string Describe(const SourceCounters& c, const std::string& kind);
 
 class FrameSource {
  public:
@@ -55,8 +71,11 @@ class FrameSource {
   // std::chrono::steady_clock (as haul::MonotonicClock), ns, just after the frame's packet was
   // received (or its replay time came).
   virtual int64_t received_mono_ns() const = 0;
-  // Counts for the end-of-run report: "frames 120, dropped 2 (truncated 1, count_overrun 1)".
-  virtual std::string Stats() const = 0;
+  virtual SourceCounters counters() const = 0;
+  // "natnet", "pcap" or "csv": which counts Describe prints.
+  virtual const char* kind() const = 0;
+  // The counts for the end-of-run report: "frames 120, dropped 2 (truncated 1, count_overrun 1)".
+  std::string Stats() const { return Describe(counters(), kind()); }
 };
 
 // Throws std::runtime_error naming what failed: a socket that cannot be bound, a file that

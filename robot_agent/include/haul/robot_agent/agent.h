@@ -43,10 +43,10 @@
 #include <string>
 #include <vector>
 
+#include "haul/can/can_bus.h"
 #include "haul/common/clock.h"
 #include "haul/common/team_config.h"
 #include "haul/idl/messages.h"
-#include "haul/robot_agent/can_bus.h"
 #include "haul/robot_agent/diff_drive.h"
 #include "haul/robot_agent/motor_driver.h"
 

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "haul/can/can_bus.h"
 #include "haul/common/team_config.h"
-#include "haul/robot_agent/can_bus.h"
 
 namespace haul::agent {
 

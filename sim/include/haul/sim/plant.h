@@ -32,12 +32,12 @@
 #include <string>
 #include <vector>
 
+#include "haul/can/can_bus.h"
 #include "haul/common/se2.h"
 #include "haul/common/team_config.h"
-#include "haul/mocap_bridge/natnet.h"
+#include "haul/natnet/natnet.h"
 #include "haul/planner/formation.h"
-#include "haul/robot_agent/can_bus.h"
-#include "haul/robot_agent/odrive_axis_sim.h"
+#include "haul/sim/odrive_axis_sim.h"
 #include "haul/sim/plant_scenario.h"
 
 namespace haul::sim {

@@ -29,10 +29,10 @@
 #include <string>
 #include <vector>
 
+#include "haul/can/can_bus.h"
 #include "haul/common/clock.h"
 #include "haul/common/team_config.h"
 #include "haul/idl/ros2_messages.h"
-#include "haul/robot_agent/can_bus.h"
 
 namespace haul::sim {
 
