@@ -1,4 +1,4 @@
-#include "cli.h"
+#include "haul/bench/cli.h"
 
 #include <chrono>
 #include <cmath>

@@ -1,9 +1,9 @@
-// haul-drill: see drill.h.
+// haul-drill: see haul/bench/drill.h.
 #include <iostream>
 #include <string>
 #include <vector>
 
-#include "drill.h"
+#include "haul/bench/drill.h"
 
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);

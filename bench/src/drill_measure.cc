@@ -1,30 +1,39 @@
-// haul-drill: measuring a recorded run, judging it against the drill's criteria, and reporting.
+// haul-drill: measuring a recorded run (MeasureDrill) and reading the rogue's report. Judging and
+// the report formats: drill_judge.cc.
+#include "drill_measure.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <sstream>
 
 #include <unistd.h>
 
-#include "drill.h"
+#include "haul/bench/drill.h"
 #include "haul/common/yaml_config.h"
-#include "json_writer.h"
 
 namespace haul::bench {
-namespace {
 
-bool Measured(double v) { return std::isfinite(v); }
-
-// Before anything on the simulator's time (the launcher starts processes before its time 0).
-constexpr double kBeforeAll = -1e9;
-
-std::string Fixed(double v, int digits) {
+std::string internal::Fixed(double v, int digits) {
   if (!Measured(v)) return "-";
   char text[64];
   std::snprintf(text, sizeof(text), "%.*f", digits, v);
   return text;
 }
+
+AgentCounts internal::RogueAgentCounts(const DrillSpec& spec, const DrillRecord& r) {
+  return r.agent_counts.count(spec.rogue->robot) ? r.agent_counts.at(spec.rogue->robot)
+                                                 : AgentCounts{};
+}
+
+namespace {
+
+using internal::Fixed;
+using internal::Measured;
+using internal::RogueAgentCounts;
+
+// Before anything on the simulator's time (the launcher starts processes before its time 0).
+constexpr double kBeforeAll = -1e9;
 
 std::string Seconds(double v) { return Measured(v) ? Fixed(v, 3) + " s" : "not measured"; }
 
@@ -32,7 +41,7 @@ bool StartsWith(const std::string& s, const std::string& prefix) {
   return s.compare(0, prefix.size(), prefix) == 0;
 }
 
-// The first event at or after `after_s` that the marker names (drill.h, DrillSpec::detect).
+// The first event at or after `after_s` that the marker names (DrillSpec::detect).
 double FindMarker(const std::vector<DrillEvent>& events, const std::string& marker,
                   double after_s) {
   if (marker.empty() || !Measured(after_s)) return kNotMeasured;
@@ -163,295 +172,210 @@ bool PlanStateChanges::Take(int64_t planner_started_at_ns, const std::string& st
   return true;
 }
 
+namespace {
+
+// When the fault was injected, and where the times count from (DrillSpec::from).
+void MeasureInjection(const DrillSpec& spec, const DrillRecord& r, DrillMeasures* m) {
+  m->inject_s = InjectTime(spec, r);
+  m->from_s = m->inject_s;
+  if (spec.from == DrillFrom::kLastMocapFrame && Measured(m->inject_s)) {
+    m->from_s = LastFrameBefore(r.mocap_t_s, m->inject_s);
+    if (Measured(m->from_s)) {
+      m->notes.push_back("last mocap frame before the silence arrived " +
+                         Fixed(m->from_s - m->inject_s, 3) + " s after the fault's start");
+    }
+  }
+}
+
+// The left and right CAN nodes of the robots at `robots` (team indices).
+std::vector<uint32_t> NodesOf(const TeamConfig& team, const std::vector<size_t>& robots) {
+  std::vector<uint32_t> nodes;
+  for (size_t i : robots) {
+    nodes.push_back(team.robots[i].can.left_node_id);
+    nodes.push_back(team.robots[i].can.right_node_id);
+  }
+  return nodes;
+}
+
+// Every safe test (s after from_s), each held until `until_s`: commands, setpoints, wheels.
+void MeasureSafeStates(const DrillSpec& spec, const DrillRecord& r, double until_s,
+                       DrillMeasures* m) {
+  const std::vector<size_t> safe_robots = RobotIndices(r.team, spec.safe_robots);
+  const double at_rest = spec.wheel_at_rest_radps.value;
+  m->commanded_stop_s = HoldsFrom(StopTicks(r.commands), m->from_s, until_s) - m->from_s;
+  m->setpoints_zero_s =
+      HoldsFrom(ZeroSetpoints(r.setpoints, NodesOf(r.team, safe_robots)), m->from_s, until_s) -
+      m->from_s;
+  std::vector<std::pair<double, bool>> rest;
+  for (const TruthSample& s : r.truth) rest.emplace_back(s.t_s, AtRest(s, safe_robots, at_rest));
+  m->wheels_stopped_s = HoldsFrom(rest, m->from_s, until_s) - m->from_s;
+}
+
+// detect, recover and safe, by the drill's markers and its safe test.
+void MeasureTimes(const DrillSpec& spec, const DrillRecord& r, DrillMeasures* m) {
+  const double detect_t = FindMarker(r.events, spec.detect, m->from_s);
+  m->detect_s = detect_t - m->from_s;
+  const double recover_t =
+      FindMarker(r.events, spec.recover, Measured(detect_t) ? detect_t : m->from_s);
+  m->recover_s = recover_t - m->from_s;
+  if (Measured(m->from_s)) {
+    const double until = Measured(recover_t) ? recover_t : std::numeric_limits<double>::infinity();
+    MeasureSafeStates(spec, r, until, m);
+  }
+  if (spec.safe == "commanded_stop") m->safe_s = m->commanded_stop_s;
+  if (spec.safe == "setpoints_zero") m->safe_s = m->setpoints_zero_s;
+  if (spec.safe == "wheels_stopped") m->safe_s = m->wheels_stopped_s;
+  if (Measured(m->from_s)) {
+    m->notes.push_back("commanded stop " + Seconds(m->commanded_stop_s) + ", setpoints zero " +
+                       Seconds(m->setpoints_zero_s) + ", wheels at rest " +
+                       Seconds(m->wheels_stopped_s) + " after the fault");
+  }
+}
+
+// Ground-truth figures over the robots that still carry the payload (not the removed ones).
+void MeasureTruth(const DrillSpec& spec, const DrillRecord& r, DrillMeasures* m) {
+  TeamConfig carried = r.team;
+  std::vector<TruthSample> truth = r.truth;
+  std::vector<size_t> keep;
+  for (size_t i = 0; i < r.team.robots.size(); ++i) {
+    if (std::find(r.removed.begin(), r.removed.end(), r.team.robots[i].id) == r.removed.end()) {
+      keep.push_back(i);
+    }
+  }
+  carried.robots.clear();
+  for (size_t i : keep) carried.robots.push_back(r.team.robots[i]);
+  for (TruthSample& s : truth) {
+    std::vector<Pose2> robots;
+    for (size_t i : keep) robots.push_back(s.robots_W[i]);
+    s.robots_W = robots;
+  }
+  const RunMetrics metrics = ComputeRunMetrics(carried, truth);
+  m->distance_to_goal_m = metrics.distance_to_goal_m;
+  m->min_clearance_m = metrics.min_clearance_m;
+  m->max_inter_robot_error_m = metrics.max_inter_robot_error_m;
+  m->collision_free = metrics.collision_free;
+  m->at_rest_at_end =
+      AtRest(r.truth.back(), RobotIndices(r.team, {}), spec.wheel_at_rest_radps.value);
+}
+
+// From when the wheels of `robot` (team indices) were at rest and stayed so, after `inject_s`,
+// to the end of the run or until `until_s` (s after inject_s; not measured when never).
+double AtRestFor(const std::vector<TruthSample>& truth, const std::vector<size_t>& robot,
+                 double inject_s, double until_s, double at_rest) {
+  double since_s = kNotMeasured;
+  size_t last = truth.size();
+  while (last > 0 && Measured(until_s) && truth[last - 1].t_s >= until_s) --last;
+  for (size_t k = last; k-- > 0;) {
+    if (truth[k].t_s < inject_s || !AtRest(truth[k], robot, at_rest)) break;
+    since_s = truth[k].t_s - inject_s;
+  }
+  return since_s;
+}
+
+// The watchdog robot's axes' watchdog trips and its wheels at rest (s after the fault).
+void MeasureWatchdog(const DrillSpec& spec, const DrillRecord& r, DrillMeasures* m) {
+  const uint32_t id = *spec.criteria.watchdog_robot;
+  const std::string robot = "robot=" + std::to_string(id);
+  m->watchdog_left_s =
+      FindMarker(r.events, "sim:watchdog_expired " + robot + " side=left", m->inject_s) -
+      m->inject_s;
+  m->watchdog_right_s =
+      FindMarker(r.events, "sim:watchdog_expired " + robot + " side=right", m->inject_s) -
+      m->inject_s;
+  // Until its agent was started again (which may drive them), if it was.
+  const double until =
+      FindMarker(r.events, "launcher:restart haul-agent-" + std::to_string(id), m->inject_s);
+  m->watchdog_wheels_at_rest_s = AtRestFor(r.truth, RobotIndices(r.team, {id}), m->inject_s, until,
+                                           spec.wheel_at_rest_radps.value);
+  m->notes.push_back(
+      "robot " + std::to_string(id) + "'s wheels: its controllers' watchdog expired " +
+      Seconds(m->watchdog_left_s) + " (left) and " + Seconds(m->watchdog_right_s) +
+      " (right) after the fault; wheels at rest from " + Seconds(m->watchdog_wheels_at_rest_s) +
+      (Measured(until) ? " until its agent's restart" : " to the end"));
+}
+
+// When the axis of robot `id` on `side` at CAN `node` was back in closed-loop control after
+// `after_s`.
+double ClosedLoopAgain(const DrillRecord& r, const std::string& id, const char* side, uint32_t node,
+                       double after_s) {
+  return FindMarker(r.events,
+                    "sim:axis_state robot=" + id + " side=" + side +
+                        " node=" + std::to_string(node) + " state=closed_loop_control",
+                    after_s);
+}
+
+// The rearmed robot's axes back in closed-loop control after its agent's restart.
+void MeasureRearmed(const DrillSpec& spec, const DrillRecord& r, DrillMeasures* m) {
+  const std::string id = std::to_string(*spec.criteria.rearmed_robot);
+  const RobotConfig* robot = RobotOf(r.team, *spec.criteria.rearmed_robot);
+  const double restart = FindMarker(r.events, "launcher:restart haul-agent-" + id, kBeforeAll);
+  const double left = ClosedLoopAgain(r, id, "left", robot->can.left_node_id, restart);
+  const double right = ClosedLoopAgain(r, id, "right", robot->can.right_node_id, restart);
+  m->rearmed = Measured(left) && Measured(right);
+  m->rearmed_s = std::max(left, right) - restart;
+  m->notes.push_back("robot " + id + "'s axes back in closed-loop control " +
+                     Seconds(m->rearmed_s) + " after its agent's restart");
+}
+
+// What the rogue's robot's wheels did while the rogue alone spoke to it, in [from_s, to_s).
+struct AloneWithRogue {
+  bool still = true;  // no truth wheel speed and no setpoint other than zero
+  size_t samples = 0, setpoints = 0;
+};
+
+AloneWithRogue WatchRogueRobot(const DrillSpec& spec, const DrillRecord& r, double from_s,
+                               double to_s) {
+  AloneWithRogue a;
+  const std::vector<size_t> one = RobotIndices(r.team, {spec.rogue->robot});
+  const RobotConfig* robot = RobotOf(r.team, spec.rogue->robot);
+  for (const TruthSample& s : r.truth) {
+    if (s.t_s < from_s || s.t_s >= to_s) continue;
+    ++a.samples;
+    if (s.wheels_radps.empty() || s.wheels_radps[one[0]].first != 0.0 ||
+        s.wheels_radps[one[0]].second != 0.0) {
+      a.still = false;
+    }
+  }
+  for (const DrillSetpoint& p : r.setpoints) {
+    if (p.t_s < from_s || p.t_s >= to_s) continue;
+    if (p.node != robot->can.left_node_id && p.node != robot->can.right_node_id) continue;
+    ++a.setpoints;
+    if (p.vel_rev_s != 0.0) a.still = false;
+  }
+  return a;
+}
+
+// The rogue's robot kept still before haul-planner started, and what each side counted.
+void MeasureRogue(const DrillSpec& spec, const DrillRecord& r, DrillMeasures* m) {
+  const double from = FindMarker(r.events, "launcher:start haul-drill-rogue", kBeforeAll);
+  const double to = r.planner_started_s;
+  const AloneWithRogue alone = WatchRogueRobot(spec, r, from, to);
+  const bool still = Measured(from) && Measured(to) && to > from && alone.still;
+  m->rogue_wheels_still = still && alone.samples > 0;
+  const AgentCounts a = RogueAgentCounts(spec, r);
+  m->notes.push_back(
+      "rogue sent " + std::to_string(r.rogue.nan) + " NaN, " +
+      std::to_string(r.rogue.out_of_range) + " out-of-range, " + std::to_string(r.rogue.expired) +
+      " expired; agent " + std::to_string(spec.rogue->robot) + " counted " +
+      std::to_string(a.commands.malformed) + " malformed, " +
+      std::to_string(a.commands.out_of_range) + " out of range, " +
+      std::to_string(a.commands.expired) + " expired (" + std::to_string(a.commands.accepted) +
+      " accepted); alone with the rogue for " + Fixed(to - from, 2) + " s: " +
+      std::to_string(alone.samples) + " truth samples and " + std::to_string(alone.setpoints) +
+      " setpoints of its wheels, " + (m->rogue_wheels_still ? "all zero" : "NOT all zero"));
+}
+
+}  // namespace
+
 DrillMeasures MeasureDrill(const DrillSpec& spec, const DrillRecord& r) {
   DrillMeasures m;
-  m.inject_s = InjectTime(spec, r);
-  m.from_s = m.inject_s;
-  if (spec.from == DrillFrom::kLastMocapFrame && Measured(m.inject_s)) {
-    m.from_s = LastFrameBefore(r.mocap_t_s, m.inject_s);
-    if (Measured(m.from_s)) {
-      m.notes.push_back("last mocap frame before the silence arrived " +
-                        Fixed(m.from_s - m.inject_s, 3) + " s after the fault's start");
-    }
-  }
-  const double detect_t = FindMarker(r.events, spec.detect, m.from_s);
-  m.detect_s = detect_t - m.from_s;
-  const std::vector<size_t> safe_robots = RobotIndices(r.team, spec.safe_robots);
-  std::vector<uint32_t> nodes;
-  for (size_t i : safe_robots) {
-    nodes.push_back(r.team.robots[i].can.left_node_id);
-    nodes.push_back(r.team.robots[i].can.right_node_id);
-  }
-  const double at_rest = spec.wheel_at_rest_radps.value;
-  const double recover_t =
-      FindMarker(r.events, spec.recover, Measured(detect_t) ? detect_t : m.from_s);
-  m.recover_s = recover_t - m.from_s;
-  if (Measured(m.from_s)) {
-    const double until = Measured(recover_t) ? recover_t : std::numeric_limits<double>::infinity();
-    m.commanded_stop_s = HoldsFrom(StopTicks(r.commands), m.from_s, until) - m.from_s;
-    m.setpoints_zero_s = HoldsFrom(ZeroSetpoints(r.setpoints, nodes), m.from_s, until) - m.from_s;
-    std::vector<std::pair<double, bool>> rest;
-    for (const TruthSample& s : r.truth) rest.emplace_back(s.t_s, AtRest(s, safe_robots, at_rest));
-    m.wheels_stopped_s = HoldsFrom(rest, m.from_s, until) - m.from_s;
-  }
-  if (spec.safe == "commanded_stop") m.safe_s = m.commanded_stop_s;
-  if (spec.safe == "setpoints_zero") m.safe_s = m.setpoints_zero_s;
-  if (spec.safe == "wheels_stopped") m.safe_s = m.wheels_stopped_s;
-  if (Measured(m.from_s)) {
-    m.notes.push_back("commanded stop " + Seconds(m.commanded_stop_s) + ", setpoints zero " +
-                      Seconds(m.setpoints_zero_s) + ", wheels at rest " +
-                      Seconds(m.wheels_stopped_s) + " after the fault");
-  }
-
-  // Ground-truth figures over the robots that still carry the payload.
-  if (!r.truth.empty()) {
-    TeamConfig carried = r.team;
-    std::vector<TruthSample> truth = r.truth;
-    std::vector<size_t> keep;
-    for (size_t i = 0; i < r.team.robots.size(); ++i) {
-      if (std::find(r.removed.begin(), r.removed.end(), r.team.robots[i].id) == r.removed.end()) {
-        keep.push_back(i);
-      }
-    }
-    carried.robots.clear();
-    for (size_t i : keep) carried.robots.push_back(r.team.robots[i]);
-    for (TruthSample& s : truth) {
-      std::vector<Pose2> robots;
-      for (size_t i : keep) robots.push_back(s.robots_W[i]);
-      s.robots_W = robots;
-    }
-    const RunMetrics metrics = ComputeRunMetrics(carried, truth);
-    m.distance_to_goal_m = metrics.distance_to_goal_m;
-    m.min_clearance_m = metrics.min_clearance_m;
-    m.max_inter_robot_error_m = metrics.max_inter_robot_error_m;
-    m.collision_free = metrics.collision_free;
-    m.at_rest_at_end = AtRest(r.truth.back(), RobotIndices(r.team, {}), at_rest);
-  }
-
-  if (spec.criteria.watchdog_robot && Measured(m.inject_s)) {
-    const std::string robot = "robot=" + std::to_string(*spec.criteria.watchdog_robot);
-    m.watchdog_left_s =
-        FindMarker(r.events, "sim:watchdog_expired " + robot + " side=left", m.inject_s) -
-        m.inject_s;
-    m.watchdog_right_s =
-        FindMarker(r.events, "sim:watchdog_expired " + robot + " side=right", m.inject_s) -
-        m.inject_s;
-    const std::vector<size_t> one = RobotIndices(r.team, {*spec.criteria.watchdog_robot});
-    // From when its wheels were at rest and stayed so, to the end of the run or until its agent
-    // was started again (which may drive them).
-    const double until = FindMarker(
-        r.events, "launcher:restart haul-agent-" + std::to_string(*spec.criteria.watchdog_robot),
-        m.inject_s);
-    size_t last = r.truth.size();
-    while (last > 0 && Measured(until) && r.truth[last - 1].t_s >= until) --last;
-    for (size_t k = last; k-- > 0;) {
-      if (r.truth[k].t_s < m.inject_s || !AtRest(r.truth[k], one, at_rest)) break;
-      m.watchdog_wheels_at_rest_s = r.truth[k].t_s - m.inject_s;
-    }
-    m.notes.push_back("robot " + std::to_string(*spec.criteria.watchdog_robot) +
-                      "'s wheels: its controllers' watchdog expired " + Seconds(m.watchdog_left_s) +
-                      " (left) and " + Seconds(m.watchdog_right_s) +
-                      " (right) after the fault; wheels at rest from " +
-                      Seconds(m.watchdog_wheels_at_rest_s) +
-                      (Measured(until) ? " until its agent's restart" : " to the end"));
-  }
-  if (spec.criteria.rearmed_robot) {
-    const std::string id = std::to_string(*spec.criteria.rearmed_robot);
-    const double restart = FindMarker(r.events, "launcher:restart haul-agent-" + id, kBeforeAll);
-    const double left = FindMarker(
-        r.events,
-        "sim:axis_state robot=" + id + " side=left node=" +
-            std::to_string(RobotOf(r.team, *spec.criteria.rearmed_robot)->can.left_node_id) +
-            " state=closed_loop_control",
-        restart);
-    const double right = FindMarker(
-        r.events,
-        "sim:axis_state robot=" + id + " side=right node=" +
-            std::to_string(RobotOf(r.team, *spec.criteria.rearmed_robot)->can.right_node_id) +
-            " state=closed_loop_control",
-        restart);
-    m.rearmed = Measured(left) && Measured(right);
-    m.rearmed_s = std::max(left, right) - restart;
-    m.notes.push_back("robot " + id + "'s axes back in closed-loop control " +
-                      Seconds(m.rearmed_s) + " after its agent's restart");
-  }
-  if (spec.rogue) {
-    const double from = FindMarker(r.events, "launcher:start haul-drill-rogue", kBeforeAll);
-    const double to = r.planner_started_s;
-    const std::vector<size_t> one = RobotIndices(r.team, {spec.rogue->robot});
-    const RobotConfig* robot = RobotOf(r.team, spec.rogue->robot);
-    bool still = Measured(from) && Measured(to) && to > from;
-    size_t samples = 0;
-    for (const TruthSample& s : r.truth) {
-      if (s.t_s < from || s.t_s >= to) continue;
-      ++samples;
-      if (s.wheels_radps.empty() || s.wheels_radps[one[0]].first != 0.0 ||
-          s.wheels_radps[one[0]].second != 0.0) {
-        still = false;
-      }
-    }
-    size_t setpoints = 0;
-    for (const DrillSetpoint& p : r.setpoints) {
-      if (p.t_s < from || p.t_s >= to) continue;
-      if (p.node != robot->can.left_node_id && p.node != robot->can.right_node_id) continue;
-      ++setpoints;
-      if (p.vel_rev_s != 0.0) still = false;
-    }
-    m.rogue_wheels_still = still && samples > 0;
-    const AgentCounts a = r.agent_counts.count(spec.rogue->robot)
-                              ? r.agent_counts.at(spec.rogue->robot)
-                              : AgentCounts{};
-    m.notes.push_back(
-        "rogue sent " + std::to_string(r.rogue.nan) + " NaN, " +
-        std::to_string(r.rogue.out_of_range) + " out-of-range, " + std::to_string(r.rogue.expired) +
-        " expired; agent " + std::to_string(spec.rogue->robot) + " counted " +
-        std::to_string(a.commands.malformed) + " malformed, " + std::to_string(a.commands.out_of_range) +
-        " out of range, " + std::to_string(a.commands.expired) + " expired (" + std::to_string(a.commands.accepted) +
-        " accepted); alone with the rogue for " + Fixed(to - from, 2) +
-        " s: " + std::to_string(samples) + " truth samples and " + std::to_string(setpoints) +
-        " setpoints of its wheels, " + (m.rogue_wheels_still ? "all zero" : "NOT all zero"));
-  }
+  MeasureInjection(spec, r, &m);
+  MeasureTimes(spec, r, &m);
+  if (!r.truth.empty()) MeasureTruth(spec, r, &m);
+  if (spec.criteria.watchdog_robot && Measured(m.inject_s)) MeasureWatchdog(spec, r, &m);
+  if (spec.criteria.rearmed_robot) MeasureRearmed(spec, r, &m);
+  if (spec.rogue) MeasureRogue(spec, r, &m);
   return m;
-}
-
-DrillVerdict JudgeDrill(const DrillSpec& spec, const DrillRecord& r, const DrillMeasures& m) {
-  DrillVerdict v;
-  const DrillCriteria& c = spec.criteria;
-  auto miss = [&v](const std::string& line) { v.missed.push_back(line); };
-  auto at_most = [&](const char* key, const std::optional<DrillValue>& limit, double measured,
-                     const std::string& what) {
-    if (!limit) return;
-    if (!Measured(measured)) {
-      miss(std::string(key) + ": " + what + " not measured (limit " + Fixed(limit->value, 3) +
-           ", " + limit->text + ")");
-    } else if (measured > limit->value) {
-      miss(std::string(key) + ": " + what + " " + Fixed(measured, 3) + " > " +
-           Fixed(limit->value, 3) + " (" + limit->text + ")");
-    }
-  };
-  if (c.outcome) {
-    const bool goal = r.planner_exit == 0;
-    const bool stopped = r.planner_exit == 3 && m.at_rest_at_end;
-    const bool ok = *c.outcome == DrillOutcome::kGoal      ? goal
-                    : *c.outcome == DrillOutcome::kStopped ? stopped
-                                                           : goal || stopped;
-    if (!ok) {
-      const char* want = *c.outcome == DrillOutcome::kGoal      ? "goal"
-                         : *c.outcome == DrillOutcome::kStopped ? "stopped"
-                                                                : "goal_or_stopped";
-      miss(std::string("outcome: expected ") + want + ", got haul-planner exit " +
-           std::to_string(r.planner_exit) +
-           (m.at_rest_at_end ? ", wheels at rest at the end" : ", wheels NOT at rest at the end"));
-    }
-  }
-  at_most("max_distance_to_goal_m", c.max_distance_to_goal_m, m.distance_to_goal_m,
-          "distance to goal (m)");
-  if (c.collision_free && *c.collision_free && !m.collision_free) {
-    miss("collision_free: min clearance " + Fixed(m.min_clearance_m, 3) + " m < 0");
-  }
-  at_most("max_inter_robot_error_m", c.max_inter_robot_error_m, m.max_inter_robot_error_m,
-          "max inter-robot error (m)");
-  at_most("max_detect_s", c.max_detect_s, m.detect_s, "detect (" + spec.detect + ")");
-  at_most("max_safe_s", c.max_safe_s, m.safe_s, "safe (" + spec.safe + ")");
-  at_most("max_recover_s", c.max_recover_s, m.recover_s, "recover (" + spec.recover + ")");
-  if (c.no_crash && *c.no_crash) {
-    for (const ProcessOutcome& p : r.processes) {
-      if (p.crashed)
-        miss("no_crash: " + p.name + " #" + std::to_string(p.instance) + " " + p.outcome);
-    }
-  }
-  if (c.watchdog_robot) {
-    const std::string who = "watchdog_stop: robot " + std::to_string(*c.watchdog_robot);
-    if (!Measured(m.watchdog_left_s) || !Measured(m.watchdog_right_s)) {
-      miss(who + ": no watchdog_expired for both its axes in the events log");
-    }
-    at_most("watchdog_stop.max_s", c.watchdog_max_s, m.watchdog_wheels_at_rest_s,
-            "its wheels at rest for good after (s)");
-  }
-  if (c.rearmed_robot && !m.rearmed) {
-    miss("rearmed: robot " + std::to_string(*c.rearmed_robot) +
-         "'s axes not both back in closed-loop control after its agent's restart");
-  }
-  if (spec.rogue && c.rogue_min_counted_fraction) {
-    const double f = c.rogue_min_counted_fraction->value;
-    const AgentCounts a = r.agent_counts.count(spec.rogue->robot)
-                              ? r.agent_counts.at(spec.rogue->robot)
-                              : AgentCounts{};
-    if (!r.rogue.found || !a.found) {
-      miss(std::string("rogue.min_counted_fraction: ") + (r.rogue.found ? "agent" : "rogue") +
-           (r.rogue.found ? " counts not heard on its RobotStatus" : " report not written"));
-    } else {
-      auto check = [&](const char* kind, uint64_t sent, uint64_t counted) {
-        if (sent == 0) {
-          miss(std::string("rogue.min_counted_fraction: the rogue sent no ") + kind);
-        } else if (static_cast<double>(counted) < f * static_cast<double>(sent)) {
-          miss(std::string("rogue.min_counted_fraction: ") + kind + ": agent counted " +
-               std::to_string(counted) + " of " + std::to_string(sent) + " sent (< " + Fixed(f, 2) +
-               ")");
-        }
-      };
-      check("NaN (malformed)", r.rogue.nan, a.commands.malformed);
-      check("out-of-range", r.rogue.out_of_range, a.commands.out_of_range);
-      check("expired", r.rogue.expired, a.commands.expired);
-    }
-  }
-  if (spec.rogue && c.rogue_wheels_still && *c.rogue_wheels_still && !m.rogue_wheels_still) {
-    miss("rogue.wheels_still_before_planner: robot " + std::to_string(spec.rogue->robot) +
-         "'s wheels were not all zero (truth and setpoints) while the rogue alone spoke to it");
-  }
-  v.passed = v.missed.empty();
-  return v;
-}
-
-std::string DrillTable(const std::vector<DrillReport>& reports) {
-  std::ostringstream t;
-  char line[512];
-  std::snprintf(line, sizeof(line), "%-22s %-7s %9s %9s %10s %10s %12s %12s %7s\n", "drill",
-                "verdict", "detect_s", "safe_s", "recover_s", "goal_m", "clearance_m",
-                "inter_robot_m", "wall_s");
-  t << line;
-  for (const DrillReport& r : reports) {
-    const DrillMeasures& m = r.measures;
-    std::snprintf(line, sizeof(line), "%-22s %-7s %9s %9s %10s %10s %12s %12s %7s\n",
-                  r.drill.c_str(), r.verdict.passed ? "PASS" : "FAIL", Fixed(m.detect_s, 3).c_str(),
-                  Fixed(m.safe_s, 3).c_str(), Fixed(m.recover_s, 3).c_str(),
-                  Fixed(m.distance_to_goal_m, 4).c_str(), Fixed(m.min_clearance_m, 3).c_str(),
-                  Fixed(m.max_inter_robot_error_m, 4).c_str(), Fixed(r.wall_s, 1).c_str());
-    t << line;
-    for (const std::string& missed : r.verdict.missed) t << "    missed " << missed << "\n";
-  }
-  size_t passed = 0;
-  for (const DrillReport& r : reports) passed += r.verdict.passed ? 1 : 0;
-  t << passed << " passed, " << reports.size() - passed << " failed\n";
-  return t.str();
-}
-
-std::string DrillJson(const std::vector<DrillReport>& reports) {
-  JsonWriter w;
-  w.BeginArray();
-  for (const DrillReport& r : reports) {
-    const DrillMeasures& m = r.measures;
-    w.BeginObject().Key("drill").String(r.drill).Key("passed").Bool(r.verdict.passed);
-    w.Key("missed").BeginArray();
-    for (const std::string& s : r.verdict.missed) w.String(s);
-    w.EndArray();
-    w.Key("detect_s").Number(m.detect_s).Key("safe_s").Number(m.safe_s);
-    w.Key("recover_s").Number(m.recover_s);
-    w.Key("distance_to_goal_m").Number(m.distance_to_goal_m);
-    w.Key("min_clearance_m").Number(m.min_clearance_m);
-    w.Key("max_inter_robot_error_m").Number(m.max_inter_robot_error_m);
-    w.Key("inject_s").Number(m.inject_s).Key("from_s").Number(m.from_s);
-    w.Key("commanded_stop_s").Number(m.commanded_stop_s);
-    w.Key("setpoints_zero_s").Number(m.setpoints_zero_s);
-    w.Key("wheels_stopped_s").Number(m.wheels_stopped_s);
-    w.Key("collision_free").Bool(m.collision_free);
-    w.Key("notes").BeginArray();
-    for (const std::string& s : m.notes) w.String(s);
-    w.EndArray();
-    w.Key("out_dir").String(r.out_dir).Key("wall_s").Number(r.wall_s).EndObject();
-  }
-  w.EndArray();
-  return w.str() + "\n";
 }
 
 RogueCounts ReadRogueReport(const std::string& path) {

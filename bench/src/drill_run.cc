@@ -1,26 +1,22 @@
-// haul-drill: running drills (what the drill watches on DDS and on the CAN bus while RunTeam
-// plays the team and the faults) and the command line.
+// haul-drill: running drills (RunTeam plays the team and the faults while the drill watches,
+// drill_watch.h) and the command line.
 #include <unistd.h>
 
-#include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
-#include <memory>
-#include <mutex>
 #include <ostream>
-#include <sstream>
-#include <thread>
 #include <vector>
 
-#include "drill.h"
+#include "drill_files.h"
+#include "drill_measure.h"
+#include "drill_watch.h"
 #include "flags.h"
+#include "haul/bench/drill.h"
 #include "haul/common/process.h"
 #include "haul/common/yaml_config.h"
-#include "haul/idl/topics.h"
-#include "haul/can/can_bus.h"
-#include "haul/can/odrive_can_simple.h"
-#include "json_writer.h"
 
 #ifndef HAUL_DRILL_DIR
 #define HAUL_DRILL_DIR "tests/drills"
@@ -29,186 +25,8 @@
 namespace haul::bench {
 namespace {
 
-int64_t WallNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
-// What the drill sees on DDS: planner states, the planner's commands (only those an agent would
-// take: the rogue's are not the planner's), agents' fault flags and mocap arrivals. Wall clock.
-class Observer {
- public:
-  struct WallEvent {
-    int64_t wall_ns;
-    std::string source, what;
-  };
-  struct Tick {
-    int64_t created_ns;
-    std::map<uint32_t, bool> stop;
-  };
-
-  explicit Observer(const TeamConfig& team)
-      : team_(team),
-        participant_(Options(team)),
-        plan_(participant_, [this](const msg::PlanStatus& s) { OnPlan(s); }),
-        status_(participant_, RobotIds(team), [this](const msg::RobotStatus& s) { OnStatus(s); }),
-        mocap_(participant_, [this](const msg::MocapFrame&) {
-          std::lock_guard<std::mutex> lock(mutex_);
-          mocap_ns_.push_back(WallNs());
-        }) {
-    // One command topic per robot (msg::RobotCommandTopic).
-    for (const RobotConfig& r : team.robots) {
-      commands_.push_back(std::make_unique<msg::Subscriber<msg::RobotCommand>>(
-          participant_, [this](const msg::RobotCommand& c) { OnCommand(c); },
-          msg::TopicOptions(msg::RobotCommandTopic(r.id))));
-    }
-  }
-  static std::vector<uint32_t> RobotIds(const TeamConfig& team) {
-    std::vector<uint32_t> ids;
-    for (const RobotConfig& r : team.robots) ids.push_back(r.id);
-    return ids;
-  }
-
-  std::vector<WallEvent> events() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return events_;
-  }
-  std::vector<Tick> ticks() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    std::vector<Tick> out;
-    for (const auto& [created, stop] : ticks_) out.push_back({created, stop});
-    return out;
-  }
-  std::vector<int64_t> mocap() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return mocap_ns_;
-  }
-
-  // The command counts of each robot's last status heard (none: no status heard).
-  std::map<uint32_t, AgentCounts> agent_counts() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    std::map<uint32_t, AgentCounts> out;
-    for (const auto& [id, a] : agents_) out[id] = {true, a.commands};
-    return out;
-  }
-
- private:
-  static dds::ParticipantOptions Options(const TeamConfig& team) {
-    dds::ParticipantOptions o;
-    o.domain_id = team.dds.domain_id;
-    o.profiles_file = team.dds.profiles_file;
-    o.participant_profile = team.dds.participant_profile;  // discovers as the team does
-    o.name = "haul-drill";
-    return o;
-  }
-  void OnPlan(const msg::PlanStatus& s) {
-    const std::string state = s.detail.substr(0, s.detail.find(':'));
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!plan_states_.Take(s.planner_started_at_ns, state)) return;
-    // When the planner entered the state (its wall clock; the same host's), not when the drill
-    // heard it: a restarted planner's first statuses may go out before the drill's reader has
-    // matched its writer, and the first one heard can be a second later than the state's start.
-    const int64_t at = s.state_since_ns > 0 ? s.state_since_ns : s.created_at_ns;
-    events_.push_back({at, "planner", state});
-    events_.push_back({at, "planner-detail", s.detail});
-  }
-  void OnCommand(const msg::RobotCommand& c) {
-    const int64_t now = WallNs();
-    const RobotConfig* r = team_.FindRobot(c.robot_id);
-    if (r == nullptr || !msg::CheckRobotCommand(c).empty() || c.expires_ns <= now ||
-        std::abs(c.twist.linear_mps) > r->max_linear_mps * (1 + 1e-9) ||
-        std::abs(c.twist.angular_radps) > r->max_angular_radps * (1 + 1e-9)) {
-      return;
-    }
-    std::lock_guard<std::mutex> lock(mutex_);
-    ticks_[c.created_at_ns][c.robot_id] = c.mode == msg::RobotMode::kStop;
-  }
-  void OnStatus(const msg::RobotStatus& s) {
-    if (!msg::CheckRobotStatus(s).empty()) return;
-    const int64_t now = WallNs();
-    const bool flags[3] = {msg::ReportsRobotFault(s), (s.fault_bits & msg::kFaultCommandStale) != 0,
-                           (s.fault_bits & msg::kFaultBadCommand) != 0};
-    static const char* kNames[3] = {"fault", "stale", "bad_command"};
-    const std::string source = "agent" + std::to_string(s.robot_id);
-    std::lock_guard<std::mutex> lock(mutex_);
-    Agent& a = agents_[s.robot_id];
-    a.commands = s.commands;  // the latest agent process's counts
-    if (a.last_ns > 0 && now - a.last_ns > 200000000) events_.push_back({now, source, "back"});
-    a.last_ns = now;
-    for (int k = 0; k < 3; ++k) {
-      if (flags[k] && !a.flags[k]) {
-        char bits[16];
-        std::snprintf(bits, sizeof(bits), "0x%x", s.fault_bits);
-        events_.push_back({now, source, kNames[k]});
-        events_.push_back({now, source + "-detail",
-                           std::string(kNames[k]) + ": state " + msg::ToString(s.state) +
-                               ", fault bits " + bits});
-      }
-      a.flags[k] = flags[k];
-    }
-  }
-
-  struct Agent {
-    int64_t last_ns = 0;
-    bool flags[3] = {false, false, false};
-    msg::CommandCounts commands;
-  };
-  TeamConfig team_;
-  mutable std::mutex mutex_;
-  std::vector<WallEvent> events_;
-  std::map<int64_t, std::map<uint32_t, bool>> ticks_;
-  std::vector<int64_t> mocap_ns_;
-  PlanStateChanges plan_states_;
-  std::map<uint32_t, Agent> agents_;
-  dds::Participant participant_;
-  msg::Subscriber<msg::PlanStatus> plan_;
-  msg::TeamStatusSubscriber status_;
-  std::vector<std::unique_ptr<msg::Subscriber<msg::RobotCommand>>> commands_;
-  msg::Subscriber<msg::MocapFrame> mocap_;
-};
-
-// Every Set_Input_Vel on the bus, as one more node would hear it (an independent witness of
-// what the agents command their controllers).
-class BusRecorder {
- public:
-  explicit BusRecorder(const std::string& spec) {
-    can::CanBusOptions o;
-    o.error_frames = false;
-    o.receive_buffer_bytes = 1 << 20;
-    bus_ = can::OpenCanBus(spec, o);
-    thread_ = std::thread([this] { Run(); });
-  }
-  ~BusRecorder() { Stop(); }
-  void Stop() {
-    running_ = false;
-    if (thread_.joinable()) thread_.join();
-  }
-  struct Setpoint {
-    int64_t wall_ns;
-    uint32_t node;
-    float vel;
-  };
-  const std::vector<Setpoint>& setpoints() const { return setpoints_; }  // after Stop
-  uint64_t frames() const { return frames_; }
-
- private:
-  void Run() {
-    can::CanFrame f;
-    while (running_) {
-      if (bus_->Receive(&f, 20) != can::ReceiveResult::kFrame) continue;
-      ++frames_;
-      if (const auto v = can::odrive::DecodeSetInputVel(f)) {
-        setpoints_.push_back({WallNs(), can::odrive::NodeOf(f.id), v->vel_rev_s});
-      }
-    }
-  }
-  std::unique_ptr<can::CanBus> bus_;
-  std::atomic<bool> running_{true};
-  std::thread thread_;
-  std::vector<Setpoint> setpoints_;
-  uint64_t frames_ = 0;
-};
+using internal::BusRecorder;
+using internal::Observer;
 
 std::string ExeDir() {
   char buffer[4096];
@@ -317,27 +135,14 @@ std::string EventsText(const std::vector<DrillEvent>& events) {
   return text;
 }
 
-DrillReport RunDrill(const Cli& cli, DrillSpec spec, const std::string& bus, std::ostream& err) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  DrillReport report;
-  report.drill = spec.name;
-  report.out_dir = cli.out_dir + "/" + spec.name;
-  if (!cli.team_file.empty()) {
-    spec.team_file = cli.team_file;
-    spec.scenario_file = cli.scenario_file;
-  }
-  if (system(("mkdir -p '" + report.out_dir + "'").c_str()) != 0) {
-    throw std::runtime_error("cannot create " + report.out_dir);
-  }
-  const auto [team_file, scenario_file] = WriteDrillFiles(spec, report.out_dir);
-  ResolveCriteria(DrillVariables(team_file, scenario_file), &spec);
-  DrillRecord record;
-  record.team = LoadTeamConfig(team_file);
-
+// The run of the team a drill asks for: its files, its process faults and its rogue writer.
+TeamRun DrillTeamRun(const Cli& cli, const DrillSpec& spec, const std::string& team_file,
+                     const std::string& scenario_file, const std::string& bus,
+                     const std::string& out_dir) {
   TeamRun run;
   run.team_file = team_file;
   run.scenario_file = scenario_file;
-  run.out_dir = report.out_dir;
+  run.out_dir = out_dir;
   run.bus = bus;
   run.bin_dir = cli.bin_dir;
   run.timeout_s = spec.timeout_s;
@@ -355,44 +160,82 @@ DrillReport RunDrill(const Cli& cli, DrillSpec spec, const std::string& bus, std
     run.extras.push_back(
         {"haul-drill-rogue",
          {rogue, "--config", team_file, "--robot", std::to_string(spec.rogue->robot), "--rate-hz",
-          rate, "--duration-s", duration, "--report", report.out_dir + "/logs/rogue.json"}});
+          rate, "--duration-s", duration, "--report", out_dir + "/logs/rogue.json"}});
     run.actions.push_back({ScheduledAction::Kind::kStart, spec.rogue->time_s, "haul-drill-rogue"});
   }
+  return run;
+}
+
+// The simulator's time of a wall-clock instant: s since its time 0 (events log, else the
+// launcher's start of haul-sim).
+struct SimClock {
+  int64_t zero_wall_ns = 0;
+  double At(int64_t wall_ns) const { return static_cast<double>(wall_ns - zero_wall_ns) * 1e-9; }
+};
+
+// The simulator's events log, the launcher's timeline and what the drill saw on DDS, merged on
+// the simulator's time; returns that clock.
+SimClock RecordEvents(const std::string& logs, const TeamRunResult& result,
+                      const Observer& observer, DrillRecord* record) {
+  SimClock clock{ReadSimEvents(logs + "/events.log", &record->events, &record->removed)};
+  for (const TimelineEntry& e : result.timeline) {
+    if (clock.zero_wall_ns == 0 && e.what == "start haul-sim") clock.zero_wall_ns = e.wall_ns;
+  }
+  for (const TimelineEntry& e : result.timeline) {
+    record->events.push_back({clock.At(e.wall_ns), "launcher", e.what});
+    if (e.what == "start haul-planner" && !std::isfinite(record->planner_started_s)) {
+      record->planner_started_s = clock.At(e.wall_ns);
+    }
+  }
+  for (const Observer::WallEvent& e : observer.events()) {
+    record->events.push_back({clock.At(e.wall_ns), e.source, e.what});
+  }
+  std::stable_sort(record->events.begin(), record->events.end(),
+                   [](const DrillEvent& a, const DrillEvent& b) { return a.t_s < b.t_s; });
+  return clock;
+}
+
+// Everything the run recorded, into `record` (whose team is set).
+void RecordRun(const std::string& logs, const TeamRunResult& result, const Observer& observer,
+               const BusRecorder& recorder, DrillRecord* record) {
+  const SimClock clock = RecordEvents(logs, result, observer, record);
+  for (const Observer::Tick& t : observer.ticks()) {
+    record->commands.push_back({clock.At(t.created_ns), t.stop});
+  }
+  for (const BusRecorder::Setpoint& p : recorder.setpoints()) {
+    record->setpoints.push_back({clock.At(p.wall_ns), p.node, p.vel});
+  }
+  for (int64_t ns : observer.mocap()) record->mocap_t_s.push_back(clock.At(ns));
+  record->truth = result.truth;
+  record->planner_exit = result.planner_exit;
+  record->processes = result.processes;
+  record->agent_counts = observer.agent_counts();
+  record->rogue = ReadRogueReport(logs + "/rogue.json");
+}
+
+DrillReport RunDrill(const Cli& cli, DrillSpec spec, const std::string& bus, std::ostream& err) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  DrillReport report;
+  report.drill = spec.name;
+  report.out_dir = cli.out_dir + "/" + spec.name;
+  if (!cli.team_file.empty()) {
+    spec.team_file = cli.team_file;
+    spec.scenario_file = cli.scenario_file;
+  }
+  if (system(("mkdir -p '" + report.out_dir + "'").c_str()) != 0) {
+    throw std::runtime_error("cannot create " + report.out_dir);
+  }
+  const auto [team_file, scenario_file] = WriteDrillFiles(spec, report.out_dir);
+  ResolveCriteria(DrillVariables(team_file, scenario_file), &spec);
+  DrillRecord record;
+  record.team = LoadTeamConfig(team_file);
+  const TeamRun run = DrillTeamRun(cli, spec, team_file, scenario_file, bus, report.out_dir);
 
   Observer observer(record.team);
   BusRecorder recorder(bus);
   const TeamRunResult result = RunTeam(run, err);
   recorder.Stop();
-
-  const std::string logs = report.out_dir + "/logs";
-  int64_t t0 = ReadSimEvents(logs + "/events.log", &record.events, &record.removed);
-  for (const TimelineEntry& e : result.timeline) {
-    if (t0 == 0 && e.what == "start haul-sim") t0 = e.wall_ns;
-  }
-  auto sim_time = [t0](int64_t wall_ns) { return static_cast<double>(wall_ns - t0) * 1e-9; };
-  for (const TimelineEntry& e : result.timeline) {
-    record.events.push_back({sim_time(e.wall_ns), "launcher", e.what});
-    if (e.what == "start haul-planner" && !std::isfinite(record.planner_started_s)) {
-      record.planner_started_s = sim_time(e.wall_ns);
-    }
-  }
-  for (const Observer::WallEvent& e : observer.events()) {
-    record.events.push_back({sim_time(e.wall_ns), e.source, e.what});
-  }
-  std::stable_sort(record.events.begin(), record.events.end(),
-                   [](const DrillEvent& a, const DrillEvent& b) { return a.t_s < b.t_s; });
-  for (const Observer::Tick& t : observer.ticks()) {
-    record.commands.push_back({sim_time(t.created_ns), t.stop});
-  }
-  for (const BusRecorder::Setpoint& p : recorder.setpoints()) {
-    record.setpoints.push_back({sim_time(p.wall_ns), p.node, p.vel});
-  }
-  for (int64_t ns : observer.mocap()) record.mocap_t_s.push_back(sim_time(ns));
-  record.truth = result.truth;
-  record.planner_exit = result.planner_exit;
-  record.processes = result.processes;
-  record.agent_counts = observer.agent_counts();
-  record.rogue = ReadRogueReport(logs + "/rogue.json");
+  RecordRun(report.out_dir + "/logs", result, observer, recorder, &record);
 
   report.measures = MeasureDrill(spec, record);
   report.verdict = JudgeDrill(spec, record, report.measures);

@@ -10,7 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "drill.h"
+#include "drill_files.h"
+#include "haul/bench/drill.h"
 #include "haul/common/flags.h"
 #include "haul/common/schema.h"
 #include "haul/common/yaml_config.h"
@@ -37,7 +38,7 @@ std::string AbsolutePath(const std::string& path) {
 // A value node: a number as it is written, or a string (an expression or a name).
 DrillValue ReadValue(const YamlNode& node) {
   if (!node.IsScalar()) node.Fail("expected a number or an expression, got " + node.Describe());
-  return {node.Describe(), kNotMeasured};
+  return DrillValue{node.Describe()};  // its value: after ResolveCriteria
 }
 
 // "planner:hold", "agent:fault", "agent2:fault", "sim:watchdog_expired", ...

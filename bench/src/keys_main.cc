@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "drill.h"
+#include "haul/bench/drill.h"
 #include "haul/common/flags.h"
 #include "haul/common/process.h"
 #include "haul/common/team_config.h"

@@ -1,9 +1,9 @@
-// haul-launch: see launch.h.
+// haul-launch: see haul/bench/launch.h.
 #include <iostream>
 #include <string>
 #include <vector>
 
-#include "launch.h"
+#include "haul/bench/launch.h"
 
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);

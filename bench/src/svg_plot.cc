@@ -129,59 +129,77 @@ void Check(const PlotSpec& spec, std::vector<double>* xs, std::vector<double>* y
   if (xs->empty()) throw std::invalid_argument("plot '" + spec.title + "': no finite points");
 }
 
+// The plot area in pixels.
+struct Frame {
+  double left, right, top, bottom;
+};
+
+// Grid lines and tick labels of both axes.
+void DrawGrid(const Axis& ax, const Axis& ay, const Frame& f, std::ostringstream* svg) {
+  for (double t : ax.Ticks()) {
+    const double px = ax.Map(t);
+    *svg << "<line x1=\"" << Num(px) << "\" y1=\"" << f.top << "\" x2=\"" << Num(px) << "\" y2=\""
+         << f.bottom << "\" stroke=\"#e5e5e5\"/>\n<text x=\"" << Num(px) << "\" y=\""
+         << f.bottom + 16 << "\" text-anchor=\"middle\">" << Num(t) << "</text>\n";
+  }
+  for (double t : ay.Ticks()) {
+    const double py = ay.Map(t);
+    *svg << "<line x1=\"" << f.left << "\" y1=\"" << Num(py) << "\" x2=\"" << f.right << "\" y2=\""
+         << Num(py) << "\" stroke=\"#e5e5e5\"/>\n<text x=\"" << f.left - 6 << "\" y=\""
+         << Num(py + 4) << "\" text-anchor=\"end\">" << Num(t) << "</text>\n";
+  }
+}
+
+// The frame around the plot area and the axis labels.
+void DrawFrame(const PlotSpec& spec, const Frame& f, std::ostringstream* svg) {
+  *svg << "<rect x=\"" << f.left << "\" y=\"" << f.top << "\" width=\"" << f.right - f.left
+       << "\" height=\"" << f.bottom - f.top << "\" fill=\"none\" stroke=\"black\"/>\n"
+       << "<text x=\"" << (f.left + f.right) / 2 << "\" y=\"" << spec.height_px - 18
+       << "\" text-anchor=\"middle\">" << Escape(spec.x_label) << "</text>\n"
+       << "<text transform=\"translate(18," << (f.top + f.bottom) / 2
+       << ") rotate(-90)\" text-anchor=\"middle\">" << Escape(spec.y_label) << "</text>\n";
+}
+
+// Series `k`: its line, its points (finite ones only) and its legend entry.
+void DrawSeries(const PlotSeries& s, size_t k, const Axis& ax, const Axis& ay, const Frame& f,
+                std::ostringstream* svg) {
+  const char* color = kColors[k % (sizeof(kColors) / sizeof(kColors[0]))];
+  *svg << "<polyline fill=\"none\" stroke=\"" << color << "\" stroke-width=\"2\" points=\"";
+  for (size_t i = 0; i < s.x.size(); ++i) {
+    if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) {
+      *svg << Num(ax.Map(s.x[i])) << "," << Num(ay.Map(s.y[i])) << " ";
+    }
+  }
+  *svg << "\"/>\n";
+  for (size_t i = 0; i < s.x.size(); ++i) {
+    if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+    *svg << "<circle cx=\"" << Num(ax.Map(s.x[i])) << "\" cy=\"" << Num(ay.Map(s.y[i]))
+         << "\" r=\"3\" fill=\"" << color << "\"/>\n";
+  }
+  const double ly = f.top + 14 + 16.0 * static_cast<double>(k);
+  *svg << "<line x1=\"" << f.left + 10 << "\" y1=\"" << Num(ly) << "\" x2=\"" << f.left + 30
+       << "\" y2=\"" << Num(ly) << "\" stroke=\"" << color << "\" stroke-width=\"2\"/>\n"
+       << "<text x=\"" << f.left + 36 << "\" y=\"" << Num(ly + 4) << "\">" << Escape(s.name)
+       << "</text>\n";
+}
+
 }  // namespace
 
 std::string RenderSvg(const PlotSpec& spec) {
   std::vector<double> xs, ys;
   Check(spec, &xs, &ys);
-  const double left = 78, right = spec.width_px - 20.0, top = 40, bottom = spec.height_px - 58.0;
-  const Axis ax = MakeAxis(xs, spec.log_x, left, right);
-  const Axis ay = MakeAxis(ys, spec.log_y, bottom, top);
+  const Frame f{78, spec.width_px - 20.0, 40, spec.height_px - 58.0};
+  const Axis ax = MakeAxis(xs, spec.log_x, f.left, f.right);
+  const Axis ay = MakeAxis(ys, spec.log_y, f.bottom, f.top);
   std::ostringstream svg;
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << spec.width_px << "\" height=\""
       << spec.height_px << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       << "<text x=\"" << spec.width_px / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">"
       << Escape(spec.title) << "</text>\n";
-  for (double t : ax.Ticks()) {
-    const double px = ax.Map(t);
-    svg << "<line x1=\"" << Num(px) << "\" y1=\"" << top << "\" x2=\"" << Num(px) << "\" y2=\""
-        << bottom << "\" stroke=\"#e5e5e5\"/>\n<text x=\"" << Num(px) << "\" y=\"" << bottom + 16
-        << "\" text-anchor=\"middle\">" << Num(t) << "</text>\n";
-  }
-  for (double t : ay.Ticks()) {
-    const double py = ay.Map(t);
-    svg << "<line x1=\"" << left << "\" y1=\"" << Num(py) << "\" x2=\"" << right << "\" y2=\""
-        << Num(py) << "\" stroke=\"#e5e5e5\"/>\n<text x=\"" << left - 6 << "\" y=\"" << Num(py + 4)
-        << "\" text-anchor=\"end\">" << Num(t) << "</text>\n";
-  }
-  svg << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << right - left << "\" height=\""
-      << bottom - top << "\" fill=\"none\" stroke=\"black\"/>\n"
-      << "<text x=\"" << (left + right) / 2 << "\" y=\"" << spec.height_px - 18
-      << "\" text-anchor=\"middle\">" << Escape(spec.x_label) << "</text>\n"
-      << "<text transform=\"translate(18," << (top + bottom) / 2
-      << ") rotate(-90)\" text-anchor=\"middle\">" << Escape(spec.y_label) << "</text>\n";
-  for (size_t k = 0; k < spec.series.size(); ++k) {
-    const PlotSeries& s = spec.series[k];
-    const char* color = kColors[k % (sizeof(kColors) / sizeof(kColors[0]))];
-    svg << "<polyline fill=\"none\" stroke=\"" << color << "\" stroke-width=\"2\" points=\"";
-    for (size_t i = 0; i < s.x.size(); ++i) {
-      if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) {
-        svg << Num(ax.Map(s.x[i])) << "," << Num(ay.Map(s.y[i])) << " ";
-      }
-    }
-    svg << "\"/>\n";
-    for (size_t i = 0; i < s.x.size(); ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
-      svg << "<circle cx=\"" << Num(ax.Map(s.x[i])) << "\" cy=\"" << Num(ay.Map(s.y[i]))
-          << "\" r=\"3\" fill=\"" << color << "\"/>\n";
-    }
-    const double ly = top + 14 + 16.0 * static_cast<double>(k);
-    svg << "<line x1=\"" << left + 10 << "\" y1=\"" << Num(ly) << "\" x2=\"" << left + 30
-        << "\" y2=\"" << Num(ly) << "\" stroke=\"" << color << "\" stroke-width=\"2\"/>\n"
-        << "<text x=\"" << left + 36 << "\" y=\"" << Num(ly + 4) << "\">" << Escape(s.name)
-        << "</text>\n";
-  }
+  DrawGrid(ax, ay, f, &svg);
+  DrawFrame(spec, f, &svg);
+  for (size_t k = 0; k < spec.series.size(); ++k) DrawSeries(spec.series[k], k, ax, ay, f, &svg);
   svg << "</svg>\n";
   return svg.str();
 }

@@ -20,10 +20,14 @@ namespace {
 using Parameters = std::map<std::string, double>;
 using Axis = std::pair<std::string, std::vector<double>>;
 
-const std::vector<std::string> kFgKeys = {"state_sigma",  "terminal_sigma", "control_sigma",
-                                          "motion_sigma", "obstacle_sigma", "tolerance"};
-const std::vector<std::string> kMpcKeys = {"w_state",  "w_terminal", "w_control",
-                                           "w_motion", "w_obstacle", "tolerance"};
+// The parameters a grid may sweep for `method`, in the order the axes are run.
+std::vector<std::string> TuningKeys(const std::string& method) {
+  if (method == "fg") {
+    return {"state_sigma",  "terminal_sigma", "control_sigma",
+            "motion_sigma", "obstacle_sigma", "tolerance"};
+  }
+  return {"w_state", "w_terminal", "w_control", "w_motion", "w_obstacle", "tolerance"};
+}
 
 // Applies one parameter set and builds the planner.
 std::unique_ptr<planner::Planner> MakeTuned(const std::string& method, const Parameters& p,
@@ -57,10 +61,9 @@ std::unique_ptr<planner::Planner> MakeTuned(const std::string& method, const Par
 }
 
 std::vector<Axis> ReadAxes(const YamlNode& node, const std::string& method) {
-  const std::vector<std::string>& keys = method == "fg" ? kFgKeys : kMpcKeys;
   node.ExpectMap();
   std::vector<Axis> axes;
-  for (const std::string& key : keys) {
+  for (const std::string& key : TuningKeys(method)) {
     const auto child = node.OptionalChild(key);
     if (!child) continue;
     Axis axis{key, {}};
@@ -80,12 +83,7 @@ std::vector<Axis> ReadAxes(const YamlNode& node, const std::string& method) {
 }
 
 void CheckKeys(const YamlNode& node, const std::string& method) {
-  if (method == "fg") {
-    node.ExpectKeys({"state_sigma", "terminal_sigma", "control_sigma", "motion_sigma",
-                     "obstacle_sigma", "tolerance"});
-  } else {
-    node.ExpectKeys({"w_state", "w_terminal", "w_control", "w_motion", "w_obstacle", "tolerance"});
-  }
+  node.ExpectKeys(TuningKeys(method));
 }
 
 // Calls `visit` with every point of the Cartesian product of `axes`.
@@ -118,13 +116,7 @@ std::string Describe(const Parameters& p) {
   return s.empty() ? "(preset)" : s;
 }
 
-}  // namespace
-
-SweepResult RunSweepFile(const std::string& grid_file, std::ostream* progress) {
-  const YamlNode root = YamlNode::LoadFile(grid_file);
-  root.ExpectKeys({"scenario", "criteria", "rank_by", "methods"});
-  const sim::Scenario scenario =
-      sim::LoadScenario(ResolveRelativeTo(grid_file, root.String("scenario")));
+SweepCriteria ReadCriteria(const YamlNode& root) {
   SweepCriteria criteria;
   if (const auto c = root.OptionalChild("criteria")) {
     c->ExpectKeys({"max_distance_to_goal_m", "max_time_ms", "require_collision_free"});
@@ -134,12 +126,60 @@ SweepResult RunSweepFile(const std::string& grid_file, std::ostream* progress) {
     criteria.require_collision_free =
         c->BoolOr("require_collision_free", criteria.require_collision_free);
   }
+  return criteria;
+}
+
+std::string ReadRankBy(const YamlNode& root) {
   const std::string rank_by = root.StringOr("rank_by", "time");
   if (rank_by != "time" && rank_by != "distance_to_goal" && rank_by != "avg_deviation" &&
       rank_by != "path_length") {
     root.Child("rank_by").Fail(
         "expected time, distance_to_goal, avg_deviation or path_length, got " + rank_by);
   }
+  return rank_by;
+}
+
+// One mission of `method` tuned with `p`, judged by the criteria.
+SweepEntry RunPoint(const std::string& method, const Parameters& p, const sim::Scenario& scenario,
+                    const SweepCriteria& criteria) {
+  auto planner = MakeTuned(method, p, scenario);
+  const sim::MissionResult mission = sim::RunMission(scenario, *planner);
+  const sim::Metrics m = sim::ComputeMetrics(scenario, mission);
+  SweepEntry e{method,
+               p,
+               false,
+               m.solve_time.total_ms,
+               m.distance_to_goal_m,
+               m.avg_deviation_m,
+               m.path_length_m,
+               m.collision_free};
+  e.passed = m.reached_goal && e.distance_to_goal_m < criteria.max_distance_to_goal_m &&
+             e.time_ms <= criteria.max_time_ms &&
+             (!criteria.require_collision_free || e.collision_free);
+  return e;
+}
+
+// Appends `e`, keeping its method's best passing set by `rank_by`; returns its index.
+size_t AddEntry(const SweepEntry& e, const std::string& rank_by, SweepResult* result) {
+  result->entries.push_back(e);
+  const size_t index = result->entries.size() - 1;
+  const auto best = result->best.find(e.method);
+  if (e.passed && (best == result->best.end() ||
+                   RankValue(e, rank_by) < RankValue(result->entries[best->second], rank_by))) {
+    result->best[e.method] = index;
+  }
+  return index;
+}
+
+}  // namespace
+
+SweepResult RunSweepFile(const std::string& grid_file, std::ostream* progress) {
+  const YamlNode root = YamlNode::LoadFile(grid_file);
+  root.ExpectKeys({"scenario", "criteria", "rank_by", "methods"});
+  const sim::Scenario scenario =
+      sim::LoadScenario(ResolveRelativeTo(grid_file, root.String("scenario")));
+  const SweepCriteria criteria = ReadCriteria(root);
+  const std::string rank_by = ReadRankBy(root);
   SweepResult result;
   const YamlNode methods = root.Child("methods");
   methods.ExpectMap();
@@ -149,30 +189,10 @@ SweepResult RunSweepFile(const std::string& grid_file, std::ostream* progress) {
     CheckKeys(*grid, method);
     Parameters point;
     ForEachPoint(ReadAxes(*grid, method), 0, &point, [&](const Parameters& p) {
-      auto planner = MakeTuned(method, p, scenario);
-      const sim::MissionResult mission = sim::RunMission(scenario, *planner);
-      const sim::Metrics m = sim::ComputeMetrics(scenario, mission);
-      SweepEntry e{method,
-                   p,
-                   false,
-                   m.solve_time.total_ms,
-                   m.distance_to_goal_m,
-                   m.avg_deviation_m,
-                   m.path_length_m,
-                   m.collision_free};
-      e.passed = m.reached_goal && e.distance_to_goal_m < criteria.max_distance_to_goal_m &&
-                 e.time_ms <= criteria.max_time_ms &&
-                 (!criteria.require_collision_free || e.collision_free);
-      result.entries.push_back(e);
-      const size_t index = result.entries.size() - 1;
-      const auto best = result.best.find(method);
-      if (e.passed && (best == result.best.end() ||
-                       RankValue(e, rank_by) < RankValue(result.entries[best->second], rank_by))) {
-        result.best[method] = index;
-      }
+      const size_t index = AddEntry(RunPoint(method, p, scenario, criteria), rank_by, &result);
       if (progress != nullptr) {
         *progress << "  sweep " << method << " #" << index + 1 << " " << Describe(p) << ": "
-                  << (e.passed ? "pass" : "fail") << "\n"
+                  << (result.entries[index].passed ? "pass" : "fail") << "\n"
                   << std::flush;
       }
     });

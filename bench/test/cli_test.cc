@@ -1,5 +1,5 @@
 // haul-bench's command line, its JSON writer and its report.
-#include "cli.h"
+#include "haul/bench/cli.h"
 
 #include <gtest/gtest.h>
 

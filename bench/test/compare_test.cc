@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "cli.h"
+#include "haul/bench/cli.h"
 #include "haul/common/yaml_config.h"
 #include "haul/planner/methods.h"
 #include "svg_plot.h"

@@ -1,12 +1,14 @@
 // haul-drill without running anything: drill files, values, the run's files, measuring a
 // recorded run, judging it, and the report formats.
-#include "drill.h"
+#include "haul/bench/drill.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
 
+#include "drill_files.h"
+#include "drill_measure.h"
 #include "haul/common/yaml_config.h"
 
 namespace haul::bench {

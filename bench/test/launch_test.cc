@@ -1,11 +1,12 @@
 // haul-launch's report maths: ground truth parsing, run metrics and end-to-end latency.
-#include "launch.h"
+#include "haul/bench/launch.h"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
 
+#include "launch_truth.h"
 #include "map_svg.h"
 
 namespace haul::bench {

@@ -6,38 +6,21 @@
 namespace haul::sim {
 namespace {
 
-// Max and mean over samples and pairs of the change of pairwise robot distances.
-void InterRobotError(const std::vector<std::vector<Vec2>>& robots_W, Metrics* m) {
-  if (robots_W.empty() || robots_W.front().size() < 2) return;
-  const std::vector<Vec2>& first = robots_W.front();
-  const size_t n = first.size();
-  double sum = 0.0;
-  double count = 0.0;
-  for (const std::vector<Vec2>& sample : robots_W) {
-    for (size_t i = 0; i < n; ++i) {
-      for (size_t j = i + 1; j < n; ++j) {
-        const double e = std::abs(Distance(sample[i], sample[j]) - Distance(first[i], first[j]));
-        m->max_inter_robot_error_m = std::max(m->max_inter_robot_error_m, e);
-        sum += e;
-        count += 1.0;
-      }
-    }
-  }
-  m->mean_inter_robot_error_m = sum / count;
-}
-
-void PathMetrics(const Scenario& s, const MissionResult& r, Metrics* m) {
+// (1 / K) sum_k |P_k - Q_k|_xy against the index-aligned reference, past its end the goal.
+double AvgDeviation(const Scenario& s, const MissionResult& r) {
   const std::vector<Pose2>& P = r.path_W;
   double deviation = 0.0;
   for (size_t k = 0; k < P.size(); ++k) {
     const Pose2& Q = k < r.reference_W.size() ? r.reference_W[k] : s.task.goal_W;
     deviation += Distance(Position(P[k]), Position(Q));
   }
-  m->avg_deviation_m = P.empty() ? 0.0 : deviation / static_cast<double>(P.size());
-  for (size_t k = 1; k < P.size(); ++k) {
-    m->path_length_m += Distance(Position(P[k]), Position(P[k - 1]));
-  }
-  m->distance_to_goal_m = P.empty() ? 0.0 : Distance(Position(P.back()), Position(s.task.goal_W));
+  return P.empty() ? 0.0 : deviation / static_cast<double>(P.size());
+}
+
+void PathMetrics(const Scenario& s, const MissionResult& r, Metrics* m) {
+  m->avg_deviation_m = AvgDeviation(s, r);
+  m->path_length_m = PathLength(r.path_W);
+  m->distance_to_goal_m = FinalDistance(r.path_W, Position(s.task.goal_W));
 }
 
 }  // namespace
@@ -53,6 +36,39 @@ TimeStats Summarize(std::vector<double> samples_ms) {
   t.max_ms = samples_ms.back();
   for (double v : samples_ms) t.total_ms += v;
   return t;
+}
+
+double PathLength(const std::vector<Pose2>& path_W) {
+  double length = 0.0;
+  for (size_t k = 1; k < path_W.size(); ++k) {
+    length += Distance(Position(path_W[k]), Position(path_W[k - 1]));
+  }
+  return length;
+}
+
+double FinalDistance(const std::vector<Pose2>& path_W, const Vec2& goal_W) {
+  return path_W.empty() ? 0.0 : Distance(Position(path_W.back()), goal_W);
+}
+
+InterRobotError InterRobotDistanceError(const std::vector<std::vector<Vec2>>& robots_W) {
+  InterRobotError error;
+  if (robots_W.empty() || robots_W.front().size() < 2) return error;
+  const std::vector<Vec2>& first = robots_W.front();
+  const size_t n = first.size();
+  double sum = 0.0;
+  double count = 0.0;
+  for (const std::vector<Vec2>& sample : robots_W) {
+    for (size_t i = 0; i < n; ++i) {
+      for (size_t j = i + 1; j < n; ++j) {
+        const double e = std::abs(Distance(sample[i], sample[j]) - Distance(first[i], first[j]));
+        error.max_m = std::max(error.max_m, e);
+        sum += e;
+        count += 1.0;
+      }
+    }
+  }
+  error.mean_m = sum / count;
+  return error;
 }
 
 double MinClearance(const std::vector<Pose2>& path, const std::vector<planner::Obstacle>& obstacles,
@@ -73,7 +89,9 @@ Metrics ComputeMetrics(const Scenario& scenario, const MissionResult& result) {
   Metrics m;
   m.reached_goal = result.reached_goal;
   PathMetrics(scenario, result, &m);
-  InterRobotError(result.robots_W, &m);
+  const InterRobotError inter_robot = InterRobotDistanceError(result.robots_W);
+  m.max_inter_robot_error_m = inter_robot.max_m;
+  m.mean_inter_robot_error_m = inter_robot.mean_m;
   const double bubble = scenario.planner.problem.system_radius_m;
   m.min_clearance_m = MinClearance(result.path_W, scenario.task.obstacles, bubble);
   m.collision_free = m.min_clearance_m >= 0.0;

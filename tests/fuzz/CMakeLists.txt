@@ -49,7 +49,7 @@ add_custom_command(OUTPUT ${yaml_fuzzer}
   COMMAND ${HAUL_CLANGXX} ${fuzz_flags} -DHAUL_SOURCE_DIR="${src}" ${includes}
           -I${src}/sim/include -I${src}/planner/include -I${src}/mocap_bridge/natnet/include
           -I${src}/mocap_bridge/include
-          -I${src}/bench/src -I${EIGEN3_INCLUDE_DIR} ${yaml_sources} ${yaml_lib_files}
+          -I${src}/bench/include -I${EIGEN3_INCLUDE_DIR} ${yaml_sources} ${yaml_lib_files}
           -lyaml-cpp -lcrypto -lceres -lglog -lpcap -lfastrtps -lfastcdr -lnlopt -lpthread
           -o ${yaml_fuzzer}
   DEPENDS ${yaml_sources} ${yaml_libs}

@@ -13,7 +13,7 @@
 #include <fstream>
 #include <string>
 
-#include "drill.h"
+#include "haul/bench/drill.h"
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
 #include "haul/sim/plant_scenario.h"

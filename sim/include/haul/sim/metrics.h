@@ -11,6 +11,11 @@
 // - clearance: distance from an obstacle to the executed path (segments, so between samples
 //   too) minus the obstacle radius and the bubble radius; collision-free iff min >= 0
 // - solve time: median, p90 (nearest rank), max and total over solves, around the solver only
+//
+// Path length, distance to goal, inter-robot error and clearance are computed by the trajectory
+// functions at the end of this header, which haul-launch's run metrics (haul/bench/truth.h) use
+// too. The deviation is not shared: a run has no index-aligned reference, so haul-launch
+// measures the distance to the straight segment from the first pose to the goal instead.
 
 #include <limits>
 #include <vector>
@@ -47,6 +52,22 @@ struct Metrics {
 };
 
 Metrics ComputeMetrics(const Scenario& scenario, const MissionResult& result);
+
+// ---- trajectory figures (offline missions and haul-launch's runs) --------------------------
+
+// sum_k |P_k - P_{k-1}|_xy; 0 for fewer than two poses.
+double PathLength(const std::vector<Pose2>& path_W);
+
+// |P_last - goal|_xy; 0 for an empty path.
+double FinalDistance(const std::vector<Pose2>& path_W, const Vec2& goal_W);
+
+struct InterRobotError {
+  double max_m = 0.0;
+  double mean_m = 0.0;
+};
+// | |p_i(k) - p_j(k)| - |p_i(0) - p_j(0)| | over samples k and pairs i < j, against the first
+// sample; every sample holds the same robots, in the same order. Zero for fewer than two robots.
+InterRobotError InterRobotDistanceError(const std::vector<std::vector<Vec2>>& robots_W);
 
 // Smallest distance from the obstacle's centre to the polyline through `path`, minus the
 // obstacle radius and `bubble_radius_m`. +infinity without obstacles.

@@ -18,51 +18,15 @@
 #include <cstdint>
 #include <iosfwd>
 #include <string>
-#include <utility>
 #include <vector>
 
-#include "haul/common/se2.h"
-#include "haul/common/team_config.h"
+#include "haul/bench/truth.h"
 
 namespace haul::bench {
 
-// Ground truth recorded by haul-sim (--truth): one sample every few ms.
-struct TruthSample {
-  double t_s = 0.0;
-  Pose2 payload_W;
-  std::vector<Pose2> robots_W;  // team-file order
-  // (left, right) wheel speeds as the wheels turn, rad/s, team-file order; empty when the file
-  // has no wheel columns.
-  std::vector<std::pair<double, double>> wheels_radps = {};
-};
-
-// Parses haul-sim's truth CSV for the robots of `team`. Throws std::runtime_error naming the
-// file, the line and the column for a malformed file.
-std::vector<TruthSample> LoadTruth(const std::string& path, const TeamConfig& team);
-
-struct RunMetrics {
-  bool reached_goal = false;
-  double distance_to_goal_m = 0.0;
-  double avg_deviation_m = 0.0;  // mean distance of the payload path to the initial path
-  double max_inter_robot_error_m = 0.0;
-  double mean_inter_robot_error_m = 0.0;
-  double path_length_m = 0.0;
-  double min_clearance_m = 0.0;  // +inf without obstacles
-  bool collision_free = true;
-  double duration_s = 0.0;
-};
-
-// Metrics of a run from its ground truth: the initial path is the straight line from the first
-// payload pose to the goal; clearance is measured between samples too, against the system
-// radius plus each obstacle's radius; inter-robot error against the first sample's distances.
-RunMetrics ComputeRunMetrics(const TeamConfig& team, const std::vector<TruthSample>& truth);
-
-// End-to-end latency: for each mocap frame, from the simulator sending it (mocap trace:
-// frame_number,send_wall_ns) to the first CAN frame an agent wrote for a command computed from
-// it (agent traces: frame_number,can_write_wall_ns). Returns milliseconds, one per pair found.
-std::vector<double> EndToEndLatenciesMs(const std::string& mocap_trace,
-                                        const std::vector<std::string>& agent_traces);
-
+// haul-launch's command line: `args` excludes the program name; the summary and the report
+// line go to `out`, progress and errors to `err`. Returns the exit status above (2: bad
+// arguments or a bad team file).
 int Launch(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 std::string LaunchUsage();
 
@@ -95,7 +59,7 @@ struct TeamRun {
 
 struct ProcessOutcome {
   std::string name;
-  int instance = 1;  // 2, 3, ... for restarts
+  int instance = 1;     // 2, 3, ... for restarts
   std::string outcome;  // "exit 0", "ended by signal Killed", ...
   bool crashed = false;
   bool killed_by_schedule = false;  // a ScheduledAction's SIGKILL: expected, not a crash
@@ -121,7 +85,8 @@ struct TeamRunResult {
 };
 
 // Runs the team as haul-launch does and writes the same report into run.out_dir. Throws
-// UsageError (flags.h) for a bad team file, std::runtime_error for a failed start.
+// UsageError (haul/common/flags.h) for a bad team file, std::runtime_error for a failed start.
+// Stops early, cleanly, on SIGINT or SIGTERM (it installs handlers for both).
 TeamRunResult RunTeam(const TeamRun& run, std::ostream& err);
 
 }  // namespace haul::bench

@@ -1,0 +1,118 @@
+// haul-launch's report (launch_report.h).
+#include "launch_report.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "haul/common/stats.h"
+#include "haul/sim/metrics.h"
+#include "json_writer.h"
+#include "map_svg.h"
+
+namespace haul::bench::internal {
+namespace {
+
+void WriteStats(JsonWriter* w, const char* key, const std::vector<double>& v) {
+  const sim::TimeStats t = sim::Summarize(v);
+  w->Key(key).BeginObject().Key("median").Number(v.empty() ? NAN : t.median_ms);
+  w->Key("p90").Number(v.empty() ? NAN : t.p90_ms).Key("p99").Number(Quantile(v, 0.99));
+  w->Key("max").Number(v.empty() ? NAN : t.max_ms).Key("total").Number(t.total_ms).EndObject();
+}
+
+}  // namespace
+
+std::string MetricsJson(const TeamConfig& team, const RunOutcome& r) {
+  const RunMetrics& m = r.metrics;
+  JsonWriter w;
+  w.BeginObject().Key("scenario").String(r.scenario).Key("method").String("fg");
+  w.Key("robots").Integer(static_cast<long long>(team.robots.size()));
+  w.Key("obstacles").Integer(static_cast<long long>(team.obstacles.size()));
+  w.Key("steps").Integer(team.planner.steps).Key("reached_goal").Bool(m.reached_goal);
+  w.Key("distance_to_goal_m").Number(m.distance_to_goal_m);
+  w.Key("avg_deviation_m").Number(m.avg_deviation_m);
+  w.Key("max_inter_robot_error_m").Number(m.max_inter_robot_error_m);
+  w.Key("mean_inter_robot_error_m").Number(m.mean_inter_robot_error_m);
+  w.Key("path_length_m").Number(m.path_length_m).Key("min_clearance_m").Number(m.min_clearance_m);
+  w.Key("collision_free").Bool(m.collision_free);
+  w.Key("solves").Integer(static_cast<long long>(r.solve_ms.size()));
+  WriteStats(&w, "solve_time_ms", r.solve_ms);
+  WriteStats(&w, "tick_time_ms", r.tick_ms);
+  WriteStats(&w, "e2e_latency_ms", r.e2e_ms);
+  w.Key("e2e_samples").Integer(static_cast<long long>(r.e2e_ms.size()));
+  w.Key("duration_s").Number(m.duration_s).Key("bus").String(r.bus);
+  w.Key("planner_exit_code").Integer(r.planner_exit).Key("any_process_crashed").Bool(r.any_crashed);
+  w.Key("processes").BeginArray();
+  for (const Child& c : r.processes) {
+    w.BeginObject().Key("name").String(c.name).Key("outcome").String(c.Describe());
+    w.Key("instance").Integer(c.instance).Key("crashed").Bool(c.Crashed()).EndObject();
+  }
+  w.EndArray().Key("path").BeginArray();
+  for (size_t k = 0; k < r.truth.size(); k += 5) {  // every 5th sample (10 Hz at 50 Hz truth)
+    const Pose2& X = r.truth[k].payload_W;
+    w.BeginArray().Number(X.x_m).Number(X.y_m).Number(X.yaw_rad).EndArray();
+  }
+  w.EndArray().EndObject();
+  return w.str() + "\n";
+}
+
+std::string PathsSvg(const TeamConfig& team, const RunOutcome& r) {
+  static const char* kColors[] = {"#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd",
+                                  "#8c564b", "#e377c2", "#17becf", "#7f7f7f"};
+  MapSpec spec;
+  spec.title = "haul run " + r.scenario + ": payload and robots";
+  MapPath payload{"payload", {}, "#d62728", 2.5, true};
+  std::vector<MapPath> robots;
+  for (size_t i = 0; i < team.robots.size(); ++i) {
+    robots.push_back(
+        {"robot " + std::to_string(team.robots[i].id), {}, kColors[i % 8], 1.0, i < 8});
+  }
+  for (const TruthSample& s : r.truth) {
+    payload.points.push_back(Position(s.payload_W));
+    for (size_t i = 0; i < robots.size(); ++i) robots[i].points.push_back(Position(s.robots_W[i]));
+  }
+  for (const MapPath& p : robots) spec.paths.push_back(p);
+  spec.paths.push_back(payload);
+  const double bubble = team.planner.system_radius_m;
+  for (const Obstacle& o : team.obstacles) {
+    spec.circles.push_back({{o.x_m, o.y_m}, o.radius_m + bubble, "none", "#999999", true});
+    spec.circles.push_back({{o.x_m, o.y_m}, o.radius_m, "#444444", "#444444", false});
+  }
+  spec.markers.push_back({"start", Position(r.truth.front().payload_W), "#d62728"});
+  spec.markers.push_back({"goal", Position(team.planner.goal), "#000000"});
+  return RenderMapSvg(spec);
+}
+
+std::string SummaryTable(const RunOutcome& r) {
+  const RunMetrics& m = r.metrics;
+  char b[2048];
+  std::snprintf(b, sizeof(b),
+                "run %s on %s\n"
+                "  reached goal                %s\n"
+                "  distance to goal (m)        %.4f\n"
+                "  avg deviation (m)           %.4f\n"
+                "  max inter-robot error (m)   %.4f\n"
+                "  path length (m)             %.3f\n"
+                "  min clearance (m)           %.3f\n"
+                "  collision free              %s\n"
+                "  duration (s)                %.1f\n"
+                "  solve ms median / p99       %.4f / %.4f (%zu solves)\n"
+                "  e2e latency ms median / p99 %.3f / %.3f (%zu samples)\n"
+                "  planner exit                %d\n",
+                r.scenario.c_str(), r.bus.c_str(), m.reached_goal ? "yes" : "no",
+                m.distance_to_goal_m, m.avg_deviation_m, m.max_inter_robot_error_m, m.path_length_m,
+                m.min_clearance_m, m.collision_free ? "yes" : "no", m.duration_s,
+                Quantile(r.solve_ms, 0.5), Quantile(r.solve_ms, 0.99), r.solve_ms.size(),
+                Quantile(r.e2e_ms, 0.5), Quantile(r.e2e_ms, 0.99), r.e2e_ms.size(), r.planner_exit);
+  std::string t = b;
+  for (const Child& c : r.processes) {
+    t += "  process " + c.name + ": " + c.Describe() + (c.Crashed() ? "  CRASHED" : "") + "\n";
+  }
+  return t;
+}
+
+std::string Stem(const std::string& path) {
+  std::string base = path.substr(path.find_last_of('/') + 1);
+  return base.substr(0, base.find('.'));
+}
+
+}  // namespace haul::bench::internal
