@@ -50,7 +50,7 @@ add_library(haul_launch
 target_include_directories(haul_launch
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(haul_launch PUBLIC haul::bench haul::idl haul::common)
+target_link_libraries(haul_launch PUBLIC haul::bench haul::idl haul::common PRIVATE haul::plant)
 haul_warnings(haul_launch)
 add_executable(haul_launch_cli src/launch_main.cc)
 set_target_properties(haul_launch_cli PROPERTIES OUTPUT_NAME haul-launch)

@@ -37,6 +37,7 @@ add_library(haul_plant
   src/plant_axis.cc
   src/plant_mocap.cc
   src/plant.cc
+  src/events_log.cc
 )
 add_library(haul::plant ALIAS haul_plant)
 target_include_directories(haul_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -50,6 +51,7 @@ set_target_properties(haul_sim_main PROPERTIES OUTPUT_NAME haul-sim)
 target_link_libraries(haul_sim_main PRIVATE haul::plant)
 haul_warnings(haul_sim_main)
 
+haul_add_test(sim_events_log_test SOURCES test/events_log_test.cc LIBS haul::plant)
 haul_add_test(sim_plant_scenario_test SOURCES test/plant_scenario_test.cc LIBS haul::plant)
 haul_add_test(sim_plant_test SOURCES test/plant_test.cc
   LIBS haul::plant haul::robot_agent haul::mocap_bridge)

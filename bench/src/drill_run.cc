@@ -17,6 +17,7 @@
 #include "haul/bench/drill.h"
 #include "haul/common/process.h"
 #include "haul/common/yaml_config.h"
+#include "haul/sim/events_log.h"
 
 #ifndef HAUL_DRILL_DIR
 #define HAUL_DRILL_DIR "tests/drills"
@@ -103,26 +104,18 @@ Cli ResolveDrills(CliRequest r) {
   return c;
 }
 
-// Events-log lines "<t_s> <what>" on the simulator's time; the first says time 0 on the wall.
+// The simulator's events log (haul/sim/events_log.h) as drill events on its time; returns when
+// its time 0 was on the wall clock.
 int64_t ReadSimEvents(const std::string& path, std::vector<DrillEvent>* events,
                       std::vector<uint32_t>* removed) {
-  std::ifstream in(path);
-  int64_t start_wall_ns = 0;
-  for (std::string line; std::getline(in, line);) {
-    const size_t space = line.find(' ');
-    if (space == std::string::npos) continue;
-    const double t = std::strtod(line.c_str(), nullptr);
-    const std::string what = line.substr(space + 1);
-    if (what.rfind("start wall_ns=", 0) == 0) {
-      start_wall_ns = std::strtoll(what.c_str() + 14, nullptr, 10);
-      continue;
-    }
-    events->push_back({t, "sim", what});
-    if (what.rfind("event robot_removed robot=", 0) == 0) {
-      removed->push_back(static_cast<uint32_t>(std::strtoul(what.c_str() + 26, nullptr, 10)));
+  const sim::EventsLog log = sim::ReadEventsLog(path);
+  for (const sim::SimEvent& e : log.events) {
+    events->push_back({e.t_s, "sim", e.Text()});  // markers match "sim:<text>"
+    if (e.kind == "event" && e.Field("type") == "robot_removed") {
+      removed->push_back(static_cast<uint32_t>(std::stoul(e.Field("robot"))));
     }
   }
-  return start_wall_ns;
+  return log.start_wall_ns;
 }
 
 std::string EventsText(const std::vector<DrillEvent>& events) {

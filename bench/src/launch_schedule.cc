@@ -9,6 +9,8 @@
 #include <ostream>
 #include <utility>
 
+#include "haul/sim/events_log.h"
+
 namespace haul::bench::internal {
 
 int64_t WallNs() {
@@ -31,12 +33,7 @@ Schedule::Schedule(const TeamRun& run, std::vector<std::string> planner_argv,
 
 void Schedule::ReadSimStart() {
   if (sim_start_wall_ns_ != 0) return;
-  std::ifstream in(logs_ + "/events.log");
-  std::string line;
-  const std::string key = "0.000 start wall_ns=";
-  if (std::getline(in, line) && line.rfind(key, 0) == 0 && line.size() > key.size() + 10) {
-    sim_start_wall_ns_ = std::strtoll(line.c_str() + key.size(), nullptr, 10);
-  }
+  sim_start_wall_ns_ = sim::ReadEventsLogStart(logs_ + "/events.log");
 }
 
 bool Schedule::Play(const ScheduledAction& a, ProcessGroup* procs, Timeline* timeline) {

@@ -118,6 +118,9 @@ class OutFile {
   void Line(const std::string& text) {
     if (file_) std::fprintf(file_, "%s\n", text.c_str());
   }
+  void Write(const std::string& text) {  // text that holds its own line end
+    if (file_) std::fputs(text.c_str(), file_);
+  }
   void Flush() {
     if (file_) std::fflush(file_);
   }
@@ -196,7 +199,8 @@ class Runner {
   haul::Outcome Run() {
     const int64_t start_ns = mono_.NowNs();
     // Time 0 on the wall clock, so other processes' logs can be put on the simulator's time.
-    files_.events.Line("0.000 start wall_ns=" + std::to_string(wall_.NowNs()));
+    files_.events.Write(
+        haul::sim::EventJsonLine({0.0, "start", {{"wall_ns", std::to_string(wall_.NowNs())}}}));
     files_.events.Flush();  // at once: haul-launch schedules faults on this time
     int64_t next_truth_ns = 0, next_flush_ns = 1000000000;
     const auto end_ns = static_cast<int64_t>(args_.duration_s * 1e9);
@@ -254,15 +258,15 @@ class Runner {
   }
 
   // The simulator stands in for hardware that is never starved (motor controllers, cameras):
-  // a loop that ran late by more than kStallNs is said in the events log ("stalled gap_s=..."),
+  // a loop that ran late by more than kStallNs is said in the events log (kind "stalled"),
   // so a drill that failed because the simulator itself was not scheduled says so.
   void NoteStall(int64_t t_ns) {
     constexpr int64_t kStallNs = 50000000;
     const int64_t gap_ns = t_ns - last_tick_t_ns_;
     if (last_tick_t_ns_ >= 0 && gap_ns > kStallNs) {
-      char line[96];
-      std::snprintf(line, sizeof(line), "%.3f stalled gap_s=%.3f", t_ns * 1e-9, gap_ns * 1e-9);
-      files_.events.Line(line);
+      char gap[32];
+      std::snprintf(gap, sizeof(gap), "%.3f", gap_ns * 1e-9);
+      files_.events.Write(haul::sim::EventJsonLine({t_ns * 1e-9, "stalled", {{"gap_s", gap}}}));
       ++stalls_;
       max_stall_ns_ = std::max(max_stall_ns_, gap_ns);
     }
@@ -286,7 +290,9 @@ class Runner {
       server_->Send(packet_);
       files_.trace.Line(std::to_string(frame.frame_number) + "," + std::to_string(wall_.NowNs()));
     }
-    for (const std::string& line : plant_.TakeLog()) files_.events.Line(line);
+    for (const haul::sim::SimEvent& e : plant_.TakeLog()) {
+      files_.events.Write(haul::sim::EventJsonLine(e));
+    }
   }
 
   void Report() {

@@ -150,12 +150,30 @@ void Plant::Impl::ApplyDueEvents() {
   }
 }
 
+namespace {
+
+// The log fields of an event that lasts a while (mocap_dropout, can_flood, can_drop).
+EventLog::Fields WindowFields(const PlantEvent& e) {
+  EventLog::Fields f = {{"type", std::string(PlantEventTypeName(e.type))},
+                        {"duration_s", Format("%g", e.duration_s)}};
+  if (e.type == PlantEventType::kCanFlood) {
+    f.push_back({"rate_hz", Format("%g", e.rate_hz)});
+    f.push_back({"can_id", Format("%g", static_cast<double>(e.can_id))});
+  }
+  if (e.type == PlantEventType::kCanDrop) f.push_back({"fraction", Format("%g", e.fraction)});
+  return f;
+}
+
+}  // namespace
+
 void Plant::Impl::Apply(const PlantEvent& e) {
   const std::string name(PlantEventTypeName(e.type));
   switch (e.type) {
     case PlantEventType::kPush:
       sim.Push(e.push_W);
-      log.Add(now_ns, "event push" + Format(" dx_m=%g dy_m=%g", e.push_W.x_m, e.push_W.y_m));
+      log.Add(now_ns, "event",
+              {{"type", name}, {"dx_m", Format("%g", e.push_W.x_m)},
+               {"dy_m", Format("%g", e.push_W.y_m)}});
       break;
     case PlantEventType::kControllerSilent: {
       WheelAxis& axis = Axis(e.robot_id, e.side);
@@ -168,7 +186,9 @@ void Plant::Impl::Apply(const PlantEvent& e) {
     }
     case PlantEventType::kControllerError: {
       WheelAxis& axis = Axis(e.robot_id, e.side);
-      log.Add(now_ns, "event controller_error " + axis.Name());
+      EventLog::Fields fields = axis.Name();
+      fields.insert(fields.begin(), {"type", name});
+      log.Add(now_ns, "event", fields);
       axis.SetAxisError(e.axis_error, now_ns, &log);
       break;
     }
@@ -176,18 +196,13 @@ void Plant::Impl::Apply(const PlantEvent& e) {
       for (size_t i = 0; i < team.robots.size(); ++i) {
         if (team.robots[i].id == e.robot_id) sim.Remove(i);
       }
-      log.Add(now_ns, "event robot_removed robot=" + std::to_string(e.robot_id));
+      log.Add(now_ns, "event", {{"type", name}, {"robot", std::to_string(e.robot_id)}});
       break;
     case PlantEventType::kMocapDropout:
     case PlantEventType::kCanFlood:
     case PlantEventType::kCanDrop:
       windows.push_back({e, now_ns, now_ns + ToNs(e.duration_s), 0});
-      log.Add(now_ns,
-              "event " + name + Format(" duration_s=%g", e.duration_s) +
-                  (e.type == PlantEventType::kCanFlood
-                       ? Format(" rate_hz=%g can_id=%g", e.rate_hz, e.can_id)
-                       : "") +
-                  (e.type == PlantEventType::kCanDrop ? Format(" fraction=%g", e.fraction) : ""));
+      log.Add(now_ns, "event", WindowFields(e));
       break;
   }
 }
@@ -198,7 +213,7 @@ void Plant::Impl::EndWindows() {
       ++it;
       continue;
     }
-    log.Add(now_ns, "event_end " + std::string(PlantEventTypeName(it->event.type)));
+    log.Add(now_ns, "event_end", {{"type", std::string(PlantEventTypeName(it->event.type))}});
     it = windows.erase(it);
   }
 }
@@ -287,8 +302,8 @@ void Plant::Impl::CheckObstacles() {
         inside[k] = d < 0.0;
         const std::string body =
             b == 0 ? "payload" : "robot=" + std::to_string(team.robots[b - 1].id);
-        log.Add(now_ns, std::string(d < 0.0 ? "obstacle_entered " : "obstacle_left ") +
-                            "obstacle=" + std::to_string(o) + " body=" + body);
+        log.Add(now_ns, d < 0.0 ? "obstacle_entered" : "obstacle_left",
+                {{"obstacle", std::to_string(o)}, {"body", body}});
       }
     }
   }
@@ -343,10 +358,10 @@ PlantTruth Plant::Truth() const {
           impl_->sim.wheel_speeds()};
 }
 
-std::vector<std::string> Plant::TakeLog() {
-  std::vector<std::string> lines;
-  lines.swap(impl_->log.lines);
-  return lines;
+std::vector<SimEvent> Plant::TakeLog() {
+  std::vector<SimEvent> events;
+  events.swap(impl_->log.events);
+  return events;
 }
 
 PlantCounters Plant::counters() const { return impl_->counters; }

@@ -9,10 +9,8 @@ namespace haul::sim {
 
 namespace od = can::odrive;
 
-void EventLog::Add(int64_t t_ns, const std::string& what) {
-  char stamp[32];
-  std::snprintf(stamp, sizeof(stamp), "%.3f ", static_cast<double>(t_ns) * 1e-9);
-  lines.push_back(stamp + what);
+void EventLog::Add(int64_t t_ns, const std::string& kind, Fields fields) {
+  events.push_back({static_cast<double>(t_ns) * 1e-9, kind, std::move(fields)});
 }
 
 namespace {
@@ -25,11 +23,24 @@ std::string Hex(uint32_t bits) {
 
 WheelAxis::WheelAxis(const WheelAxisOptions& options) : options_(options), sim_(options.axis) {}
 
-std::string WheelAxis::Name() const {
-  return "robot=" + std::to_string(options_.robot_id) +
-         " side=" + std::string(WheelSideName(options_.side)) +
-         " node=" + std::to_string(options_.axis.node_id);
+EventLog::Fields WheelAxis::Name() const {
+  return {{"robot", std::to_string(options_.robot_id)},
+          {"side", std::string(WheelSideName(options_.side))},
+          {"node", std::to_string(options_.axis.node_id)}};
 }
+
+namespace {
+// The axis's fields, then `more`.
+EventLog::Fields With(EventLog::Fields fields, const EventLog::Fields& more) {
+  fields.insert(fields.end(), more.begin(), more.end());
+  return fields;
+}
+std::string Number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", v);
+  return text;
+}
+}  // namespace
 
 void WheelAxis::Handle(const can::CanFrame& frame, int64_t t_ns, EventLog* log) {
   if (silent_) return;
@@ -42,9 +53,8 @@ void WheelAxis::Advance(int64_t t_ns, EventLog* log) {
       options_.watchdog_timeout_s > 0.0 && sim_.axis_state() == od::AxisState::kClosedLoopControl;
   if (watched && static_cast<double>(t_ns - last_feed_ns_) * 1e-9 > options_.watchdog_timeout_s) {
     sim_.SetAxisError(sim_.axis_error() | kAxisErrorWatchdogTimerExpired);
-    char what[96];
-    std::snprintf(what, sizeof(what), " timeout_s=%g", options_.watchdog_timeout_s);
-    log->Add(t_ns, "watchdog_expired " + Name() + what);
+    log->Add(t_ns, "watchdog_expired",
+             With(Name(), {{"timeout_s", Number(options_.watchdog_timeout_s)}}));
   }
   LogChanges(t_ns, log);
   sim_.Advance(t_ns, &pending_);
@@ -73,7 +83,7 @@ void WheelAxis::Emit(double wheel_radps, double dt_s, std::vector<can::CanFrame>
 void WheelAxis::SetSilent(bool silent, int64_t t_ns, EventLog* log) {
   silent_ = silent;
   sim_.SetSilent(silent);
-  log->Add(t_ns, std::string(silent ? "controller_silent " : "controller_back ") + Name());
+  log->Add(t_ns, silent ? "controller_silent" : "controller_back", Name());
 }
 
 void WheelAxis::SetAxisError(uint32_t axis_error, int64_t t_ns, EventLog* log) {
@@ -88,11 +98,12 @@ void WheelAxis::LogChanges(int64_t t_ns, EventLog* log) {
   }
   if (sim_.axis_error() != logged_error_) {
     logged_error_ = sim_.axis_error();
-    log->Add(t_ns, "axis_error " + Name() + " axis_error=" + Hex(logged_error_));
+    log->Add(t_ns, "axis_error", With(Name(), {{"axis_error", Hex(logged_error_)}}));
   }
   if (sim_.axis_state() != logged_state_) {
-    log->Add(t_ns, "axis_state " + Name() + " state=" + od::ToString(sim_.axis_state()) +
-                       " previous=" + od::ToString(logged_state_));
+    log->Add(t_ns, "axis_state",
+             With(Name(), {{"state", od::ToString(sim_.axis_state())},
+                           {"previous", od::ToString(logged_state_)}}));
     logged_state_ = sim_.axis_state();
   }
 }

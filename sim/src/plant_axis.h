@@ -8,14 +8,16 @@
 #include <vector>
 
 #include "haul/sim/odrive_axis_sim.h"
+#include "haul/sim/events_log.h"
 #include "haul/sim/plant_scenario.h"
 
 namespace haul::sim {
 
-// Log lines "<t_s> <kind> key=value ...", collected in order.
+// The events log's entries (haul/sim/events_log.h), collected in order.
 struct EventLog {
-  std::vector<std::string> lines;
-  void Add(int64_t t_ns, const std::string& what);
+  using Fields = std::vector<std::pair<std::string, std::string>>;
+  std::vector<SimEvent> events;
+  void Add(int64_t t_ns, const std::string& kind, Fields fields);
 };
 
 struct WheelAxisOptions {
@@ -45,7 +47,8 @@ class WheelAxis {
   void SetAxisError(uint32_t axis_error, int64_t t_ns, EventLog* log);
 
   const can::odrive::AxisSim& sim() const { return sim_; }
-  std::string Name() const;  // "robot=1 side=left node=1"
+  // robot, side and node: the fields that name this axis in the events log.
+  EventLog::Fields Name() const;  // robot, side, node: what names this axis in the log
 
  private:
   void LogChanges(int64_t t_ns, EventLog* log);

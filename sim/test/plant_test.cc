@@ -74,7 +74,11 @@ class PlantDriver {
     return n;
   }
   bool LogHas(const std::string& text) {
-    for (const std::string& line : plant_.TakeLog()) log_ += line + "\n";
+    for (const SimEvent& e : plant_.TakeLog()) {
+      char t[32];
+      std::snprintf(t, sizeof(t), "%.3f ", e.t_s);
+      log_ += t + e.Text() + "\n";
+    }
     return log_.find(text) != std::string::npos;
   }
 

@@ -59,6 +59,7 @@ tail -1 "$work/truth.csv" | awk -F, '{ d = sqrt(($2 - 3)^2 + $3^2);
   printf "sim_mission_test: payload ends at (%.4f, %.4f), %.4f m from the goal, t %.1f s\n", $2, $3, d, $1
   exit !(d < 0.05) }' || fail "the payload did not end at the goal"
 if [[ $scenario == exp3_disturbance ]]; then
-  grep -q "event push dx_m=0 dy_m=0.4" "$work/events.txt" || fail "no push in the events log"
+  grep -qF '"kind": "event", "type": "push", "dx_m": 0, "dy_m": 0.4' "$work/events.txt" ||
+    fail "no push in the events log"
 fi
 echo "sim_mission_test: PASSED ($scenario)"

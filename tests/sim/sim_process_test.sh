@@ -144,14 +144,18 @@ awk -F, -v x1="$x1" -v y1="$y1" -v x2="$x2" -v l1="$l1" '
   }' "$work/truth.csv" || fail "the truth CSV does not show robot 1 driven by Set_Input_Vel and stopped"
 
 # --- 4. the controllers' watchdog, the scheduled error and the dropout ----------------------
-for pattern in "axis_state robot=1 side=left node=1 state=closed_loop_control previous=idle" \
-               "watchdog_expired robot=1 side=left node=1 timeout_s=0.5" \
-               "watchdog_expired robot=1 side=right node=2 timeout_s=0.5" \
-               "axis_error robot=2 side=left node=3 axis_error=0x00000100" \
-               "event mocap_dropout duration_s=0.5" "event_end mocap_dropout"; do
-  grep -q "$pattern" "$work/events.log" || fail "events log lacks '$pattern'"
+# The events log is JSON lines (sim/include/haul/sim/events_log.h).
+for pattern in '"kind": "axis_state", "robot": 1, "side": "left", "node": 1, "state": "closed_loop_control", "previous": "idle"' \
+               '"kind": "watchdog_expired", "robot": 1, "side": "left", "node": 1, "timeout_s": 0.5' \
+               '"kind": "watchdog_expired", "robot": 1, "side": "right", "node": 2, "timeout_s": 0.5' \
+               '"kind": "axis_error", "robot": 2, "side": "left", "node": 3, "axis_error": "0x00000100"' \
+               '"kind": "event", "type": "mocap_dropout", "duration_s": 0.5' \
+               '"kind": "event_end", "type": "mocap_dropout"'; do
+  grep -qF "$pattern" "$work/events.log" || fail "events log lacks '$pattern'"
 done
-head -1 "$work/events.log" | grep -Eq "^0\.000 start wall_ns=[0-9]{19}$" ||
+python3 -c 'import json, sys; [json.loads(l) for l in open(sys.argv[1])]' "$work/events.log" ||
+  fail "the events log is not one JSON object per line"
+head -1 "$work/events.log" | grep -Eq '^\{"t_s": 0\.000, "kind": "start", "wall_ns": [0-9]{19}\}$' ||
   fail "the events log does not start with time 0 on the wall clock"
 grep -q "flood 1000," "$work/sim.log" || fail "the flood did not send 1000 frames"
 head -1 "$work/trace.csv" | grep -qx "frame_number,send_wall_ns" || fail "trace header"

@@ -37,6 +37,7 @@
 #include "haul/common/team_config.h"
 #include "haul/natnet/natnet.h"
 #include "haul/planner/formation.h"
+#include "haul/sim/events_log.h"
 #include "haul/sim/odrive_axis_sim.h"
 #include "haul/sim/plant_scenario.h"
 
@@ -96,8 +97,8 @@ class Plant {
   void Advance(int64_t t_ns, PlantOutput* out);
 
   PlantTruth Truth() const;
-  // Events-log lines since the last call: "<t_s> <kind> key=value ...".
-  std::vector<std::string> TakeLog();
+  // The events-log entries since the last call (haul/sim/events_log.h).
+  std::vector<SimEvent> TakeLog();
   PlantCounters counters() const;
   // Closest approach of the payload centroid and of each robot to each obstacle's edge.
   std::string ObstacleReport() const;
