@@ -61,7 +61,7 @@ target_include_directories(bench_launch_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 
 # haul-drill: failure-injection drills (tests/drills) run through haul-launch's run.
 add_library(haul_drill
-  src/drill_spec.cc
+  src/drill_spec.cc src/drill_files.cc
   src/drill_measure.cc
   src/drill_judge.cc
   src/drill_watch.cc

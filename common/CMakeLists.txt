@@ -8,6 +8,7 @@ add_library(haul_common
   src/handshake_watch.cc
   src/dds_security.cc
   src/team_config.cc
+  src/team_schema.cc
   src/diff_drive.cc
   src/flags.cc
   src/process.cc

@@ -22,7 +22,7 @@ set(agent_sources
   ${src}/robot_agent/src/diff_drive.cc ${src}/robot_agent/can/src/odrive_can_simple.cc
   ${src}/robot_agent/can/src/can_frame.cc ${src}/idl/src/messages.cc
   ${src}/common/src/se2.cc ${src}/common/src/clock.cc ${src}/common/src/bounds.cc
-  ${src}/common/src/team_config.cc ${src}/common/src/yaml_config.cc
+  ${src}/common/src/team_config.cc ${src}/common/src/team_schema.cc ${src}/common/src/yaml_config.cc
   ${src}/common/src/dds_security.cc ${src}/common/src/diff_drive.cc)
 set(agent_fuzzer ${CMAKE_CURRENT_BINARY_DIR}/haul-agent-fuzzer)
 add_custom_command(OUTPUT ${agent_fuzzer}
@@ -37,7 +37,8 @@ add_custom_target(haul_agent_fuzzer ALL DEPENDS ${agent_fuzzer})
 # version names, ...) comes from haul's own static libraries of this build.
 set(yaml_sources
   ${CMAKE_CURRENT_SOURCE_DIR}/yaml_fuzz.cc
-  ${src}/common/src/bounds.cc ${src}/common/src/team_config.cc ${src}/common/src/yaml_config.cc
+  ${src}/common/src/bounds.cc ${src}/common/src/team_config.cc ${src}/common/src/team_schema.cc
+  ${src}/common/src/yaml_config.cc
   ${src}/sim/src/scenario.cc ${src}/sim/src/plant_scenario.cc ${src}/bench/src/drill_spec.cc)
 set(yaml_libs haul_sim haul_planner haul_mocap_bridge haul_natnet haul_can haul_idl haul_common)
 set(yaml_lib_files)
