@@ -51,7 +51,8 @@ if(HAUL_BUILD_TESTS)
   add_test(NAME config_keys_doc_test
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/keys_test.sh
             $<TARGET_FILE:haul_config_keys> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(config_keys_doc_test PROPERTIES TIMEOUT 60 LABELS "unit;docs")
+  # Not "unit": its program is not a unit-test target (the asan preset builds only those).
+  set_tests_properties(config_keys_doc_test PROPERTIES TIMEOUT 60 LABELS "docs")
 endif()
 
 # Each module's cross-process tests live in a folder of their own.

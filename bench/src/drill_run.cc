@@ -14,6 +14,7 @@
 #include "drill_measure.h"
 #include "drill_watch.h"
 #include "flags.h"
+#include "launch_options.h"
 #include "haul/bench/drill.h"
 #include "haul/common/process.h"
 #include "haul/common/yaml_config.h"
@@ -27,15 +28,8 @@ namespace haul::bench {
 namespace {
 
 using internal::BusRecorder;
+using internal::ExeDir;
 using internal::Observer;
-
-std::string ExeDir() {
-  char buffer[4096];
-  const ssize_t n = readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
-  if (n <= 0) return ".";
-  std::string path(buffer, static_cast<size_t>(n));
-  return path.substr(0, path.find_last_of('/'));
-}
 
 struct Cli {
   std::vector<std::string> drills;  // files

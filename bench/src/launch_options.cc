@@ -15,13 +15,6 @@ namespace haul::bench {
 namespace internal {
 namespace {
 
-std::string ExeDir() {
-  char buffer[4096];
-  const ssize_t n = readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
-  if (n <= 0) return ".";
-  std::string path(buffer, static_cast<size_t>(n));
-  return path.substr(0, path.find_last_of('/'));
-}
 
 bool Executable(const std::string& path) { return access(path.c_str(), X_OK) == 0; }
 
@@ -39,6 +32,14 @@ std::string CheckDirectory(const std::string& dir) {
 constexpr Bound kLaunchTimeoutS{1e-6, 86400.0, "s"};
 
 }  // namespace
+
+std::string ExeDir() {
+  char buffer[4096];
+  const ssize_t n = readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
+  if (n <= 0) return ".";
+  std::string path(buffer, static_cast<size_t>(n));
+  return path.substr(0, path.find_last_of('/'));
+}
 
 std::string FindBinary(const Options& o, const std::string& name, const std::string& module) {
   if (!o.bin_dir.empty()) {

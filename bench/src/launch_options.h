@@ -33,4 +33,8 @@ std::string ChooseBus(const std::string& requested);
 // mkdir -p; throws std::runtime_error when `dir` is not a directory afterwards.
 void MakeDirs(const std::string& dir);
 
+// The folder this executable is in (/proc/self/exe), "." when it cannot be read: where the
+// other haul binaries of a build tree are.
+std::string ExeDir();
+
 }  // namespace haul::bench::internal
