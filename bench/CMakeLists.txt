@@ -3,7 +3,6 @@
 
 # haul::bench: metrics reports, the JSON writer and the haul-bench command line.
 add_library(haul_bench
-  src/json_writer.cc
   src/report.cc
   src/cli.cc
   src/compare.cc

@@ -14,6 +14,7 @@ add_library(haul_common
   src/process.cc
   src/stats.cc
   src/schema.cc
+  src/json_writer.cc
 )
 add_library(haul::common ALIAS haul_common)
 target_include_directories(haul_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -33,6 +34,9 @@ haul_add_test(common_yaml_config_test SOURCES test/yaml_config_test.cc LIBS haul
 haul_add_test(common_team_config_test SOURCES test/team_config_test.cc LIBS haul::common)
 target_compile_definitions(common_team_config_test PRIVATE HAUL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 haul_add_test(common_diff_drive_test SOURCES test/diff_drive_test.cc LIBS haul::common)
+haul_add_test(common_dds_profiles_test SOURCES test/dds_profiles_test.cc LIBS haul::common)
+target_compile_definitions(common_dds_profiles_test PRIVATE
+  HAUL_DDS_PROFILES_FILE="${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml")
 haul_add_test(common_dds_security_test SOURCES test/dds_security_test.cc LIBS haul::common
   LABELS dds TIMEOUT 60)
 if(TARGET common_dds_security_test)

@@ -9,7 +9,7 @@
 #include "haul/common/bounds.h"
 #include "haul/common/yaml_config.h"
 #include "haul/planner/methods.h"
-#include "json_writer.h"
+#include "haul/common/json_writer.h"
 #include "report.h"
 #include "svg_plot.h"
 

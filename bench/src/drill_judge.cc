@@ -5,7 +5,7 @@
 
 #include "drill_measure.h"
 #include "haul/bench/drill.h"
-#include "json_writer.h"
+#include "haul/common/json_writer.h"
 
 namespace haul::bench {
 namespace {

@@ -317,9 +317,15 @@ int DrillMain(const std::vector<std::string>& args, std::ostream& out, std::ostr
       return kExitOk;
     }
     if (cli.out_dir.empty()) cli.out_dir = "/tmp/haul-drill-" + std::to_string(getpid());
-    for (size_t k = 0; k < specs.size(); ++k) {
+    const StopSignal& stop = StopSignal::Install();
+    for (size_t k = 0; k < specs.size() && !stop.Requested(); ++k) {
       reports.push_back(RunListed(cli, specs, k, out, err));
       if (!reports.back().verdict.passed) status = kExitRuntime;
+    }
+    if (stop.Requested()) {  // a signal ends the drill running now and the ones after it
+      err << "haul-drill: stopped by a signal after " << reports.size() << " of " << specs.size()
+          << " drills\n";
+      status = kExitRuntime;
     }
   } catch (const UsageError& e) {
     err << "haul-drill: " << e.what() << "\n(see haul-drill --help)\n";

@@ -142,15 +142,6 @@ std::string CheckProcess(const std::string& p) {
              : "haul-planner, haul-mocap-bridge or haul-agent-<id>";
 }
 
-template <class T>
-typename Schema<T>::Reader CheckedText(std::string T::*m, std::string (*check)(const std::string&)) {
-  return [m, check](const YamlNode& n, T* t) {
-    const std::string what = check(n.AsString());
-    if (!what.empty()) n.Fail("expected " + what + ", got " + n.Describe());
-    t->*m = n.AsString();
-  };
-}
-
 Schema<DrillProcessAction> ProcessSchema() {
   using P = DrillProcessAction;
   Schema<P> s;

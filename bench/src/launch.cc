@@ -39,8 +39,6 @@ using internal::SummaryTable;
 using internal::Timeline;
 using SteadyClock = std::chrono::steady_clock;
 
-volatile std::sig_atomic_t g_stop_requested = 0;
-void OnStopSignal(int) { g_stop_requested = 1; }
 
 // What haul-planner's PlanStatus said, from the DDS callback's thread.
 struct PlanLog {
@@ -157,7 +155,8 @@ bool MissionOver(const ProcessGroup& procs, const Schedule& schedule) {
 void WaitForMission(const Options& o, ProcessGroup* procs, PlanLog* plan, Schedule* schedule,
                     Timeline* timeline, SteadyClock::time_point start, std::ostream& err) {
   auto last_progress = start;
-  while (!g_stop_requested) {
+  const StopSignal& stop = StopSignal::Install();
+  while (!stop.Requested()) {
     const double elapsed = std::chrono::duration<double>(SteadyClock::now() - start).count();
     schedule->PlayDue(elapsed, procs, timeline, err);
     NoteEnded(procs, timeline, err);
@@ -244,8 +243,7 @@ TeamRunResult RunTeam(const TeamRun& o, std::ostream& err) {
   r.bus = ChooseBus(o.bus);
   err << "haul-launch: " << team.robots.size() << " robots on " << r.bus << ", logs in " << logs
       << "\n";
-  std::signal(SIGINT, OnStopSignal);
-  std::signal(SIGTERM, OnStopSignal);
+  StopSignal::Install();  // SIGINT/SIGTERM end the mission early; the team is stopped as usual
   PlanLog plan;
   dds::Participant participant(ParticipantOptionsFor(team, dds::kMonitorRole, "haul-launch"));
   msg::Subscriber<msg::PlanStatus> plan_sub(

@@ -4,9 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "haul/common/stats.h"
 #include "haul/sim/metrics.h"
-#include "json_writer.h"
+#include "haul/common/json_writer.h"
 #include "map_svg.h"
 
 namespace haul::bench::internal {
@@ -15,7 +14,7 @@ namespace {
 void WriteStats(JsonWriter* w, const char* key, const std::vector<double>& v) {
   const sim::TimeStats t = sim::Summarize(v);
   w->Key(key).BeginObject().Key("median").Number(v.empty() ? NAN : t.median_ms);
-  w->Key("p90").Number(v.empty() ? NAN : t.p90_ms).Key("p99").Number(Quantile(v, 0.99));
+  w->Key("p90").Number(v.empty() ? NAN : t.p90_ms).Key("p99").Number(v.empty() ? NAN : t.p99_ms);
   w->Key("max").Number(v.empty() ? NAN : t.max_ms).Key("total").Number(t.total_ms).EndObject();
 }
 
@@ -85,6 +84,8 @@ std::string PathsSvg(const TeamConfig& team, const RunOutcome& r) {
 std::string SummaryTable(const RunOutcome& r) {
   const RunMetrics& m = r.metrics;
   char b[2048];
+  // The same estimators as metrics.json (sim::Summarize).
+  const sim::TimeStats solve = sim::Summarize(r.solve_ms), e2e = sim::Summarize(r.e2e_ms);
   std::snprintf(b, sizeof(b),
                 "run %s on %s\n"
                 "  reached goal                %s\n"
@@ -101,8 +102,8 @@ std::string SummaryTable(const RunOutcome& r) {
                 r.scenario.c_str(), r.bus.c_str(), m.reached_goal ? "yes" : "no",
                 m.distance_to_goal_m, m.avg_deviation_m, m.max_inter_robot_error_m, m.path_length_m,
                 m.min_clearance_m, m.collision_free ? "yes" : "no", m.duration_s,
-                Quantile(r.solve_ms, 0.5), Quantile(r.solve_ms, 0.99), r.solve_ms.size(),
-                Quantile(r.e2e_ms, 0.5), Quantile(r.e2e_ms, 0.99), r.e2e_ms.size(), r.planner_exit);
+                solve.median_ms, solve.p99_ms, r.solve_ms.size(), e2e.median_ms, e2e.p99_ms,
+                r.e2e_ms.size(), r.planner_exit);
   std::string t = b;
   for (const Child& c : r.processes) {
     t += "  process " + c.name + ": " + c.Describe() + (c.Crashed() ? "  CRASHED" : "") + "\n";

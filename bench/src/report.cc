@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "json_writer.h"
+#include "haul/common/json_writer.h"
 
 namespace haul::bench {
 namespace {

@@ -3,10 +3,11 @@
 // valid-looking twist that expired a second ago; through haul's own Publisher on the default
 // command topic (the code that names the topic is the Publisher's: one place to adapt).
 //
-//   haul-drill-rogue --config TEAM.yaml --robot ID [--rate-hz 30] [--duration-s 5]
+//   haul-drill-rogue --config TEAM.yaml --robot ID [--rate-hz 30] [--duration-s 5] [--report FILE]
 //
-// Waits (up to 3 s) until every agent's command reader has matched, so what it counts as sent
-// could reach them; prints "haul-drill-rogue: sent N NaN, M out-of-range, K expired ..." at exit.
+// Waits (up to 3 s) until a command reader of the robot's topic has matched, so what it counts as
+// sent could reach an agent; prints "haul-drill-rogue: sent N NaN, M out-of-range, K expired ..."
+// at exit, and writes the same counts as JSON to --report FILE (what haul-drill reads).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include "haul/common/bounds.h"
 #include "haul/common/clock.h"
 #include "haul/common/flags.h"
+#include "haul/common/json_writer.h"
 #include "haul/common/process.h"
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
@@ -34,7 +36,7 @@ struct RogueArgs {
 };
 
 haul::Flags RogueFlags(RogueArgs* a) {
-  haul::Flags flags("haul-drill-rogue", "--config TEAM.yaml --robot ID [--rate-hz HZ] [--duration-s S]");
+  haul::Flags flags("haul-drill-rogue", "--config TEAM.yaml --robot ID [--rate-hz HZ] [--duration-s S] [--report FILE]");
   flags.Text("--config", "FILE", &a->config, "team file").Require()
       .Integer("--robot", "ID", &a->robot_id, haul::bounds::kRobotId, "the robot to send to").Require()
       .Number("--rate-hz", "HZ", &a->rate_hz, haul::bounds::kCommandRateHz,
@@ -92,9 +94,12 @@ void SendRogue(const RogueArgs& a, const haul::RobotConfig& robot,
 void WriteReport(const RogueArgs& a, const uint64_t sent[3]) {
   std::FILE* f = std::fopen(a.report.c_str(), "w");
   if (f == nullptr) throw std::runtime_error("--report: cannot write '" + a.report + "'");
-  std::fprintf(f, "{\"robot\": %d, \"nan\": %llu, \"out_of_range\": %llu, \"expired\": %llu}\n",
-               a.robot_id, static_cast<unsigned long long>(sent[0]),
-               static_cast<unsigned long long>(sent[1]), static_cast<unsigned long long>(sent[2]));
+  haul::JsonWriter w;
+  w.BeginObject().Key("robot").Integer(a.robot_id);
+  w.Key("nan").Integer(static_cast<long long>(sent[0]));
+  w.Key("out_of_range").Integer(static_cast<long long>(sent[1]));
+  w.Key("expired").Integer(static_cast<long long>(sent[2])).EndObject();
+  std::fprintf(f, "%s\n", w.str().c_str());
   if (std::fclose(f) != 0) throw std::runtime_error("--report: cannot write '" + a.report + "'");
 }
 

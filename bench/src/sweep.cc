@@ -12,7 +12,7 @@
 #include "haul/sim/metrics.h"
 #include "haul/sim/mission.h"
 #include "haul/sim/scenario.h"
-#include "json_writer.h"
+#include "haul/common/json_writer.h"
 
 namespace haul::bench {
 namespace {

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <string>
 
-#include "json_writer.h"
+#include "haul/common/json_writer.h"
 
 namespace haul::bench {
 namespace {

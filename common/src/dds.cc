@@ -13,7 +13,8 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastrtps/attributes/PublisherAttributes.h>
-#include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <fastrtps/xmlparser/XMLParser.h>
+#include <fastrtps/xmlparser/XMLTree.h>
 
 #include <algorithm>
 #include <chrono>
@@ -602,19 +603,39 @@ int RawReader::MatchedWriters() const { return impl_->MatchedWriters(); }
 std::string RawReader::QosSummary() const { return impl_->QosSummary(); }
 uint64_t RawReader::CallbackErrors() const { return impl_->callback_errors(); }
 
+namespace {
+
+namespace xml = eprosima::fastrtps::xmlparser;
+
+// The data_writer (publisher) node named `profile` under `node`, or null.
+xml::node_publisher_t* FindWriterProfile(xml::BaseNode* node, const std::string& profile) {
+  const xml::NodeType type = node->getType();
+  if (type == xml::NodeType::PUBLISHER || type == xml::NodeType::DATA_WRITER) {
+    auto* writer = static_cast<xml::node_publisher_t*>(node);
+    const auto& attributes = writer->getAttributes();
+    const auto name = attributes.find("profile_name");
+    return name != attributes.end() && name->second == profile ? writer : nullptr;
+  }
+  for (const auto& child : node->getChildren()) {
+    if (auto* found = FindWriterProfile(child.get(), profile)) return found;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
 std::optional<double> WriterLivelinessLeaseS(const std::string& profiles_file,
                                              const std::string& writer_profile) {
-  namespace xml = eprosima::fastrtps::xmlparser;
+  // Parsed on its own: Fast DDS's profile table keeps the first file's profile of a name for
+  // the whole process, and this must read the file it is given.
   if (!std::ifstream(profiles_file)) throw DdsError(profiles_file + ": cannot open DDS profiles file");
-  if (xml::XMLProfileManager::loadXMLFile(profiles_file) != xml::XMLP_ret::XML_OK) {
+  xml::up_base_node_t root;
+  if (xml::XMLParser::loadXML(profiles_file, root) != xml::XMLP_ret::XML_OK || !root) {
     throw DdsError(profiles_file + ": Fast DDS rejected this XML profiles file");
   }
-  eprosima::fastrtps::PublisherAttributes attributes;
-  if (xml::XMLProfileManager::fillPublisherAttributes(writer_profile, attributes, false) !=
-      xml::XMLP_ret::XML_OK) {
-    return std::nullopt;
-  }
-  const eprosima::fastrtps::Duration_t& lease = attributes.qos.m_liveliness.lease_duration;
+  const xml::node_publisher_t* writer = FindWriterProfile(root.get(), writer_profile);
+  if (writer == nullptr || writer->get() == nullptr) return std::nullopt;
+  const eprosima::fastrtps::Duration_t& lease = writer->get()->qos.m_liveliness.lease_duration;
   if (lease == eprosima::fastrtps::c_TimeInfinite) return std::nullopt;
   return static_cast<double>(lease.seconds) + static_cast<double>(lease.nanosec) * 1e-9;
 }

@@ -1,5 +1,6 @@
 #include "haul/common/process.h"
 
+#include <atomic>
 #include <cstdio>
 #include <exception>
 #include <vector>
@@ -10,7 +11,10 @@ namespace haul {
 namespace {
 
 // The one piece of process-wide state: a signal handler can reach nothing else.
-volatile std::sig_atomic_t g_received_signal = 0;
+// A lock-free atomic: the handler may run on any thread (DDS's, CAN readers) while the main
+// loop reads it.
+std::atomic<int> g_received_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free, "a signal handler may only use lock-free atomics");
 void OnStopSignal(int signal) { g_received_signal = signal; }
 
 int Exit(const std::string& program, const Outcome& outcome) {
@@ -29,7 +33,7 @@ const StopSignal& StopSignal::Install() {
   return stop;
 }
 
-int StopSignal::Received() const { return g_received_signal; }
+int StopSignal::Received() const { return g_received_signal.load(); }
 
 int RunBody(const std::string& program, const std::function<Outcome(const StopSignal&)>& body) {
   try {

@@ -2,9 +2,6 @@
 
 #include <fstream>
 #include <map>
-#include <regex>
-#include <set>
-#include <sstream>
 
 #include "haul/common/bounds.h"
 #include "haul/common/dds_security.h"

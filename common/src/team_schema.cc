@@ -18,16 +18,6 @@ constexpr Bound kPlannerSteps{1, 100000, "steps"};
 template <class T>
 using Member = std::string T::*;
 
-// A text member whose value `check` accepts ("" when good, else what was expected).
-template <class T>
-typename Schema<T>::Reader CheckedText(Member<T> m, std::string (*check)(const std::string&)) {
-  return [m, check](const YamlNode& n, T* t) {
-    const std::string what = check(n.AsString());
-    if (!what.empty()) n.Fail("expected " + what + ", got " + n.Describe());
-    t->*m = n.AsString();
-  };
-}
-
 std::string CheckCanBus(const std::string& v) {
   return CanonicalCanBus(v).empty() ? "a CAN bus IFACE, socketcan:IFACE or unixbus:NAME" : "";
 }
@@ -76,8 +66,6 @@ Schema<AgentSettings> AgentSchema() {
   return s;
 }
 
-// A ROS 2 name of one or more tokens ("tb3_1", "lab/tb3_1"), as rcl accepts inside a topic
-// name: letters, digits and '_', tokens separated by single '/', no token starting with a digit.
 }  // namespace
 
 bool IsRosName(const std::string& text) {

@@ -228,6 +228,11 @@ bool YamlNode::AsBool() const {
   return value;
 }
 
+std::string YamlNode::Scalar() const {
+  if (!IsScalar()) Fail("expected a number or a text, got " + Describe());
+  return node_->Scalar();
+}
+
 std::string YamlNode::AsString() const {
   if (!IsScalar() || node_->Scalar().empty())
     Fail("expected a non-empty string, got " + Describe());

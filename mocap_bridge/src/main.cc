@@ -54,17 +54,6 @@ struct Args {
   long max_frames = 0;
 };
 
-// A whole number within `bound` into `*out`.
-template <typename Value, typename Out>
-haul::Flags::Reader WholeInto(Out* out, const haul::Bound& bound) {
-  return [out, bound](const std::string& v) {
-    long long whole = 0;
-    std::string error;
-    if (haul::ParseWhole(v, bound, &whole, &error)) *out = static_cast<Value>(whole);
-    return error;
-  };
-}
-
 // A text into `*out` when `check` finds nothing wrong with it (it returns what is wrong).
 haul::Flags::Reader CheckedText(std::string* out, std::string (*check)(const std::string&)) {
   return [out, check](const std::string& v) {
@@ -107,11 +96,11 @@ haul::Flags MakeFlags(Args* a) {
               "without SERVERINFO (overrides mocap.natnet_version)")
       .Custom("--up-axis", "y|z", CheckedText(&a->up_axis, CheckUpAxis),
               "the axis Motive streams as up (overrides mocap.up_axis)")
-      .Custom("--command-port", "P", WholeInto<uint32_t>(&a->command_port, haul::bounds::kUdpPort),
+      .Integer("--command-port", "P", &a->command_port, haul::bounds::kUdpPort,
               "Motive's command port (overrides mocap.command_port)")
-      .Custom("--data-port", "P", WholeInto<uint32_t>(&a->data_port, haul::bounds::kUdpPort),
+      .Integer("--data-port", "P", &a->data_port, haul::bounds::kUdpPort,
               "Motive's data port (overrides mocap.data_port)")
-      .Custom("--max-frames", "N", WholeInto<long>(&a->max_frames, kMaxFrames),
+      .Integer("--max-frames", "N", &a->max_frames, kMaxFrames,
               "stop after N frames (0: no limit)")
       .Footer(
           "exit: 0 done (a replay ended, or SIGINT/SIGTERM), 1 runtime failure (socket, file,\n"

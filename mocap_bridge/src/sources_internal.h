@@ -13,7 +13,7 @@ std::unique_ptr<FrameSource> MakeNatNetSource(const SourceSpec& spec, const Sour
 std::unique_ptr<FrameSource> MakePcapSource(const std::string& file, const SourceOptions& o);
 std::unique_ptr<FrameSource> MakeCsvSource(const std::string& file, const SourceOptions& o);
 
-// "frames 120, dropped 2 (truncated 1, count_overrun 1)".
+// A NatNet session's frames and its decoder's refusals, by reason.
 SourceCounters SessionCounters(const NatNetSession& session);
 
 // Monotonic nanoseconds (std::chrono::steady_clock).

@@ -26,6 +26,7 @@
 #include "haul/common/bounds.h"
 #include "haul/common/clock.h"
 #include "haul/common/flags.h"
+#include "haul/common/json_writer.h"
 #include "haul/common/process.h"
 #include "haul/common/stats.h"
 #include "haul/common/team_config.h"
@@ -76,39 +77,34 @@ struct LoopStats {
   double cpu_s = 0.0;
 
   void Print(int solves) const {
+    // 0 for a figure with no samples (no solve yet), as people read the line.
+    auto q = [](const std::vector<double>& v, double f) { return v.empty() ? 0.0 : haul::Quantile(v, f); };
     std::fprintf(stderr,
                  "haul-planner: summary: %zu ticks in %.1f s, tick median %.3f ms p99 %.3f ms "
                  "max %.3f ms, %d solves, solve median %.3f ms p99 %.3f ms, %d overruns, CPU "
                  "%.1f %% of one core\n",
-                 tick_ms.size(), wall_s, haul::Quantile(tick_ms, 0.5), haul::Quantile(tick_ms, 0.99),
-                 haul::Quantile(tick_ms, 1.0), solves, haul::Quantile(solve_ms, 0.5),
-                 haul::Quantile(solve_ms, 0.99), overruns, wall_s > 0 ? 100.0 * cpu_s / wall_s : 0.0);
+                 tick_ms.size(), wall_s, q(tick_ms, 0.5), q(tick_ms, 0.99), q(tick_ms, 1.0), solves,
+                 q(solve_ms, 0.5), q(solve_ms, 0.99), overruns,
+                 wall_s > 0 ? 100.0 * cpu_s / wall_s : 0.0);
   }
 };
 
-// A figure as JSON: null when it was not measured.
-std::string JsonNumber(double v) {
-  if (!std::isfinite(v)) return "null";
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.6g", v);
-  return text;
-}
-
 // The summary line's figures as data, for tools (bench/e2e/latency.sh): they must not parse it.
+// A figure with no samples is null.
 void WriteSummaryJson(const std::string& path, const LoopStats& s, int solves, int exit_code) {
   using haul::Quantile;
-  const std::string json =
-      "{\"ticks\": " + std::to_string(s.tick_ms.size()) + ", \"wall_s\": " + JsonNumber(s.wall_s) +
-      ", \"tick_ms\": {\"median\": " + JsonNumber(Quantile(s.tick_ms, 0.5)) +
-      ", \"p99\": " + JsonNumber(Quantile(s.tick_ms, 0.99)) +
-      ", \"max\": " + JsonNumber(Quantile(s.tick_ms, 1.0)) + "}, \"solves\": " +
-      std::to_string(solves) + ", \"solve_ms\": {\"median\": " +
-      JsonNumber(Quantile(s.solve_ms, 0.5)) + ", \"p99\": " + JsonNumber(Quantile(s.solve_ms, 0.99)) +
-      "}, \"overruns\": " + std::to_string(s.overruns) + ", \"cpu_percent_of_one_core\": " +
-      JsonNumber(s.wall_s > 0 ? 100.0 * s.cpu_s / s.wall_s : NAN) +
-      ", \"exit\": " + std::to_string(exit_code) + "}\n";
+  haul::JsonWriter w;
+  w.BeginObject().Key("ticks").Integer(static_cast<long long>(s.tick_ms.size()));
+  w.Key("wall_s").Number(s.wall_s).Key("tick_ms").BeginObject();
+  w.Key("median").Number(Quantile(s.tick_ms, 0.5)).Key("p99").Number(Quantile(s.tick_ms, 0.99));
+  w.Key("max").Number(Quantile(s.tick_ms, 1.0)).EndObject().Key("solves").Integer(solves);
+  w.Key("solve_ms").BeginObject().Key("median").Number(Quantile(s.solve_ms, 0.5));
+  w.Key("p99").Number(Quantile(s.solve_ms, 0.99)).EndObject();
+  w.Key("overruns").Integer(s.overruns).Key("cpu_percent_of_one_core");
+  w.Number(s.wall_s > 0 ? 100.0 * s.cpu_s / s.wall_s : NAN).Key("exit").Integer(exit_code);
+  w.EndObject();
   std::FILE* f = std::fopen(path.c_str(), "w");
-  const bool written = f != nullptr && std::fputs(json.c_str(), f) >= 0;
+  const bool written = f != nullptr && std::fprintf(f, "%s\n", w.str().c_str()) >= 0;
   if (f == nullptr || std::fclose(f) != 0 || !written) {
     std::fprintf(stderr, "haul-planner: --summary-json: cannot write '%s'\n", path.c_str());
   }

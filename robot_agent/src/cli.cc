@@ -25,15 +25,6 @@ std::string ReadTwist(const std::string& value, CliOptions* o) {
   return "";
 }
 
-std::string ReadRobotId(const std::string& value, CliOptions* o) {
-  long long id = 0;
-  std::string error;
-  if (haul::ParseWhole(value, haul::bounds::kRobotId, &id, &error)) {
-    o->robot_id = static_cast<uint32_t>(id);
-  }
-  return error;
-}
-
 }  // namespace
 
 haul::Flags MakeCliFlags(CliOptions* o) {
@@ -48,9 +39,8 @@ haul::Flags MakeCliFlags(CliOptions* o) {
                     "RobotStatus (see robot_agent/README.md).");
   flags.Text("--config", "FILE", &o->config_file, "team file (deploy/config/team.yaml)")
       .Require()
-      .Custom(
-          "--robot", "ID", [o](const std::string& v) { return ReadRobotId(v, o); },
-          "this robot's id in the team file")
+      .Integer("--robot", "ID", &o->robot_id, haul::bounds::kRobotId,
+               "this robot's id in the team file")
       .Require()
       .Text("--can", "BUS", &o->can_bus,
             "CAN bus instead of the robot's can.interface: IFACE or socketcan:IFACE\n"

@@ -6,31 +6,15 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "haul/common/json_writer.h"
 #include "haul/common/yaml_config.h"
 
 namespace haul::sim {
 namespace {
 
 bool IsNumber(const std::string& text) {
-  static const std::regex kNumber("-?[0-9]+(\\.[0-9]+)?([eE][-+]?[0-9]+)?");
+  static const std::regex kNumber("-?(0|[1-9][0-9]*)(\\.[0-9]+)?([eE][-+]?[0-9]+)?");  // JSON's
   return std::regex_match(text, kNumber);
-}
-
-std::string JsonString(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char code[8];
-      std::snprintf(code, sizeof(code), "\\u%04x", c);
-      out += code;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
 }
 
 SimEvent ParseLine(const std::string& line, const std::string& where) {
@@ -40,11 +24,18 @@ SimEvent ParseLine(const std::string& line, const std::string& where) {
   e.kind = n.String("kind");
   for (const std::string& key : n.Keys()) {
     if (key == "t_s" || key == "kind") continue;
-    const YamlNode v = n.Child(key);
-    if (!v.IsScalar()) v.Fail("expected a number or a string, got " + v.Describe());
-    e.fields.emplace_back(key, v.Describe());
+    e.fields.emplace_back(key, n.Child(key).Scalar());
   }
   return e;
+}
+
+// The start line's wall_ns, checked.
+int64_t StartWallNs(const SimEvent& start, const std::string& where) {
+  const std::string wall = start.Field("wall_ns");
+  if (wall.empty() || wall.size() > 19 || wall.find_first_not_of("0123456789") != std::string::npos) {
+    throw std::runtime_error(where + ": the start line has no wall_ns, got '" + wall + "'");
+  }
+  return std::stoll(wall);
 }
 
 }  // namespace
@@ -65,9 +56,9 @@ std::string SimEvent::Text() const {
 std::string EventJsonLine(const SimEvent& event) {
   char t[32];
   std::snprintf(t, sizeof(t), "%.3f", event.t_s);
-  std::string line = std::string("{\"t_s\": ") + t + ", \"kind\": " + JsonString(event.kind);
+  std::string line = std::string("{\"t_s\": ") + t + ", \"kind\": " + JsonQuote(event.kind);
   for (const auto& [k, v] : event.fields) {
-    line += ", " + JsonString(k) + ": " + (IsNumber(v) ? v : JsonString(v));
+    line += ", " + JsonQuote(k) + ": " + (IsNumber(v) ? v : JsonQuote(v));
   }
   return line + "}\n";
 }
@@ -78,7 +69,7 @@ int64_t ReadEventsLogStart(const std::string& path) {
   if (!std::getline(in, line) || in.eof()) return 0;  // no whole first line yet
   const SimEvent e = ParseLine(line, path + ":1");
   if (e.kind != "start") throw std::runtime_error(path + ":1: expected the start line, got " + e.kind);
-  return std::stoll(e.Field("wall_ns"));
+  return StartWallNs(e, path + ":1");
 }
 
 EventsLog ReadEventsLog(const std::string& path) {
@@ -93,12 +84,7 @@ EventsLog ReadEventsLog(const std::string& path) {
     if (lines.eof()) break;  // no newline yet: the writer is still on it
     const SimEvent e = ParseLine(line, path + ":" + std::to_string(number));
     if (e.kind == "start") {
-      const std::string wall = e.Field("wall_ns");
-      if (wall.empty() || wall.find_first_not_of("0123456789") != std::string::npos) {
-        throw std::runtime_error(path + ":" + std::to_string(number) +
-                                 ": the start line has no wall_ns, got '" + wall + "'");
-      }
-      log.start_wall_ns = std::stoll(wall);
+      log.start_wall_ns = StartWallNs(e, path + ":" + std::to_string(number));
       continue;
     }
     log.events.push_back(e);

@@ -31,8 +31,12 @@ TimeStats Summarize(std::vector<double> samples_ms) {
   std::sort(samples_ms.begin(), samples_ms.end());
   const size_t n = samples_ms.size();
   t.median_ms = n % 2 == 1 ? samples_ms[n / 2] : 0.5 * (samples_ms[n / 2 - 1] + samples_ms[n / 2]);
-  const size_t rank = static_cast<size_t>(std::ceil(0.9 * static_cast<double>(n)));
-  t.p90_ms = samples_ms[std::max<size_t>(rank, 1) - 1];
+  auto nearest_rank = [&samples_ms, n](double q) {
+    const size_t rank = static_cast<size_t>(std::ceil(q * static_cast<double>(n)));
+    return samples_ms[std::min(n, std::max<size_t>(rank, 1)) - 1];
+  };
+  t.p90_ms = nearest_rank(0.9);
+  t.p99_ms = nearest_rank(0.99);
   t.max_ms = samples_ms.back();
   for (double v : samples_ms) t.total_ms += v;
   return t;

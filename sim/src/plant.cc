@@ -132,7 +132,7 @@ WheelAxis& Plant::Impl::Axis(uint32_t robot_id, WheelSide side) {
     if (team.robots[i].id == robot_id) return axes[2 * i + static_cast<size_t>(side)];
   }
   HAUL_UNREACHABLE("robot " + std::to_string(robot_id) +
-                   " is not in the team: the scenario loader checks the ids against it");
+                   " is not in the team: Plant's constructor checks every event's robot");
 }
 
 void Plant::Impl::ApplyDueEvents() {
@@ -300,10 +300,10 @@ void Plant::Impl::CheckObstacles() {
       if (d < clearance[k].first) clearance[k] = {d, static_cast<double>(now_ns) * 1e-9};
       if ((d < 0.0) != (inside[k] != 0)) {
         inside[k] = d < 0.0;
-        const std::string body =
-            b == 0 ? "payload" : "robot=" + std::to_string(team.robots[b - 1].id);
-        log.Add(now_ns, d < 0.0 ? "obstacle_entered" : "obstacle_left",
-                {{"obstacle", std::to_string(o)}, {"body", body}});
+        EventLog::Fields fields = {{"obstacle", std::to_string(o)},
+                                   {"body", b == 0 ? "payload" : "robot"}};
+        if (b > 0) fields.push_back({"robot", std::to_string(team.robots[b - 1].id)});
+        log.Add(now_ns, d < 0.0 ? "obstacle_entered" : "obstacle_left", fields);
       }
     }
   }
@@ -316,6 +316,16 @@ Plant::Plant(const TeamConfig& team, const PlantScenario& scenario, const PlantO
     throw std::invalid_argument(
         "Plant: scenario has " + std::to_string(scenario.formation_P.size()) +
         " formation offsets for " + std::to_string(team.robots.size()) + " robots");
+  }
+  for (const PlantEvent& e : scenario.events) {
+    const bool named = e.type == PlantEventType::kControllerSilent ||
+                       e.type == PlantEventType::kControllerError ||
+                       e.type == PlantEventType::kRobotRemoved;
+    if (named && team.FindRobot(e.robot_id) == nullptr) {
+      throw std::invalid_argument("Plant: a " + std::string(PlantEventTypeName(e.type)) +
+                                  " event names robot " + std::to_string(e.robot_id) +
+                                  ", which is not in the team");
+    }
   }
   impl_ = std::make_unique<Impl>(team, scenario, options);
 }

@@ -182,9 +182,8 @@ void ReadEvents(const YamlNode& n, const TeamConfig& team, PlantScenario* s) {
   if (n.IsNull()) return;
   for (const YamlNode& e : n.Elements()) {
     e.ExpectMap();
-    PlantEvent type_only;
-    type_only.type = ParseNamed(e.Child("type"), PlantEventTypeFromName);
-    s->events.push_back(EventSchema(type_only.type, team).Read(e));
+    const PlantEventType type = ParseNamed(e.Child("type"), PlantEventTypeFromName);
+    s->events.push_back(EventSchema(type, team).Read(e));
   }
   std::stable_sort(s->events.begin(), s->events.end(),
                    [](const PlantEvent& a, const PlantEvent& b) { return a.time_s < b.time_s; });

@@ -189,10 +189,11 @@ void PlannerFields(Schema<ScenarioFile>* s) {
       .Number("safety_margin_m", [](F& f) -> double& { return f.s.planner.problem.safety_margin_m; },
               bounds::kMarginM, "added to the bubble and to each obstacle's radius")
       .Section("solver", [](F& f) -> planner::SolverOptions& { return f.s.planner.solver; },
-               SolverSchema(), "overrides of the preset's Ceres settings")
+               SolverSchema(), "overrides of the preset's Ceres settings", Need::kOptional,
+               "the preset's")
       .Section("noise", [](F& f) -> planner::NoiseSigmas& { return f.s.planner.problem.noise; },
-               NoiseSchema(),
-               "overrides of the preset's sigmas (standard deviations)")
+               NoiseSchema(), "overrides of the preset's sigmas (standard deviations)",
+               Need::kOptional, "the preset's")
       .Section("sim", [](F& f) -> TeamSimOptions& { return f.s.sim; }, SimSchema(),
                "the kinematic simulation")
       .Section("loop", [](F& f) -> LoopOptions& { return f.s.loop; }, LoopSchema(),
@@ -213,6 +214,8 @@ void PlannerFields(Schema<ScenarioFile>* s) {
                "1 mm into a safety radius; 0 keeps the paper's purely soft obstacle terms");
 }
 
+// Fields are read in table order: preset (TaskFields) sets the noise and solver defaults before
+// PlannerFields' noise and solver sections override them.
 Schema<ScenarioFile> ScenarioSchema() {
   Schema<ScenarioFile> s;
   TaskFields(&s);

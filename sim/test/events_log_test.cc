@@ -18,7 +18,8 @@ std::string Temp(const std::string& name, const std::string& text) {
 TEST(EventsLog, OneWriterOneReaderRoundTrip) {
   const SimEvent start{0.0, "start", {{"wall_ns", "1766374800123456789"}}};
   const SimEvent error{1.0, "event", {{"type", "controller_error"}, {"robot", "2"}, {"side", "left"}}};
-  const SimEvent odd{2.5, "note", {{"text", "a \"quoted\" \\ word"}, {"bits", "0x00000100"}}};
+  const SimEvent odd{2.5, "note", {{"text", "a \"quoted\" \\ word"}, {"bits", "0x00000100"},
+                                   {"empty", ""}, {"long", std::string(100, 'a')}, {"zeros", "007"}}};
   EXPECT_EQ(EventJsonLine(error),
             "{\"t_s\": 1.000, \"kind\": \"event\", \"type\": \"controller_error\", \"robot\": 2, "
             "\"side\": \"left\"}\n");
@@ -33,6 +34,9 @@ TEST(EventsLog, OneWriterOneReaderRoundTrip) {
   EXPECT_EQ(log.events[0].Field("missing"), "");
   EXPECT_EQ(log.events[1].Field("text"), "a \"quoted\" \\ word");
   EXPECT_EQ(log.events[1].Field("bits"), "0x00000100");
+  EXPECT_EQ(log.events[1].Field("empty"), "");  // values come back as written
+  EXPECT_EQ(log.events[1].Field("long"), std::string(100, 'a'));
+  EXPECT_EQ(log.events[1].Field("zeros"), "007");  // not a JSON number: a string
   EXPECT_EQ(ReadEventsLogStart(path), 1766374800123456789);
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "haul/can/odrive_can_simple.h"
@@ -90,6 +91,19 @@ class PlantDriver {
   std::vector<mocap::FrameOfData> mocap_;
   std::string log_;
 };
+
+// A scenario made in code (not loaded against the team) is checked when the plant is made: an
+// event that names a robot the team lacks is the caller's error, not a broken invariant.
+TEST(PlantAxes, AnEventForARobotNotInTheTeamIsRefusedAtConstruction) {
+  const TeamConfig team = TwoRobots();
+  PlantScenario s = Scenario(team);
+  PlantEvent e;
+  e.type = PlantEventType::kControllerError;
+  e.robot_id = 99;
+  e.axis_error = 1;
+  s.events.push_back(e);
+  EXPECT_THROW(Plant(team, s, {}), std::invalid_argument);
+}
 
 TEST(PlantAxes, AnswerTheAgentsStartSequence) {
   const TeamConfig team = TwoRobots();

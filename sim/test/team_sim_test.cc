@@ -128,6 +128,7 @@ TEST(Metrics, TimeStatsUseNearestRankP90) {
   const TimeStats t = Summarize({5, 1, 4, 2, 3, 6, 7, 8, 9, 10});
   EXPECT_EQ(t.median_ms, 5.5);
   EXPECT_EQ(t.p90_ms, 9.0);
+  EXPECT_EQ(t.p99_ms, 10.0);  // rank ceil(9.9) = 10
   EXPECT_EQ(t.max_ms, 10.0);
   EXPECT_EQ(t.total_ms, 55.0);
 }

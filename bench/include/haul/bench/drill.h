@@ -81,7 +81,6 @@ struct DrillSpec {
   // Dotted keys into the team / scenario file ("planner.on_robot_loss",
   // "robots[*].agent.heartbeat_timeout_s") and their values: numbers, expressions or strings.
   std::vector<std::pair<std::string, DrillValue>> team_overrides, scenario_overrides;
-  std::vector<std::string> sim_events_yaml;  // each event as a YAML flow map, appended
   std::vector<std::string> sim_event_types;  // their types, to find them in the events log
   std::vector<DrillProcessAction> processes;
   std::optional<DrillRogue> rogue;

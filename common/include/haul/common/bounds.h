@@ -106,7 +106,7 @@ inline constexpr Bound kRuns{1.0, 100000.0, "runs"};
 inline constexpr Bound kSweepPoints{1.0, 10000.0, "missions per method"};
 inline constexpr Bound kThreads{1.0, 256.0, "threads"};
 inline constexpr Bound kRobotId{1.0, 65535.0, ""};
-inline constexpr Bound kRealtimePriority{0.0, 99.0, "(0: normal scheduling, 1..99: SCHED_FIFO)"};
+inline constexpr Bound kRealtimePriority{0.0, 99.0, "0: normal scheduling, 1..99: SCHED_FIFO"};
 inline constexpr Bound kSteps{1.0, 10000.0, "steps"};  // offline: 1000 steps solve in ~4 s
 inline constexpr Bound kExtraSteps{0.0, 100000.0, "steps"};
 // What an offline mission may cost: replans (steps * time_step_s / loop.tick_s) and simulation

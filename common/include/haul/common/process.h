@@ -1,6 +1,8 @@
 #pragma once
-// The process shell of every haul executable and test peer: exit codes, the stop signal and the
-// error tail of main(). Every main reads:
+// The process shell of haul's executables and test peers: exit codes, the stop signal and the
+// error tail of main(). A main reads (haul-bench, haul-launch and haul-drill instead end in
+// their library entry points, which take output streams for their unit tests, with the same
+// exit codes):
 //
 //   int main(int argc, char** argv) {
 //     Options o;

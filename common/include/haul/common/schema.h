@@ -118,10 +118,12 @@ class Schema {
     return Add(std::move(f));
   }
 
-  // A map read by `sub` into a member.
+  // A map read by `sub` into a member. `defaults` (optional) documents what its keys default to
+  // when another field sets them before this one is read ("the preset's"), in place of the
+  // struct's initialisers.
   template <class U, class F>
   Schema& Section(const char* key, F m, const Schema<U>& sub, const char* doc,
-                  Need need = Need::kOptional) {
+                  Need need = Need::kOptional, const char* defaults = nullptr) {
     auto shared = std::make_shared<const Schema<U>>(sub);
     Field f = Base(key, need, "section", "", "", doc);
     f.read = [m, shared](const YamlNode& n, T* t) { shared->ReadInto(n, &FieldOf(m, *t)); };
@@ -131,8 +133,12 @@ class Schema {
       *at = "." + below;
       return error;
     };
-    f.document = [shared](const std::string& k, std::vector<FieldDoc>* rows) {
+    f.document = [shared, defaults](const std::string& k, std::vector<FieldDoc>* rows) {
+      const size_t first = rows->size();
       shared->Document(k + ".", rows);
+      for (size_t i = first; defaults != nullptr && i < rows->size(); ++i) {
+        (*rows)[i].fallback = defaults;
+      }
     };
     return Add(std::move(f));
   }
@@ -270,5 +276,16 @@ class Schema {
   std::vector<std::string> keys_;
   std::vector<Field> fields_;
 };
+
+// A reader for a text member that `check` accepts: `check` returns "" for a good value, else
+// what was expected ("an IPv4 address (a.b.c.d)"), which the error names with the value.
+template <class T>
+typename Schema<T>::Reader CheckedText(std::string T::*m, std::string (*check)(const std::string&)) {
+  return [m, check](const YamlNode& n, T* t) {
+    const std::string what = check(n.AsString());
+    if (!what.empty()) n.Fail("expected " + what + ", got " + n.Describe());
+    t->*m = n.AsString();
+  };
+}
 
 }  // namespace haul

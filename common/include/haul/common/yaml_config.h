@@ -99,6 +99,8 @@ class YamlNode {
   std::string String(const std::string& key) const { return Child(key).AsString(); }
   std::string StringOr(const std::string& key, const std::string& fallback) const;
 
+  // The text of a scalar as written (may be empty); throws unless a scalar.
+  std::string Scalar() const;
   // The raw text of a scalar, or "a map" / "a sequence" / "null": what goes after "got".
   std::string Describe() const;
   // Throws ConfigError("<source>: <key_path>: <what>").

@@ -54,6 +54,7 @@
 #include <string>
 #include <vector>
 
+#include "haul/common/process.h"  // the exit codes every program shares
 #include "haul/common/team_config.h"
 #include "haul/idl/messages.h"
 #include "haul/planner/formation.h"
@@ -73,9 +74,9 @@ enum class OnlineState {
 const char* ToString(OnlineState state);  // "wait_for_team", "check_formation", ...
 
 // Exit codes of haul-planner, decided by the controller.
-inline constexpr int kExitGoal = 0;
-inline constexpr int kExitFailure = 1;
-inline constexpr int kExitConfig = 2;  // usage, config, or a formation that disagrees with it
+inline constexpr int kExitGoal = haul::kExitOk;
+inline constexpr int kExitFailure = haul::kExitRuntime;
+inline constexpr int kExitConfig = haul::kExitUsage;  // usage, config, or a formation that disagrees
 inline constexpr int kExitFault = 3;   // mission stopped by a fault; the team was stopped
 
 struct MocapInput {

@@ -2,7 +2,7 @@
 // haul-sim's events log (--events-log FILE): one JSON object per line, written by haul-sim and
 // read by haul-launch and haul-drill through this header only.
 //
-//   {"t_s": 0, "kind": "start", "wall_ns": 1766374800123456789}
+//   {"t_s": 0.000, "kind": "start", "wall_ns": 1766374800123456789}
 //   {"t_s": 1.000, "kind": "event", "type": "controller_error", "robot": 2, "side": "left", "node": 3}
 //   {"t_s": 4.011, "kind": "watchdog_expired", "robot": 1, "side": "left", "node": 1, "timeout_s": 0.5}
 //

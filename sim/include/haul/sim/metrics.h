@@ -25,9 +25,12 @@
 
 namespace haul::sim {
 
+// p90 and p99 by nearest rank (the value at rank ceil(q n)), the median halfway between the
+// middle two of an even count.
 struct TimeStats {
   double median_ms = 0.0;
   double p90_ms = 0.0;
+  double p99_ms = 0.0;
   double max_ms = 0.0;
   double total_ms = 0.0;
 };

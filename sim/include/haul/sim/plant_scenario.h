@@ -4,7 +4,7 @@
 // It is read against the team config, which says which robots and controllers exist.
 //
 // Loading rejects unknown keys and names the file, the key path and the value in every error:
-//   demo.yaml: events[1].side: unknown wheel side 'middle' (known: left, right)
+//   demo.yaml: events[1].side: expected one of left, right, got middle
 // Times are seconds of simulated time; time 0 is when the simulator starts.
 
 #include <cstdint>

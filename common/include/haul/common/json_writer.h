@@ -1,11 +1,12 @@
 #pragma once
-// A tiny streaming JSON writer: objects, arrays, strings, numbers, booleans and null.
+// A tiny streaming JSON writer: objects, arrays, strings, numbers, booleans and null. Every
+// JSON haul writes goes through it (reports, the events log's strings, summaries).
 // Commas are inserted automatically; non-finite numbers are written as null.
 
 #include <string>
 #include <vector>
 
-namespace haul::bench {
+namespace haul {
 
 class JsonWriter {
  public:
@@ -33,4 +34,4 @@ class JsonWriter {
 // "a\"b" for a"b; control characters as \u00XX.
 std::string JsonQuote(const std::string& text);
 
-}  // namespace haul::bench
+}  // namespace haul

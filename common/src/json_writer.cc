@@ -1,9 +1,9 @@
-#include "json_writer.h"
+#include "haul/common/json_writer.h"
 
 #include <cmath>
 #include <cstdio>
 
-namespace haul::bench {
+namespace haul {
 
 std::string JsonQuote(const std::string& text) {
   std::string out = "\"";
@@ -106,4 +106,4 @@ JsonWriter& JsonWriter::Null() {
   return *this;
 }
 
-}  // namespace haul::bench
+}  // namespace haul
