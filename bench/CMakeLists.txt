@@ -45,6 +45,7 @@ add_library(haul_launch
   src/launch_schedule.cc
   src/launch_truth.cc
   src/launch_report.cc
+  src/latency_svg.cc
 )
 target_include_directories(haul_launch
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -56,6 +56,11 @@ add_executable(haul_planner_main src/planner_main.cc src/team_io.cc)
 set_target_properties(haul_planner_main PROPERTIES OUTPUT_NAME haul-planner)
 target_link_libraries(haul_planner_main PRIVATE haul::planner_online haul::idl haul::common)
 haul_warnings(haul_planner_main)
+haul_add_test(planner_team_io_test SOURCES test/team_io_test.cc src/team_io.cc
+  LIBS haul::planner_online haul::idl haul::common)
+if(TARGET planner_team_io_test)
+  target_include_directories(planner_team_io_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+endif()
 
 # haul-monitor: the operator's terminal view of the live team (the model and screen are
 # DDS-free in haul_team_monitor; the process adds the readers and the terminal).

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # End-to-end latency benchmark: from a mocap packet leaving haul-sim to the CAN frame an agent
-# wrote for the command computed from it, through the real processes (haul-launch), for 4 and
-# 16 robots at 50 Hz, with the planner's CPU use. One mission per team size, in the same run.
+# wrote for the command computed from it, hop by hop (metrics.json latency_breakdown_ms),
+# through the real processes (haul-launch), for 4 and 16 robots at 50 Hz control and 120 Hz
+# mocap, with every process's CPU use and the issue-15 targets judged. One mission per team
+# size, in the same run.
 #
 #   bash bench/e2e/latency.sh [BUILD_DIR]      (default build/release; build it first)
 #
@@ -21,7 +23,8 @@ if [[ "${HAUL_IN_NETNS:-}" == 1 ]]; then
   ip link set lo up
 fi
 out=$(mktemp -d /tmp/haul-e2e-latency.XXXXXX)
-rows=()
+r3() { jq -r "$1 | if . == null then \"?\" else (. * 1000 | round / 1000 | tostring) end" "$2"; }
+cases=()
 for case in "4:$root/sim/scenarios/exp3_team.yaml:$root/sim/scenarios/exp3_demo.yaml" \
     "16:$here/team16.yaml:$here/demo16.yaml"; do
   IFS=: read -r n team scenario <<<"$case"
@@ -29,20 +32,51 @@ for case in "4:$root/sim/scenarios/exp3_team.yaml:$root/sim/scenarios/exp3_demo.
   "$launch" --config "$team" --scenario "$scenario" --out "$out/$n" \
     --bus "unixbus:lat$$-$n" --timeout-s 120 \
     --planner-arg --summary-json --planner-arg "$out/$n.planner.json" >"$out/$n.txt" 2>&1 || true
-  m=$out/$n/metrics.json
-  if [[ ! -s $m ]]; then
-    rows+=("$n|no report (see $out/$n.txt)||||")
+  if [[ ! -s $out/$n/metrics.json ]]; then
+    echo "latency.sh: $n robots: no report (see $out/$n.txt)" >&2
     continue
   fi
-  p=$out/$n.planner.json  # haul-planner --summary-json
-  cpu=$(jq -r '.cpu_percent_of_one_core * 10 | round / 10' "$p" 2>/dev/null)
-  tick=$(jq -r '[.tick_ms.median, .tick_ms.p99] | map(. * 1000 | round / 1000) | join(" / ")' \
-    "$p" 2>/dev/null)
-  rows+=("$n|$(jq -r '[.e2e_latency_ms.median, .e2e_latency_ms.p99] | map(. * 1000 | round / 1000) | join(" / ")' "$m")|${cpu:-?}|${tick:-?}|$(jq -r .reached_goal "$m")|$(jq -r '.distance_to_goal_m * 1000 | round / 1000' "$m")")
+  cases+=("$n")
+done
+
+# Table 1: the whole way and each hop (metrics.json latency_breakdown_ms), per team size.
+header="| hop (ms) |" rule="|---|"
+for n in "${cases[@]}"; do header+=" $n robots median / p90 / p99 |"; rule+="---|"; done
+echo; echo "$header"; echo "$rule"
+for hop in total sim_to_bridge bridge dds_mocap wait_for_tick planner_tick dds_command agent; do
+  row="| $hop |"
+  for n in "${cases[@]}"; do
+    m=$out/$n/metrics.json
+    row+=" $(r3 ".latency_breakdown_ms.$hop.median" "$m") / $(r3 ".latency_breakdown_ms.$hop.p90" "$m") / $(r3 ".latency_breakdown_ms.$hop.p99" "$m") |"
+  done
+  echo "$row"
+done
+
+# Table 2: the mission and every process's CPU use (haul-launch's wait4 figures).
+echo
+echo "| robots | samples | reached goal | distance to goal m | planner tick ms median / p99 | CPU % of one core: planner / bridge / sim / agents mean (max) |"
+echo "|---|---|---|---|---|---|"
+for n in "${cases[@]}"; do
+  m=$out/$n/metrics.json p=$out/$n.planner.json
+  cpu() { jq -r "[.processes[] | select(.name | test(\"$1\")) | .cpu_percent_of_one_core] | $2 | . * 10 | round / 10" "$m"; }
+  echo "| $n | $(jq -r .latency_breakdown_samples "$m") | $(jq -r .reached_goal "$m") | $(r3 .distance_to_goal_m "$m") | $(r3 .tick_ms.median "$p") / $(r3 .tick_ms.p99 "$p") | $(cpu '^haul-planner$' max) / $(cpu '^haul-mocap-bridge$' max) / $(cpu '^haul-sim$' max) / $(cpu '^haul-agent-' 'add / length') ($(cpu '^haul-agent-' max)) |"
+done
+
+# The issue-15 targets, each judged from the table above.
+echo
+target() {  # N JQ_PATH LIMIT WHAT
+  local m=$out/$1/metrics.json v
+  [[ -s $m ]] || { echo "target: $4 at $1 robots: no report"; return; }
+  v=$(jq -r "$2" "$m")
+  if jq -e "$2 <= $3" "$m" >/dev/null; then echo "target met:    $4 at $1 robots: $v <= $3 ms"
+  else echo "target missed: $4 at $1 robots: $v > $3 ms"; fi
+}
+target 4 .latency_breakdown_ms.total.median 1 "packet to CAN median"
+target 4 .latency_breakdown_ms.total.p99 2 "packet to CAN p99"
+target 16 .latency_breakdown_ms.total.p99 3 "packet to CAN p99"
+for n in "${cases[@]}"; do
+  target "$n" .latency_breakdown_ms.bridge.p99 0.2 "bridge packet to DDS write p99"
+  target "$n" .latency_breakdown_ms.agent.p99 0.5 "agent command to CAN p99"
 done
 echo
-echo "| robots | e2e latency ms median / p99 | planner CPU % of one core | planner tick ms median / p99 | reached goal | distance to goal m |"
-echo "|---|---|---|---|---|---|"
-for r in "${rows[@]}"; do echo "| ${r//|/ | } |"; done
-echo
-echo "host load average: $(cut -d' ' -f1-3 /proc/loadavg); reports in $out"
+echo "host load average: $(cut -d' ' -f1-3 /proc/loadavg); reports (metrics.json, latency.svg) in $out"

@@ -211,7 +211,8 @@ void MeasureRun(const TeamConfig& team, const std::string& logs, PlanLog* plan, 
   for (const RobotConfig& rc : team.robots) {
     if (!IsRos2(rc)) traces.push_back(logs + "/agent_" + std::to_string(rc.id) + "_trace.csv");
   }
-  r->e2e_ms = EndToEndLatenciesMs(logs + "/mocap_trace.csv", traces);
+  r->latency = ReadLatencyBreakdown(logs + "/mocap_trace.csv", traces);
+  r->e2e_ms = r->latency.e2e_ms;
 }
 
 TeamRunResult ResultOf(const RunOutcome& r, const Timeline& timeline) {
@@ -258,6 +259,7 @@ TeamRunResult RunTeam(const TeamRun& o, std::ostream& err) {
   MeasureRun(team, logs, &plan, &r);
   WriteTextFile("--out", o.out_dir + "/metrics.json", MetricsJson(team, r));
   WriteTextFile("--out", o.out_dir + "/paths.svg", PathsSvg(team, r));
+  WriteTextFile("--out", o.out_dir + "/latency.svg", LatencyPicture(r));
   return ResultOf(r, timeline);
 }
 

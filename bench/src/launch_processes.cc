@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,6 +18,29 @@
 namespace haul::bench::internal {
 
 using SteadyClock = std::chrono::steady_clock;
+
+namespace {
+
+double NowS() {
+  return std::chrono::duration<double>(SteadyClock::now().time_since_epoch()).count();
+}
+
+// Reaps `c` (blocking unless WNOHANG in `options`); true when it had ended. Records how it ended
+// and its CPU time (the process and its waited-for children, from wait4).
+bool ReapChild(Child* c, int options) {
+  int status = 0;
+  rusage usage{};
+  if (wait4(c->pid, &status, options, &usage) != c->pid) return false;
+  c->running = false;
+  if (WIFEXITED(status)) c->exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) c->term_signal = WTERMSIG(status);
+  c->wall_s = NowS() - c->started_s;
+  c->cpu_s = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+             1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+  return true;
+}
+
+}  // namespace
 
 std::string Child::Describe() const {
   if (running) return "running";
@@ -65,6 +89,7 @@ void ProcessGroup::Start(const std::string& name, const std::vector<std::string>
   c.running = true;
   c.argv = argv;
   c.log_path = log_path;
+  c.started_s = NowS();
   for (const Child& earlier : children_) c.instance += earlier.name == name ? 1 : 0;
   children_.push_back(c);
 }
@@ -74,10 +99,7 @@ bool ProcessGroup::Kill(const std::string& name) {
   if (c == nullptr || !c->running) return false;
   c->killed_by_schedule = true;
   kill(-c->pid, SIGKILL);
-  int status = 0;
-  waitpid(c->pid, &status, 0);
-  c->running = false;
-  c->term_signal = SIGKILL;
+  ReapChild(c, 0);
   return true;
 }
 
@@ -98,13 +120,7 @@ std::vector<std::string> ProcessGroup::Reap() {
   std::vector<std::string> ended;
   for (Child& c : children_) {
     if (!c.running) continue;
-    int status = 0;
-    if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
-      c.running = false;
-      if (WIFEXITED(status)) c.exit_code = WEXITSTATUS(status);
-      if (WIFSIGNALED(status)) c.term_signal = WTERMSIG(status);
-      ended.push_back(c.name);
-    }
+    if (ReapChild(&c, WNOHANG)) ended.push_back(c.name);
   }
   return ended;
 }
@@ -124,10 +140,7 @@ void ProcessGroup::Stop(const std::vector<std::string>& names, double grace_s) {
     if (!c.running || std::find(names.begin(), names.end(), c.name) == names.end()) continue;
     c.killed = true;
     kill(-c.pid, SIGKILL);
-    int status = 0;
-    waitpid(c.pid, &status, 0);
-    c.running = false;
-    c.term_signal = SIGKILL;
+    ReapChild(&c, 0);
   }
   for (Child& c : children_) {  // stragglers left in a stopped child's group
     if (std::find(names.begin(), names.end(), c.name) != names.end()) kill(-c.pid, SIGKILL);

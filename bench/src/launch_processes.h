@@ -22,6 +22,12 @@ struct Child {
   std::string log_path;
   int instance = 1;                 // 2, 3, ... for restarts
   bool killed_by_schedule = false;  // a ScheduledAction's SIGKILL
+  double started_s = 0.0;  // steady clock, s, when it was started
+  double wall_s = 0.0;     // s from start to end (when ended)
+  double cpu_s = -1.0;     // user + system CPU s of its whole run, from wait4 (-1: not ended)
+
+  // CPU use in % of one core over its run; -1 while it runs.
+  double CpuPercent() const { return cpu_s < 0 || wall_s <= 0 ? -1.0 : 100.0 * cpu_s / wall_s; }
 
   // "running", "exit 0", "ended by signal Killed", "killed by the schedule (SIGKILL)", ...
   std::string Describe() const;

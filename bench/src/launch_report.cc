@@ -6,6 +6,7 @@
 
 #include "haul/sim/metrics.h"
 #include "haul/common/json_writer.h"
+#include "latency_svg.h"
 #include "map_svg.h"
 
 namespace haul::bench::internal {
@@ -16,6 +17,22 @@ void WriteStats(JsonWriter* w, const char* key, const std::vector<double>& v) {
   w->Key(key).BeginObject().Key("median").Number(v.empty() ? NAN : t.median_ms);
   w->Key("p90").Number(v.empty() ? NAN : t.p90_ms).Key("p99").Number(v.empty() ? NAN : t.p99_ms);
   w->Key("max").Number(v.empty() ? NAN : t.max_ms).Key("total").Number(t.total_ms).EndObject();
+}
+
+// latency_breakdown_ms: {HOP: {median, p90, p99}} for each of kLatencyHops, then how many
+// commands it covers and how many traced commands lacked a stamp.
+void WriteBreakdown(JsonWriter* w, const LatencyBreakdown& b) {
+  w->Key("latency_breakdown_ms").BeginObject();
+  for (size_t h = 0; h < kLatencyHops.size(); ++h) {
+    const std::vector<double>& v = b.hops_ms[h];
+    const sim::TimeStats t = sim::Summarize(v);
+    w->Key(kLatencyHops[h]).BeginObject().Key("median").Number(v.empty() ? NAN : t.median_ms);
+    w->Key("p90").Number(v.empty() ? NAN : t.p90_ms);
+    w->Key("p99").Number(v.empty() ? NAN : t.p99_ms).EndObject();
+  }
+  w->EndObject();
+  w->Key("latency_breakdown_samples").Integer(static_cast<long long>(b.hops_ms.back().size()));
+  w->Key("latency_breakdown_incomplete").Integer(static_cast<long long>(b.incomplete));
 }
 
 }  // namespace
@@ -38,12 +55,15 @@ std::string MetricsJson(const TeamConfig& team, const RunOutcome& r) {
   WriteStats(&w, "tick_time_ms", r.tick_ms);
   WriteStats(&w, "e2e_latency_ms", r.e2e_ms);
   w.Key("e2e_samples").Integer(static_cast<long long>(r.e2e_ms.size()));
+  WriteBreakdown(&w, r.latency);
   w.Key("duration_s").Number(m.duration_s).Key("bus").String(r.bus);
   w.Key("planner_exit_code").Integer(r.planner_exit).Key("any_process_crashed").Bool(r.any_crashed);
   w.Key("processes").BeginArray();
   for (const Child& c : r.processes) {
     w.BeginObject().Key("name").String(c.name).Key("outcome").String(c.Describe());
-    w.Key("instance").Integer(c.instance).Key("crashed").Bool(c.Crashed()).EndObject();
+    w.Key("instance").Integer(c.instance).Key("crashed").Bool(c.Crashed());
+    w.Key("cpu_s").Number(c.cpu_s).Key("cpu_percent_of_one_core").Number(c.CpuPercent());
+    w.EndObject();
   }
   w.EndArray().Key("path").BeginArray();
   for (size_t k = 0; k < r.truth.size(); k += 5) {  // every 5th sample (10 Hz at 50 Hz truth)
@@ -52,6 +72,12 @@ std::string MetricsJson(const TeamConfig& team, const RunOutcome& r) {
   }
   w.EndArray().EndObject();
   return w.str() + "\n";
+}
+
+std::string LatencyPicture(const RunOutcome& r) {
+  return LatencySvg("haul run " + r.scenario + " on " + r.bus +
+                        ": latency from a mocap packet to the CAN frame, hop by hop",
+                    r.latency);
 }
 
 std::string PathsSvg(const TeamConfig& team, const RunOutcome& r) {
@@ -105,8 +131,17 @@ std::string SummaryTable(const RunOutcome& r) {
                 solve.median_ms, solve.p99_ms, r.solve_ms.size(), e2e.median_ms, e2e.p99_ms,
                 r.e2e_ms.size(), r.planner_exit);
   std::string t = b;
+  t += "  latency hops ms median      ";
+  for (size_t h = 0; h + 1 < kLatencyHops.size(); ++h) {
+    std::snprintf(b, sizeof(b), "%s%s %.3f", h == 0 ? "" : ", ", kLatencyHops[h],
+                  sim::Summarize(r.latency.hops_ms[h]).median_ms);
+    t += b;
+  }
+  t += "\n";
   for (const Child& c : r.processes) {
-    t += "  process " + c.name + ": " + c.Describe() + (c.Crashed() ? "  CRASHED" : "") + "\n";
+    std::snprintf(b, sizeof(b), ", CPU %.1f%% of one core", c.CpuPercent());
+    t += "  process " + c.name + ": " + c.Describe() + (c.cpu_s >= 0 ? b : "") +
+         (c.Crashed() ? "  CRASHED" : "") + "\n";
   }
   return t;
 }

@@ -8,6 +8,7 @@
 #include "haul/bench/truth.h"
 #include "haul/common/team_config.h"
 #include "launch_processes.h"
+#include "launch_truth.h"
 
 namespace haul::bench::internal {
 
@@ -18,6 +19,7 @@ struct RunOutcome {
   RunMetrics metrics;
   std::vector<TruthSample> truth;
   std::vector<double> solve_ms, tick_ms, e2e_ms;
+  LatencyBreakdown latency;  // e2e_ms's commands, hop by hop
   int planner_exit = -1;
   bool any_crashed = false;
   std::vector<Child> processes;
@@ -27,6 +29,8 @@ struct RunOutcome {
 // e2e_samples, duration_s, bus, planner_exit_code, any_process_crashed and processes; the path
 // at every 5th truth sample.
 std::string MetricsJson(const TeamConfig& team, const RunOutcome& r);
+// DIR/latency.svg: the latency breakdown (latency_svg.h).
+std::string LatencyPicture(const RunOutcome& r);
 // The payload's and the robots' paths, the obstacles with their safety discs, start and goal.
 std::string PathsSvg(const TeamConfig& team, const RunOutcome& r);
 // haul-launch's summary table, one line per figure and per process.

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -122,34 +123,76 @@ RunMetrics ComputeRunMetrics(const TeamConfig& team, const std::vector<TruthSamp
 
 namespace {
 
-// frame_number -> wall ns, the first time each frame appears in a trace file.
-std::map<uint64_t, int64_t> ReadTrace(const std::string& path) {
-  std::map<uint64_t, int64_t> trace;
+// The columns of a haul-agent --trace row (its header names them), or of a haul-sim
+// --mocap-trace row (the first two).
+struct TraceRow {
+  unsigned long long frame = 0;
+  long long ns[7] = {};  // CAN written, then frame received .. command written, agent received
+  int fields = 0;
+};
+
+std::vector<TraceRow> ReadTraceRows(const std::string& path) {
+  std::vector<TraceRow> rows;
   std::ifstream in(path);
   std::string line;
   while (std::getline(in, line)) {
-    unsigned long long frame = 0;
-    long long ns = 0;
-    if (std::sscanf(line.c_str(), "%llu,%lld", &frame, &ns) == 2) trace.emplace(frame, ns);
+    TraceRow r;
+    r.fields = std::sscanf(line.c_str(), "%llu,%lld,%lld,%lld,%lld,%lld,%lld,%lld", &r.frame,
+                           &r.ns[0], &r.ns[1], &r.ns[2], &r.ns[3], &r.ns[4], &r.ns[5], &r.ns[6]);
+    if (r.fields >= 2) rows.push_back(r);
   }
-  return trace;
+  return rows;
+}
+
+// frame_number -> when haul-sim sent it (the first row per frame).
+std::map<uint64_t, int64_t> ReadSent(const std::string& path) {
+  std::map<uint64_t, int64_t> sent;
+  for (const TraceRow& r : ReadTraceRows(path)) sent.emplace(r.frame, r.ns[0]);
+  return sent;
+}
+
+// The stamps of one agent row in the order of the way: sent, bridge received, bridge wrote,
+// planner received, tick start, command written, agent received, CAN written. False when one
+// is missing or earlier than the one before.
+bool StampsInOrder(const TraceRow& r, int64_t sent_ns, std::array<int64_t, 8>* way) {
+  if (r.fields < 8) return false;
+  *way = {sent_ns, r.ns[1], r.ns[2], r.ns[3], r.ns[4], r.ns[5], r.ns[6], r.ns[0]};
+  for (size_t i = 1; i < way->size(); ++i) {
+    if ((*way)[i] <= 0 || (*way)[i] < (*way)[i - 1]) return false;
+  }
+  return true;
+}
+
+double Ms(int64_t ns) { return static_cast<double>(ns) * 1e-6; }
+
+void AddRow(const TraceRow& r, int64_t sent_ns, LatencyBreakdown* out) {
+  out->e2e_ms.push_back(Ms(r.ns[0] - sent_ns));
+  std::array<int64_t, 8> way;
+  if (!StampsInOrder(r, sent_ns, &way)) {
+    ++out->incomplete;
+    return;
+  }
+  for (size_t hop = 0; hop + 1 < way.size(); ++hop) {
+    out->hops_ms[hop].push_back(Ms(way[hop + 1] - way[hop]));
+  }
+  out->hops_ms.back().push_back(Ms(way.back() - way.front()));
 }
 
 }  // namespace
 
-std::vector<double> EndToEndLatenciesMs(const std::string& mocap_trace,
-                                        const std::vector<std::string>& agent_traces) {
-  const std::map<uint64_t, int64_t> sent = ReadTrace(mocap_trace);
-  std::vector<double> latencies;
+LatencyBreakdown ReadLatencyBreakdown(const std::string& mocap_trace,
+                                      const std::vector<std::string>& agent_traces) {
+  const std::map<uint64_t, int64_t> sent = ReadSent(mocap_trace);
+  LatencyBreakdown out;
   for (const std::string& path : agent_traces) {
-    for (const auto& [frame, written_ns] : ReadTrace(path)) {
-      const auto it = sent.find(frame);
-      if (it != sent.end() && written_ns >= it->second) {
-        latencies.push_back(static_cast<double>(written_ns - it->second) * 1e-6);
-      }
+    std::set<uint64_t> seen;  // the first command acted on per frame
+    for (const TraceRow& r : ReadTraceRows(path)) {
+      const auto it = sent.find(r.frame);
+      if (it == sent.end() || r.ns[0] < it->second || !seen.insert(r.frame).second) continue;
+      AddRow(r, it->second, &out);
     }
   }
-  return latencies;
+  return out;
 }
 
 }  // namespace haul::bench

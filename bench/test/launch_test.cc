@@ -83,16 +83,50 @@ TEST(ComputeRunMetrics, MeasuresGoalDeviationClearanceAndInterRobotError) {
   EXPECT_FALSE(ComputeRunMetrics(team, truth).reached_goal);
 }
 
-TEST(EndToEndLatencies, JoinsFramesSentWithTheFirstCanWriteForThem) {
+TEST(LatencyBreakdown, JoinsFramesSentWithTheFirstCanWriteForThem) {
   const std::string mocap =
       WriteTemp("mocap.csv", "frame_number,send_wall_ns\n1,1000000\n2,9000000\n");
   const std::string a1 =
       WriteTemp("a1.csv", "frame_number,can_write_wall_ns\n1,3000000\n1,4000000\n");
   const std::string a2 = WriteTemp("a2.csv", "frame_number,can_write_wall_ns\n2,10500000\n3,1\n");
-  const std::vector<double> ms = EndToEndLatenciesMs(mocap, {a1, a2});
-  ASSERT_EQ(ms.size(), 2u);
-  EXPECT_DOUBLE_EQ(ms[0], 2.0);
-  EXPECT_DOUBLE_EQ(ms[1], 1.5);
+  const LatencyBreakdown b = ReadLatencyBreakdown(mocap, {a1, a2});
+  ASSERT_EQ(b.e2e_ms.size(), 2u);
+  EXPECT_DOUBLE_EQ(b.e2e_ms[0], 2.0);
+  EXPECT_DOUBLE_EQ(b.e2e_ms[1], 1.5);
+  EXPECT_EQ(b.incomplete, 2u);  // rows without the stamps: no hops
+  EXPECT_TRUE(b.hops_ms[0].empty());
+}
+
+TEST(LatencyBreakdown, SplitsEachCommandIntoItsHopsWhichSumToTheTotal) {
+  const std::string mocap = WriteTemp("mocap2.csv", "frame_number,send_wall_ns\n5,1000000\n");
+  // CAN written 9.0 ms; bridge received 1.1, wrote 1.2, planner received 1.5, tick 4.0,
+  // command written 4.3, agent received 5.0. A second row for frame 5 is a later step.
+  const std::string agent = WriteTemp(
+      "a3.csv",
+      "frame_number,can_write_wall_ns,frame_received_ns,frame_written_ns,planner_received_ns,"
+      "tick_start_ns,command_written_ns,agent_received_ns\n"
+      "5,9000000,1100000,1200000,1500000,4000000,4300000,5000000\n"
+      "5,29000000,1100000,1200000,1500000,4000000,4300000,25000000\n");
+  const LatencyBreakdown b = ReadLatencyBreakdown(mocap, {agent});
+  EXPECT_EQ(b.incomplete, 0u);
+  const double want[] = {0.1, 0.1, 0.3, 2.5, 0.3, 0.7, 4.0, 8.0};
+  ASSERT_EQ(kLatencyHops.size(), 8u);
+  for (size_t h = 0; h < kLatencyHops.size(); ++h) {
+    ASSERT_EQ(b.hops_ms[h].size(), 1u) << kLatencyHops[h];
+    EXPECT_NEAR(b.hops_ms[h][0], want[h], 1e-9) << kLatencyHops[h];
+  }
+  ASSERT_EQ(b.e2e_ms.size(), 1u);
+  EXPECT_NEAR(b.e2e_ms[0], 8.0, 1e-9);
+}
+
+TEST(LatencyBreakdown, AStampOutOfOrderLeavesTheCommandOutOfTheHops) {
+  const std::string mocap = WriteTemp("mocap3.csv", "frame_number,send_wall_ns\n5,1000000\n");
+  const std::string agent = WriteTemp(
+      "a4.csv", "h\n5,9000000,1100000,1200000,1500000,4000000,0,5000000\n");  // no write stamp
+  const LatencyBreakdown b = ReadLatencyBreakdown(mocap, {agent});
+  EXPECT_EQ(b.incomplete, 1u);
+  EXPECT_TRUE(b.hops_ms.back().empty());
+  EXPECT_EQ(b.e2e_ms.size(), 1u);
 }
 
 TEST(LaunchCli, MissingFlagsAndUnknownFlagsExitWithTwo) {

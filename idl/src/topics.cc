@@ -57,6 +57,12 @@ struct Traits<RobotCommand> {
     out.target_heading_rad(m.target_heading_rad);
     out.expires_ns(m.expires_ns);
     out.source_frame_number(m.source_frame_number);
+    w::LatencyStamps& l = out.latency();
+    l.frame_received_ns(m.latency.frame_received_ns);
+    l.frame_written_ns(m.latency.frame_written_ns);
+    l.planner_received_ns(m.latency.planner_received_ns);
+    l.tick_start_ns(m.latency.tick_start_ns);
+    l.command_written_ns(m.latency.command_written_ns);
   }
   static RobotCommand FromWire(const Wire& in) {
     RobotCommand m;
@@ -68,6 +74,9 @@ struct Traits<RobotCommand> {
     m.target_heading_rad = in.target_heading_rad();
     m.expires_ns = in.expires_ns();
     m.source_frame_number = in.source_frame_number();
+    const w::LatencyStamps& l = in.latency();
+    m.latency = {l.frame_received_ns(), l.frame_written_ns(), l.planner_received_ns(),
+                 l.tick_start_ns(), l.command_written_ns()};
     return m;
   }
 };
@@ -130,6 +139,7 @@ struct Traits<MocapFrame> {
     out.frame_number(m.frame_number);
     out.capture_time(ToWireStamp(m.capture_time_ns));
     out.received_time(ToWireStamp(m.received_time_ns));
+    out.written_time(ToWireStamp(m.written_time_ns));
     std::vector<w::MocapRigidBody> bodies(m.bodies.size());
     for (size_t i = 0; i < m.bodies.size(); ++i) {
       const MocapRigidBody& b = m.bodies[i];
@@ -148,6 +158,7 @@ struct Traits<MocapFrame> {
     m.frame_number = in.frame_number();
     m.capture_time_ns = in.capture_time().time_ns();
     m.received_time_ns = in.received_time().time_ns();
+    m.written_time_ns = in.written_time().time_ns();
     for (const w::MocapRigidBody& b : in.bodies()) {
       m.bodies.push_back({b.id(), b.name(), b.x_m(), b.y_m(), b.z_m(), b.qx(), b.qy(), b.qz(),
                           b.qw(), b.mean_marker_error_m(), b.tracking_valid()});

@@ -79,6 +79,7 @@ TEST(Topics, RobotCommandArrivesFieldForField) {
   c.target_heading_rad = 1.25;
   c.expires_ns = 223456789;
   c.source_frame_number = 4242;
+  c.latency = {11, 22, 33, 44, 55};
   // Best effort: publish until one arrives.
   for (int i = 0; i < 50 && inbox.WaitFor(1, std::chrono::milliseconds(20)).empty(); ++i) {
     ASSERT_TRUE(pub.Publish(c));
@@ -93,6 +94,11 @@ TEST(Topics, RobotCommandArrivesFieldForField) {
   EXPECT_DOUBLE_EQ(got[0].target_heading_rad, 1.25);
   EXPECT_EQ(got[0].expires_ns, 223456789);
   EXPECT_EQ(got[0].source_frame_number, 4242u);
+  EXPECT_EQ(got[0].latency.frame_received_ns, 11);
+  EXPECT_EQ(got[0].latency.frame_written_ns, 22);
+  EXPECT_EQ(got[0].latency.planner_received_ns, 33);
+  EXPECT_EQ(got[0].latency.tick_start_ns, 44);
+  EXPECT_EQ(got[0].latency.command_written_ns, 55);
 }
 
 TEST(Topics, MocapFrameAndPlanStatusCarryTheirSequences) {
@@ -108,6 +114,8 @@ TEST(Topics, MocapFrameAndPlanStatusCarryTheirSequences) {
 
   MocapFrame f;
   f.frame_number = 7;
+  f.received_time_ns = 1'700'000'000'000'001'000;
+  f.written_time_ns = 1'700'000'000'000'002'000;
   f.bodies.push_back({1, "payload", 1.0, 2.0, 0.1, 0.0, 0.0, 0.7071, 0.7071, 0.0005, true});
   f.bodies.push_back({2, "robot1", -1.0, 0.5, 0.1, 0.0, 0.0, 0.0, 1.0, 0.001, false});
   PlanStatus p;
@@ -132,6 +140,8 @@ TEST(Topics, MocapFrameAndPlanStatusCarryTheirSequences) {
   EXPECT_DOUBLE_EQ(got_frames[0].bodies[0].qz, 0.7071);
   EXPECT_TRUE(got_frames[0].bodies[0].tracking_valid);
   EXPECT_FALSE(got_frames[0].bodies[1].tracking_valid);
+  EXPECT_EQ(got_frames[0].received_time_ns, 1'700'000'000'000'001'000);
+  EXPECT_EQ(got_frames[0].written_time_ns, 1'700'000'000'000'002'000);
   ASSERT_EQ(got_plans.size(), 1u);
   ASSERT_EQ(got_plans[0].horizon_poses.size(), 2u);
   EXPECT_DOUBLE_EQ(got_plans[0].horizon_poses[1].yaw_rad, 0.2);

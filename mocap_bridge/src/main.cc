@@ -148,7 +148,10 @@ class Publishing {
       if (unnamed_frames_++ == 0) Log("waiting for MODELDEF (the rigid-body names) to publish");
       return;
     }
-    mapper_.Map(source.frame(), wall_.NowNs(), &message_);
+    // The packet's arrival on the wall clock: the sources stamp it on the steady clock.
+    const int64_t mono_now = mono_.NowNs(), wall_now = wall_.NowNs();
+    mapper_.Map(source.frame(), wall_now - (mono_now - source.received_mono_ns()), &message_);
+    message_.written_time_ns = wall_.NowNs();
     if (!publisher_.Publish(message_)) Log("DDS refused frame " + std::to_string(frames_));
     latency_.Add(mono_.NowNs() - source.received_mono_ns());
   }

@@ -142,6 +142,7 @@ struct OnlineController::Impl {
   OnlineOutputs* out = nullptr;
   OnlineTime now;
   uint64_t frame_number = 0;
+  msg::LatencyStamps latency;  // of that frame and this tick: every command carries them
 
   Impl(const TeamConfig& c, const ExecutionOptions& e);
   void Event(const std::string& text) { out->events.push_back(text); }
@@ -536,6 +537,7 @@ void OnlineController::Impl::Command(Member& member, msg::RobotMode mode, const 
   c.target_heading_rad = WrapAngle(heading_rad);
   c.expires_ns = now.wall_ns + Nanoseconds(config.planner.command_expiry_s);
   c.source_frame_number = frame_number;
+  c.latency = latency;  // command_written_ns: set by whoever writes it to DDS
   out->commands.push_back(c);
 }
 
@@ -594,7 +596,11 @@ OnlineOutputs OnlineController::Tick(const OnlineTime& now, const OnlineInputs& 
   s.out = &out;
   s.now = now;
   if (s.start_ns < 0) s.start_ns = now.mono_ns;
-  if (inputs.mocap.has_frame) s.frame_number = inputs.mocap.frame.frame_number;
+  if (inputs.mocap.has_frame) {
+    s.frame_number = inputs.mocap.frame.frame_number;
+    s.latency = {inputs.mocap.frame.received_time_ns, inputs.mocap.frame.written_time_ns,
+                 inputs.mocap.received_wall_ns, now.wall_ns, 0};
+  }
   s.motions.resize(s.team.size());
   s.signs.resize(s.team.size());
   out.status.termination = msg::PlanTermination::kStopped;

@@ -139,12 +139,15 @@ void CheckOutsideStops(const Args& args, const haul::StopSignal& stop, double el
   }
 }
 
-// Ticks follow the mocap stream: the tick due at T (every 1/rate) runs as soon as a frame newer
-// than the last tick has arrived within half a period of T, so each tick plans from a frame that
-// has just come in (a fixed timer would let it wait up to a whole period). With no fresh frame by
-// T + period/2 (the stream stalled), the tick runs on the timer anyway, so the controller still
-// sees the stale mocap and stops the team. Ticks are at least half a period apart, and on
-// average exactly 1/rate: a late tick does not make the next ones burst to catch up.
+// Ticks follow the mocap stream: the tick due at T (every 1/rate) runs on the first frame that
+// arrives within half a period of T, so each tick plans from a frame that has just come in. A
+// frame already waiting when the window opens does not start it: with 120 Hz mocap and 50 Hz
+// control that frame may have waited up to 8 ms, and the latency would show one peak per phase
+// of frames to ticks. With no frame by T + period/2 (the stream stalled), the tick runs on the
+// timer anyway, so the controller still sees the stale mocap and stops the team. Ticks are at
+// least half a period apart, and on average exactly 1/rate: a late tick does not make the next
+// ones burst to catch up. The frame a tick uses is the newest that has arrived, never older
+// than the previous tick's.
 LoopStats RunLoop(const Args& args, double rate_hz, OnlineController* controller, Io io) {
   const haul::MonotonicClock mono;
   const haul::WallClock wall;
@@ -162,8 +165,7 @@ LoopStats RunLoop(const Args& args, double rate_hz, OnlineController* controller
                                        std::chrono::duration<double>(args.max_duration_s * 1.001))
                          : std::chrono::steady_clock::time_point::max();
   while (!controller->done()) {
-    io.inputs.WaitForFrame(last_tick_mono_ns,
-                           std::min(std::max(next - half, last_tick + half), limit),
+    io.inputs.WaitForFrame(std::min(std::max(next - half, last_tick + half), limit),
                            std::min(next + half, limit));
     const auto tick_start = std::chrono::steady_clock::now();
     last_tick = tick_start;

@@ -25,7 +25,7 @@ InputStore::InputStore(const TeamConfig& config, const Clock& mono)
 void InputStore::OnMocap(const msg::MocapFrame& frame) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    inputs_.mocap = {true, frame, mono_.NowNs()};
+    inputs_.mocap = {true, frame, mono_.NowNs(), wall_.NowNs()};
     last_frame_ns_ = inputs_.mocap.received_ns;
   }
   frame_arrived_.notify_one();
@@ -82,10 +82,11 @@ void InputStore::OnPose(size_t body, const msg::ros2::PoseStamped& pose) {
   frame_arrived_.notify_one();
 }
 
-void InputStore::WaitForFrame(int64_t since_ns, std::chrono::steady_clock::time_point earliest,
+void InputStore::WaitForFrame(std::chrono::steady_clock::time_point earliest,
                               std::chrono::steady_clock::time_point latest) const {
   std::this_thread::sleep_until(earliest);
   std::unique_lock<std::mutex> lock(mutex_);
+  const int64_t since_ns = mono_.NowNs();  // under the lock: no frame slips in between
   frame_arrived_.wait_until(lock, latest, [&] { return last_frame_ns_ > since_ns; });
 }
 
@@ -167,7 +168,9 @@ class TeamLinks::Impl {
         it->second->Publish(TwistForCommand(c));
         store_->OnCommandSent(c);
       } else if (commands_ != nullptr) {
-        commands_->Publish(c);
+        msg::RobotCommand stamped = c;
+        stamped.latency.command_written_ns = wall_.NowNs();
+        commands_->Publish(stamped);
       }
     }
   }
@@ -218,6 +221,7 @@ class TeamLinks::Impl {
   }
 
   InputStore* store_;
+  WallClock wall_;  // stamps command_written_ns (latency tracing)
   std::unique_ptr<msg::TeamCommandPublisher> commands_;
   std::unique_ptr<msg::TeamStatusSubscriber> statuses_;
   std::unique_ptr<msg::Subscriber<msg::MocapFrame>> mocap_;

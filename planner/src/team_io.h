@@ -50,9 +50,9 @@ class InputStore {
 
   OnlineInputs Snapshot() const;
   // Returns at the first mocap frame (for mocap.input ros2: the first pose of any body) that
-  // arrived after `since_ns` (monotonic), once `earliest` has passed, or at `latest` when none
-  // comes.
-  void WaitForFrame(int64_t since_ns, std::chrono::steady_clock::time_point earliest,
+  // arrives after `earliest`, or at `latest` when none comes. A frame that was already waiting
+  // at `earliest` does not count: the caller runs on a frame that has just come in.
+  void WaitForFrame(std::chrono::steady_clock::time_point earliest,
                     std::chrono::steady_clock::time_point latest) const;
 
   struct Counts {
@@ -67,6 +67,7 @@ class InputStore {
  private:
   const TeamConfig& config_;
   const Clock& mono_;
+  WallClock wall_;  // latency tracing only
   mutable std::mutex mutex_;
   mutable std::condition_variable frame_arrived_;
   int64_t last_frame_ns_ = -1;  // monotonic arrival of the newest frame or pose

@@ -66,7 +66,7 @@ TEST(TeamMonitor, ShowsPlanPayloadMocapAndEveryRobot) {
   // 100 frames a second for a second, with frames 50..52 lost.
   for (uint64_t f = 1; f <= 103; ++f) {
     if (f >= 50 && f <= 52) continue;
-    m.OnMocap(msg::MocapFrame{f, 0, 0, {}}, 9 * kS + static_cast<int64_t>(f) * kS / 100);
+    m.OnMocap(msg::MocapFrame{f, 0, 0, 0, {}}, 9 * kS + static_cast<int64_t>(f) * kS / 100);
   }
   msg::RobotStatus status;
   status.robot_id = 1;

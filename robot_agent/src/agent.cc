@@ -122,6 +122,7 @@ class Agent::State {
     if (unacted_command_ && phase_ == Phase::kRunning) {
       report.command_rx_ns = command_rx_ns_;
       report.command_source_frame = command_.source_frame_number;
+      report.command_latency = command_.latency;
     }
     unacted_command_ = false;
     if (phase_ != Phase::kCreated && phase_ != Phase::kStopped) CheckControllers(now, &out);

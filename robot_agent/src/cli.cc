@@ -46,8 +46,9 @@ haul::Flags MakeCliFlags(CliOptions* o) {
             "CAN bus instead of the robot's can.interface: IFACE or socketcan:IFACE\n"
             "(SocketCAN), unixbus:NAME (userspace bus between processes on one host)")
       .Text("--trace", "FILE", &o->trace_file,
-            "at exit, write frame_number,can_write_wall_ns for every command acted on\n"
-            "(the mocap frame it came from, when its CAN frames were written)")
+            "at exit, write a CSV row for every command acted on: the mocap frame it came\n"
+            "from, the wall ns its CAN frames were written, then the command's latency\n"
+            "stamps (robot.idl LatencyStamps) and when it reached this agent")
       .Switch("--dry-run", &o->dry_run,
               "print, in candump log format, the frames sent in steady state for the\n"
               "twist of --twist, without opening any bus or DDS; then exit")

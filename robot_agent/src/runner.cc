@@ -26,6 +26,10 @@ namespace haul::agent {
 namespace {
 
 constexpr int kReceiveBufferBytes = 64 * 1024;
+// --trace's columns: wall-clock ns but the first (robot.idl LatencyStamps, then the agent's).
+constexpr const char* kTraceHeader =
+    "frame_number,can_write_wall_ns,frame_received_ns,frame_written_ns,planner_received_ns,"
+    "tick_start_ns,command_written_ns,agent_received_ns";
 
 struct Loaded {
   TeamConfig team;
@@ -217,7 +221,9 @@ class Process {
     if (report.command_rx_ns >= 0 && latencies_ns_.size() < 1000000) {
       latencies_ns_.push_back(mono_.NowNs() - report.command_rx_ns);
       if (!loaded_.trace_file.empty() && report.frames > 0) {
-        trace_.push_back({report.command_source_frame, wall_.NowNs()});
+        const int64_t wall_now = wall_.NowNs();
+        const int64_t rx_wall = wall_now - (mono_.NowNs() - report.command_rx_ns);
+        trace_.push_back({report.command_source_frame, wall_now, rx_wall, report.command_latency});
       }
     }
   }
@@ -290,11 +296,18 @@ class Process {
       Say("--trace: cannot write " + loaded_.trace_file);
       return;
     }
-    std::fprintf(f, "frame_number,can_write_wall_ns\n");
+    std::fprintf(f, "%s\n", kTraceHeader);
     std::lock_guard<std::mutex> lock(step_mutex_);
-    for (const auto& [frame, ns] : trace_) {
-      std::fprintf(f, "%llu,%lld\n", static_cast<unsigned long long>(frame),
-                   static_cast<long long>(ns));
+    for (const TraceRow& row : trace_) {
+      const msg::LatencyStamps& l = row.stamps;
+      std::fprintf(f, "%llu,%lld,%lld,%lld,%lld,%lld,%lld,%lld\n",
+                   static_cast<unsigned long long>(row.frame), static_cast<long long>(row.can_ns),
+                   static_cast<long long>(l.frame_received_ns),
+                   static_cast<long long>(l.frame_written_ns),
+                   static_cast<long long>(l.planner_received_ns),
+                   static_cast<long long>(l.tick_start_ns),
+                   static_cast<long long>(l.command_written_ns),
+                   static_cast<long long>(row.received_ns));
     }
     std::fclose(f);
   }
@@ -308,7 +321,15 @@ class Process {
   const haul::StopSignal& stop_;
   MonotonicClock mono_;
   WallClock wall_;
-  std::vector<std::pair<uint64_t, int64_t>> trace_;  // guarded by step_mutex_
+  // One row per command first acted on: wall ns of its CAN frame, of its arrival here, and
+  // the stamps it carried.
+  struct TraceRow {
+    uint64_t frame = 0;
+    int64_t can_ns = 0;
+    int64_t received_ns = 0;
+    msg::LatencyStamps stamps;
+  };
+  std::vector<TraceRow> trace_;  // guarded by step_mutex_
   std::unique_ptr<can::CanBus> bus_;
   std::unique_ptr<Agent> agent_;
   std::atomic<bool> reading_{true};

@@ -21,6 +21,16 @@ inline constexpr const char* kPlanStatusTopic = "haul/plan_status";
 
 enum class RobotMode : uint32_t { kStop = 0, kPivot = 1, kDrive = 2 };
 
+// Wall-clock ns of a command's mocap frame and of the command, hop by hop (robot.idl
+// LatencyStamps); 0: not known.
+struct LatencyStamps {
+  int64_t frame_received_ns = 0;    // the bridge received the mocap packet
+  int64_t frame_written_ns = 0;     // the bridge wrote the MocapFrame to DDS
+  int64_t planner_received_ns = 0;  // the planner's reader took the frame
+  int64_t tick_start_ns = 0;        // the planner's tick that used it started
+  int64_t command_written_ns = 0;   // the planner wrote the command to DDS
+};
+
 struct RobotCommand {
   uint32_t robot_id = 0;
   uint64_t sequence_number = 0;
@@ -30,6 +40,7 @@ struct RobotCommand {
   double target_heading_rad = 0.0;   // world frame, for kPivot
   int64_t expires_ns = 0;            // wall clock; ignore the command after this
   uint64_t source_frame_number = 0;  // mocap frame it was computed from (latency tracing)
+  LatencyStamps latency;             // tracing only: nothing acts on it
 };
 
 enum class AgentState : uint32_t {
@@ -88,7 +99,8 @@ struct MocapRigidBody {
 struct MocapFrame {
   uint64_t frame_number = 0;
   int64_t capture_time_ns = 0;
-  int64_t received_time_ns = 0;
+  int64_t received_time_ns = 0;  // the bridge received the packet (wall clock)
+  int64_t written_time_ns = 0;   // the bridge wrote the message to DDS (wall clock)
   std::vector<MocapRigidBody> bodies;
 };
 

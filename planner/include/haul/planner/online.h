@@ -83,6 +83,7 @@ struct MocapInput {
   bool has_frame = false;
   msg::MocapFrame frame;
   int64_t received_ns = 0;  // monotonic
+  int64_t received_wall_ns = 0;  // the same moment on the wall clock (latency tracing)
 };
 
 struct RobotStatusInput {

@@ -74,6 +74,7 @@ struct StepReport {
   int64_t command_rx_ns = -1;         // receive time of the newest command first acted on; -1: none
   size_t frames = 0;                  // frames handed to the bus
   uint64_t command_source_frame = 0;  // that command's source_frame_number (latency tracing)
+  msg::LatencyStamps command_latency;  // and its hop-by-hop stamps (latency tracing)
 };
 
 class Agent {
