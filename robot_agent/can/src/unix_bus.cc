@@ -8,7 +8,14 @@
 // target), so a frame is read without a lock and a torn read is detected, never used. A sender
 // killed between its claim and its commit leaves one slot that never commits: readers skip it
 // after kStuckSlotNs, counted as an overrun.
+//
+// A sender wakes only the readers whose receive filters pass its frame, as the kernel's can-raw
+// filters do: each reader has a waiter slot in the file with its filters and its own futex
+// word. Without that every frame would wake every node (16 robots: each agent woken for the
+// other 15 robots' traffic, about 700 times a second). A reader that finds no free slot sleeps
+// on the shared `commits` word, which every commit wakes.
 #include <fcntl.h>
+#include <signal.h>
 #include <linux/futex.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
@@ -32,7 +39,7 @@
 namespace haul::can::internal {
 namespace {
 
-constexpr uint64_t kMagic = 0x3176'6e69'7262'7568;  // "haubrinv1": the layout below, version 1
+constexpr uint64_t kMagic = 0x3276'6e69'7262'7568;  // "haubrinv2": the layout below, version 2
 constexpr uint64_t kWriting = ~uint64_t{0};         // a slot whose frame is being written
 constexpr int64_t kStuckSlotNs = 50'000'000;        // a claim not committed after this: lost
 constexpr int kJoinWaitMs = 2000;                   // for a file another node is creating
@@ -45,14 +52,30 @@ struct Slot {
   std::atomic<uint64_t> data;  // the 8 data bytes
 };
 
+constexpr uint32_t kWaiters = 64;       // readers that get a filtered wake-up
+constexpr uint32_t kWaiterFilters = 8;  // a reader with more filters is woken for every frame
+
+// One reader's wake-up: who holds it, what it wants, and its futex word.
+struct Waiter {
+  std::atomic<uint64_t> owner;         // 0: free; else node | pid << 32 of the reader
+  std::atomic<uint32_t> word;          // futex word: a sender bumps it to wake this reader
+  std::atomic<uint32_t> sleeping;      // 1 while the reader waits on `word`
+  std::atomic<uint32_t> every_frame;   // 1: no filters (or too many to hold here)
+  std::atomic<uint32_t> error_frames;  // 1: error frames pass
+  std::atomic<uint32_t> filter_count;
+  uint32_t reserved;
+  std::atomic<uint64_t> filters[kWaiterFilters];  // id | mask << 32 (CanFilter)
+};
+
 struct Header {
   std::atomic<uint64_t> magic;      // kMagic once the creator has initialised the file
   std::atomic<uint64_t> capacity;   // slots
   std::atomic<uint64_t> claimed;    // the next sequence a sender will claim
   std::atomic<uint32_t> commits;    // futex word: bumped after every commit
-  std::atomic<uint32_t> sleepers;   // readers waiting on `commits`
+  std::atomic<uint32_t> sleepers;   // readers without a waiter slot waiting on `commits`
   std::atomic<uint32_t> next_node;  // node numbers, so a node skips its own frames
   uint32_t reserved;
+  Waiter waiters[kWaiters];
 };
 
 static_assert(std::atomic<uint64_t>::is_always_lock_free, "unixbus needs lock-free 64-bit atomics");
@@ -83,6 +106,61 @@ void FutexWait(std::atomic<uint32_t>* word, uint32_t expected, int timeout_ms) {
 
 void FutexWakeAll(std::atomic<uint32_t>* word) {
   syscall(SYS_futex, reinterpret_cast<uint32_t*>(word), FUTEX_WAKE, INT_MAX, nullptr, nullptr, 0);
+}
+
+// Whether the reader of `w` wants the frame `raw` (Passes() on the filters it stored).
+bool Wants(const Waiter& w, const struct can_frame& raw) {
+  if ((raw.can_id & CAN_ERR_FLAG) != 0) return w.error_frames.load(std::memory_order_relaxed);
+  if (w.every_frame.load(std::memory_order_relaxed) != 0) return true;
+  if ((raw.can_id & CAN_EFF_FLAG) != 0) return false;  // filters name 11-bit ids
+  const uint32_t id = raw.can_id & CAN_SFF_MASK;
+  const uint32_t n = std::min(w.filter_count.load(std::memory_order_relaxed), kWaiterFilters);
+  for (uint32_t k = 0; k < n; ++k) {
+    const uint64_t f = w.filters[k].load(std::memory_order_relaxed);
+    const uint32_t fid = static_cast<uint32_t>(f), mask = static_cast<uint32_t>(f >> 32);
+    if ((id & mask) == (fid & mask)) return true;
+  }
+  return false;
+}
+
+// Wakes every sleeping reader that wants `raw`. Called after the frame's commit.
+void WakeWaiters(Header& h, const struct can_frame& raw) {
+  std::atomic_thread_fence(std::memory_order_seq_cst);  // pairs with Sleep's: no lost wake-up
+  for (Waiter& w : h.waiters) {
+    if (w.sleeping.load(std::memory_order_relaxed) == 0 || !Wants(w, raw)) continue;
+    w.word.fetch_add(1, std::memory_order_release);
+    FutexWakeAll(&w.word);
+  }
+}
+
+bool ProcessGone(uint64_t owner) {
+  const pid_t pid = static_cast<pid_t>(owner >> 32);
+  return pid > 0 && kill(pid, 0) < 0 && errno == ESRCH;
+}
+
+// A waiter slot for node `node` with the reader's filters, or nullptr when all are held by
+// live processes. A slot whose process died (SIGKILL leaves it held) is taken over.
+Waiter* TakeWaiter(Header& h, uint32_t node, const CanBusOptions& options) {
+  const uint64_t me = node | (static_cast<uint64_t>(getpid()) << 32);
+  for (int pass = 0; pass < 2; ++pass) {
+    for (Waiter& w : h.waiters) {
+      uint64_t held = w.owner.load(std::memory_order_acquire);
+      if (held != 0 && (pass == 0 || !ProcessGone(held))) continue;
+      if (!w.owner.compare_exchange_strong(held, me, std::memory_order_acq_rel)) continue;
+      w.sleeping.store(0, std::memory_order_relaxed);
+      w.error_frames.store(options.error_frames ? 1 : 0, std::memory_order_relaxed);
+      const size_t n = options.filters.size();
+      w.every_frame.store(n == 0 || n > kWaiterFilters ? 1 : 0, std::memory_order_relaxed);
+      for (size_t k = 0; k < n && k < kWaiterFilters; ++k) {
+        const CanFilter& f = options.filters[k];
+        w.filters[k].store(f.id | (static_cast<uint64_t>(f.mask) << 32), std::memory_order_relaxed);
+      }
+      w.filter_count.store(static_cast<uint32_t>(std::min<size_t>(n, kWaiterFilters)),
+                           std::memory_order_release);
+      return &w;
+    }
+  }
+  return nullptr;
 }
 
 // The shared file, mapped. The first node creates and initialises it; the others wait until it
@@ -180,6 +258,10 @@ class UnixBus final : public FdCanBus {
     ring_ = std::make_unique<RingFile>(name_, folder + "/ring");
     node_ = ring_->header().next_node.fetch_add(1);
     cursor_ = ring_->header().claimed.load(std::memory_order_acquire);  // frames from now on
+    waiter_ = TakeWaiter(ring_->header(), node_, options_);
+  }
+  ~UnixBus() override {
+    if (waiter_ != nullptr) waiter_->owner.store(0, std::memory_order_release);
   }
 
   SendResult Send(const CanFrame& frame) override {
@@ -198,6 +280,7 @@ class UnixBus final : public FdCanBus {
     s.seq.store(seq, std::memory_order_release);
     h.commits.fetch_add(1, std::memory_order_release);
     if (h.sleepers.load(std::memory_order_acquire) > 0) FutexWakeAll(&h.commits);
+    WakeWaiters(h, raw);
     ++counters_.sent;
     return SendResult::kOk;
   }
@@ -237,6 +320,7 @@ class UnixBus final : public FdCanBus {
   bool Next(struct can_frame* raw, uint64_t* stamp, int64_t now) {
     for (;;) {
       const uint64_t claimed = ring_->header().claimed.load(std::memory_order_acquire);
+      seen_claimed_ = claimed;
       if (cursor_ >= claimed) {
         caught_up_ns_ = now;
         return false;
@@ -303,11 +387,20 @@ class UnixBus final : public FdCanBus {
     info->drained_ns = caught_up_ns_;
   }
 
-  // Until a sender commits a frame (or `left_ns`, at most the stuck-slot wait, has passed).
+  // Until a sender commits a frame (with a waiter slot: a frame this reader's filters pass), or
+  // `left_ns`, at most the stuck-slot wait, has passed.
   void Sleep(uint32_t commits_seen, int64_t left_ns) {
     Header& h = ring_->header();
     const int64_t wait_ns = std::min(left_ns, stuck_since_ns_ >= 0 ? kStuckSlotNs : left_ns);
     const int wait_ms = static_cast<int>(std::max<int64_t>(1, (wait_ns + 999999) / 1000000));
+    if (waiter_ != nullptr) {
+      const uint32_t word = waiter_->word.load(std::memory_order_acquire);
+      waiter_->sleeping.store(1, std::memory_order_relaxed);
+      std::atomic_thread_fence(std::memory_order_seq_cst);  // pairs with WakeWaiters'
+      if (!CommittedAfterCursor()) FutexWait(&waiter_->word, word, wait_ms);
+      waiter_->sleeping.store(0, std::memory_order_relaxed);
+      return;
+    }
     h.sleepers.fetch_add(1, std::memory_order_acq_rel);
     if (h.commits.load(std::memory_order_acquire) == commits_seen) {
       FutexWait(&h.commits, commits_seen, wait_ms);
@@ -315,8 +408,24 @@ class UnixBus final : public FdCanBus {
     h.sleepers.fetch_sub(1, std::memory_order_acq_rel);
   }
 
+  // Whether a frame was committed since the reader last looked (Next): at the cursor, or claimed
+  // after that look. Then it must look again rather than sleep: the sender may have checked
+  // `sleeping` before it was set. A slot stuck at the cursor does not count twice, so a reader
+  // behind a dead sender's slot sleeps rather than spins.
+  bool CommittedAfterCursor() {
+    if (ring_->slot(cursor_).seq.load(std::memory_order_acquire) == cursor_) return true;
+    const uint64_t claimed = ring_->header().claimed.load(std::memory_order_acquire);
+    const uint64_t from = std::max(seen_claimed_, cursor_ + 1);
+    for (uint64_t seq = from; seq < claimed && seq < from + kUnixBusCapacity; ++seq) {
+      if (ring_->slot(seq).seq.load(std::memory_order_acquire) == seq) return true;
+    }
+    return false;
+  }
+
   CanBusOptions options_;
   std::unique_ptr<RingFile> ring_;
+  Waiter* waiter_ = nullptr;  // in the file; nullptr: wait on the shared commits word
+  uint64_t seen_claimed_ = 0;  // `claimed` at Next's last look
   uint32_t node_ = 0;
   uint64_t cursor_ = 0;  // the next sequence this node reads
   int64_t stuck_since_ns_ = -1;

@@ -4,7 +4,11 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/mman.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -115,8 +119,8 @@ TEST_F(UnixBusTest, FiltersApplyAndALateJoinerIsHeard) {
 }
 
 // A sender killed between claiming a slot and committing it (as SIGKILL can do) is made by hand
-// in the ring file (layout version 1, unix_bus.cc: a 40-byte header, `claimed` at byte 16, then
-// 40-byte slots, `seq` first, all-ones while written). Readers wait for that slot at most
+// in the ring file (layout version 2, unix_bus.cc: a 40-byte header, `claimed` at byte 16, 64
+// waiter slots of 96 bytes, then 40-byte slots, `seq` first, all-ones while written). Readers wait for that slot at most
 // kStuckSlotNs (50 ms), count it lost and go on to the frames after it.
 TEST_F(UnixBusTest, ASenderKilledMidFrameCostsReadersOneFrameAndFiftyMs) {
   auto sender = OpenCanBus("unixbus:d");
@@ -124,13 +128,17 @@ TEST_F(UnixBusTest, ASenderKilledMidFrameCostsReadersOneFrameAndFiftyMs) {
   const std::string path = dir_ + "/d/ring";
   const int fd = open(path.c_str(), O_RDWR);
   ASSERT_GE(fd, 0) << path;
-  const size_t size = 40 + kUnixBusCapacity * 40;
+  constexpr size_t kHeaderWords = (40 + 64 * 96) / 8;
+  const size_t size = kHeaderWords * 8 + kUnixBusCapacity * 40;
+  struct stat st;
+  ASSERT_EQ(fstat(fd, &st), 0);
+  ASSERT_EQ(static_cast<size_t>(st.st_size), size) << "the ring's layout changed: update the test";
   void* map = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
   close(fd);
   ASSERT_NE(map, MAP_FAILED);
   auto* words = static_cast<std::atomic<uint64_t>*>(map);
-  const uint64_t seq = words[2].fetch_add(1);                   // claimed
-  words[5 + 5 * (seq % kUnixBusCapacity)].store(~uint64_t{0});  // that slot's seq: being written
+  const uint64_t seq = words[2].fetch_add(1);  // claimed
+  words[kHeaderWords + 5 * (seq % kUnixBusCapacity)].store(~uint64_t{0});  // being written
   ASSERT_EQ(sender->Send(Frame(0x001, 7)), SendResult::kOk);
   const auto t0 = std::chrono::steady_clock::now();
   CanFrame got;
@@ -205,6 +213,99 @@ TEST_F(UnixBusTest, AReceiverWaitingForAFrameWakesWhenItIsSent) {
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
   EXPECT_EQ(got, Frame(0x003, 3));
   sender.join();
+}
+
+// Voluntary context switches of the calling thread: one per sleep that ended in a wake-up.
+long ThreadWakeUps() {
+  rusage u{};
+  getrusage(RUSAGE_THREAD, &u);
+  return u.ru_nvcsw;
+}
+
+// What a filtered reader does while 200 frames for other nodes pass, one a millisecond, then
+// one for it: how often it woke, and whether it got its frame.
+struct FilteredWait {
+  long wake_ups = 0;
+  bool got_own = false;
+};
+FilteredWait WaitThroughOthersTraffic(CanBus& sender, CanBus& filtered) {
+  FilteredWait result;
+  std::atomic<bool> asleep{false};
+  std::thread reader([&] {
+    const long before = ThreadWakeUps();
+    asleep = true;
+    CanFrame got;
+    result.got_own = filtered.Receive(&got, 3000) == ReceiveResult::kFrame && got.id == 0x021;
+    result.wake_ups = ThreadWakeUps() - before;
+  });
+  while (!asleep) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  for (int k = 0; k < 200; ++k) {
+    sender.Send(Frame(0x041 + (k % 8) * 0x20, 1));  // other nodes' ids: never pass
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  sender.Send(Frame(0x021, 2));  // node 1's
+  reader.join();
+  return result;
+}
+
+// As the kernel's can-raw filters: a sender wakes only the readers whose filters pass its
+// frame, so a robot's agent sleeps through the other robots' traffic on a shared bus.
+TEST_F(UnixBusTest, AFilteredReaderSleepsThroughFramesItsFiltersDrop) {
+  CanBusOptions only_node_1;
+  only_node_1.filters = {{0x020, 0x7E0}};
+  auto sender = OpenCanBus("unixbus:z");
+  auto filtered = OpenCanBus("unixbus:z", only_node_1);
+  const FilteredWait w = WaitThroughOthersTraffic(*sender, *filtered);
+  EXPECT_TRUE(w.got_own);
+  EXPECT_LT(w.wake_ups, 20) << "woken for frames its filters drop";
+}
+
+// A node killed holds its waiter slot (SIGKILL runs no destructor); the next reader takes over
+// a slot whose process is gone, and still sleeps through the frames it does not want.
+TEST_F(UnixBusTest, WaiterSlotsOfKilledNodesAreTakenOver) {
+  for (int k = 0; k < 70; ++k) {  // more than the 64 slots
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      CanBusOptions filters;
+      filters.filters = {{0x020, 0x7E0}};
+      auto bus = OpenCanBus("unixbus:k", filters);
+      raise(SIGKILL);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status));
+  }
+  CanBusOptions only_node_1;
+  only_node_1.filters = {{0x020, 0x7E0}};
+  auto sender = OpenCanBus("unixbus:k");
+  auto filtered = OpenCanBus("unixbus:k", only_node_1);
+  const FilteredWait w = WaitThroughOthersTraffic(*sender, *filtered);
+  EXPECT_TRUE(w.got_own);
+  EXPECT_LT(w.wake_ups, 20) << "no waiter slot: woken for every frame";
+}
+
+// The control: a reader without filters is woken by the same traffic (so the test above
+// measures what it names).
+TEST_F(UnixBusTest, AnUnfilteredReaderIsWokenByEveryFrame) {
+  auto sender = OpenCanBus("unixbus:u");
+  auto every = OpenCanBus("unixbus:u");
+  std::atomic<long> wake_ups{0};
+  std::thread reader([&] {
+    const long before = ThreadWakeUps();
+    CanFrame got;
+    int frames = 0;
+    while (frames < 50 && every->Receive(&got, 3000) == ReceiveResult::kFrame) ++frames;
+    wake_ups = ThreadWakeUps() - before;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  for (int k = 0; k < 50; ++k) {
+    sender->Send(Frame(0x041, 1));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  reader.join();
+  EXPECT_GE(wake_ups.load(), 10);
 }
 
 TEST_F(UnixBusTest, ANodeThatJoinsLaterHearsOnlyWhatIsSentAfterIt) {
