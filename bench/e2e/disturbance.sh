@@ -28,7 +28,8 @@ if [[ "${HAUL_IN_NETNS:-}" != 1 ]] && unshare -n true 2>/dev/null; then
 fi
 [[ "${HAUL_IN_NETNS:-}" == 1 ]] && ip link set lo up
 team=$root/sim/scenarios/exp3_team.yaml scenario=$root/sim/scenarios/exp3_disturbance.yaml
-push_s=$(grep -E 'type: push' "$scenario" | head -1 | sed -E 's/.*time_s: *([0-9.]+).*/\1/')
+push_s=$(grep -E 'type: push' "$scenario" | head -1 | sed -E 's/.*time_s: *([0-9.]+).*/\1/' || true)
+[[ $push_s =~ ^[0-9.]+$ ]] || { echo "disturbance.sh: $scenario: no push event with a time_s" >&2; exit 2; }
 out=$(mktemp -d /tmp/haul-disturbance.XXXXXX)
 
 # Seconds from the push to the last sample more than 2 cm off the original path (the line from
@@ -64,7 +65,7 @@ for b in "${builds[@]}"; do
   for k in $(seq 1 "$runs"); do
     m=$out/$name-$k/metrics.json
     if [[ ! -s $m ]]; then echo "| $name | $k | no report (see $out/$name-$k.txt) ||||||"; continue; fi
-    echo "| $name | $k | $(jq -r .reached_goal "$m") | $(jq -r '.distance_to_goal_m * 10000 | round / 10000' "$m") | $(jq -r '.max_inter_robot_error_m * 10000 | round / 10000' "$m") | $(jq -r '.avg_deviation_m * 10000 | round / 10000' "$m") | $(recovery_s "$out/$name-$k/logs/truth.csv") | $(jq -r '[.e2e_latency_ms.median, .e2e_latency_ms.p99] | map(. * 1000 | round / 1000) | join(" / ")' "$m") |"
+    echo "| $name | $k | $(jq -r .reached_goal "$m") | $(jq -r '.distance_to_goal_m * 10000 | round / 10000' "$m") | $(jq -r '.max_inter_robot_error_m * 10000 | round / 10000' "$m") | $(jq -r '.avg_deviation_m * 10000 | round / 10000' "$m") | $(recovery_s "$out/$name-$k/logs/truth.csv") | $(jq -r '[.e2e_latency_ms.median, .e2e_latency_ms.p99] | map(if . == null then "?" else (. * 1000 | round / 1000 | tostring) end) | join(" / ")' "$m") |"
   done
 done
 echo

@@ -77,7 +77,7 @@ echo "| build | robots | commands traced (with every stamp) | reached goal | dis
 echo "|---|---|---|---|---|---|---|"
 for c in "${cases[@]}"; do
   m=$out/$c/metrics.json p=$out/$c.planner.json
-  cpu() { jq -r "[.processes[] | select(.name | test(\"$1\")) | .cpu_percent_of_one_core] | $2 | . * 10 | round / 10" "$m"; }
+  cpu() { jq -r "[.processes[] | select(.name | test(\"$1\")) | .cpu_percent_of_one_core] | if length == 0 then \"?\" else ($2 | . * 10 | round / 10) end" "$m"; }
   echo "| ${c%-*} | ${c##*-} | $(jq -r .e2e_samples "$m") ($(jq -r .latency_breakdown_samples "$m")) | $(jq -r .reached_goal "$m") | $(r3 .distance_to_goal_m "$m") | $(r3 .tick_ms.median "$p") / $(r3 .tick_ms.p99 "$p") | $(cpu '^haul-planner$' max) / $(cpu '^haul-mocap-bridge$' max) / $(cpu '^haul-sim$' max) / $(cpu '^haul-agent-' 'add / length') ($(cpu '^haul-agent-' max)) |"
 done
 
@@ -87,7 +87,8 @@ target() {  # N JQ_PATH LIMIT WHAT (this build)
   local m=$out/this-$1/metrics.json v
   [[ -s $m ]] || { echo "target: $4 at $1 robots: no report"; return; }
   v=$(jq -r "$2" "$m")
-  if jq -e "$2 <= $3" "$m" >/dev/null; then echo "target met:    $4 at $1 robots: $v <= $3 ms"
+  if [[ $v == null ]]; then echo "target not measured: $4 at $1 robots (no command with every stamp)"
+  elif jq -e "$2 <= $3" "$m" >/dev/null; then echo "target met:    $4 at $1 robots: $v <= $3 ms"
   else echo "target missed: $4 at $1 robots: $v > $3 ms"; fi
 }
 target 4 .latency_breakdown_ms.total.median 1 "packet to CAN median"

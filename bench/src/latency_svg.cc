@@ -34,7 +34,7 @@ std::string Figures(const sim::TimeStats& t) {
   return b;
 }
 
-// The stacked bar of the medians, scaled so the total's median fills it.
+// The stacked bar of the medians, on the rows' scale (the total's p99 fills a row).
 std::string StackedMedians(const LatencyBreakdown& b, double scale) {
   std::string s = Text(kLeft, 44, "median of each hop, stacked (ms):");
   double x = kLeft;

@@ -133,8 +133,12 @@ std::string SummaryTable(const RunOutcome& r) {
   std::string t = b;
   t += "  latency hops ms median      ";
   for (size_t h = 0; h + 1 < kLatencyHops.size(); ++h) {
-    std::snprintf(b, sizeof(b), "%s%s %.3f", h == 0 ? "" : ", ", kLatencyHops[h],
-                  sim::Summarize(r.latency.hops_ms[h]).median_ms);
+    if (r.latency.hops_ms[h].empty()) {
+      std::snprintf(b, sizeof(b), "%s%s n/a", h == 0 ? "" : ", ", kLatencyHops[h]);
+    } else {
+      std::snprintf(b, sizeof(b), "%s%s %.3f", h == 0 ? "" : ", ", kLatencyHops[h],
+                    sim::Summarize(r.latency.hops_ms[h]).median_ms);
+    }
     t += b;
   }
   t += "\n";

@@ -119,14 +119,17 @@ TEST(LatencyBreakdown, SplitsEachCommandIntoItsHopsWhichSumToTheTotal) {
   EXPECT_NEAR(b.e2e_ms[0], 8.0, 1e-9);
 }
 
-TEST(LatencyBreakdown, AStampOutOfOrderLeavesTheCommandOutOfTheHops) {
-  const std::string mocap = WriteTemp("mocap3.csv", "frame_number,send_wall_ns\n5,1000000\n");
+TEST(LatencyBreakdown, AMissingOrOutOfOrderStampLeavesTheCommandOutOfTheHops) {
+  const std::string mocap =
+      WriteTemp("mocap3.csv", "frame_number,send_wall_ns\n5,1000000\n6,1000000\n");
   const std::string agent = WriteTemp(
-      "a4.csv", "h\n5,9000000,1100000,1200000,1500000,4000000,0,5000000\n");  // no write stamp
+      "a4.csv",
+      "h\n5,9000000,1100000,1200000,1500000,4000000,0,5000000\n"  // no command_written stamp
+      "6,9000000,1100000,1200000,1500000,4000000,3900000,5000000\n");  // written before the tick
   const LatencyBreakdown b = ReadLatencyBreakdown(mocap, {agent});
-  EXPECT_EQ(b.incomplete, 1u);
+  EXPECT_EQ(b.incomplete, 2u);
   EXPECT_TRUE(b.hops_ms.back().empty());
-  EXPECT_EQ(b.e2e_ms.size(), 1u);
+  EXPECT_EQ(b.e2e_ms.size(), 2u);
 }
 
 TEST(LaunchCli, MissingFlagsAndUnknownFlagsExitWithTwo) {

@@ -172,8 +172,9 @@ LoopStats RunLoop(const Args& args, double rate_hz, OnlineController* controller
     last_tick_mono_ns = mono.NowNs();
     CheckOutsideStops(args, io.stop, std::chrono::duration<double>(tick_start - start).count(),
                       controller);
-    haul::planner::OnlineOutputs out =
-        controller->Tick({last_tick_mono_ns, wall.NowNs()}, io.inputs.Snapshot());
+    const haul::planner::OnlineInputs inputs = io.inputs.Snapshot();
+    // After the snapshot: its frame arrived before the tick's stamps (latency tracing).
+    haul::planner::OnlineOutputs out = controller->Tick({last_tick_mono_ns, wall.NowNs()}, inputs);
     io.links.Send(out.commands);
     out.status.planner_started_at_ns = io.started_at_ns;
     if (!controller->done()) io.status.Publish(out.status);

@@ -84,9 +84,12 @@ void InputStore::OnPose(size_t body, const msg::ros2::PoseStamped& pose) {
 
 void InputStore::WaitForFrame(std::chrono::steady_clock::time_point earliest,
                               std::chrono::steady_clock::time_point latest) const {
+  // Frames are stamped on mono_, which is the steady clock in haul-planner (MonotonicClock): a
+  // frame that arrived after `earliest` counts, even while this thread was still waking.
+  const int64_t since_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(earliest.time_since_epoch()).count();
   std::this_thread::sleep_until(earliest);
   std::unique_lock<std::mutex> lock(mutex_);
-  const int64_t since_ns = mono_.NowNs();  // under the lock: no frame slips in between
   frame_arrived_.wait_until(lock, latest, [&] { return last_frame_ns_ > since_ns; });
 }
 

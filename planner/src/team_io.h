@@ -51,7 +51,8 @@ class InputStore {
   OnlineInputs Snapshot() const;
   // Returns at the first mocap frame (for mocap.input ros2: the first pose of any body) that
   // arrives after `earliest`, or at `latest` when none comes. A frame that was already waiting
-  // at `earliest` does not count: the caller runs on a frame that has just come in.
+  // at `earliest` does not count: the caller runs on a frame that has just come in. `mono` (the
+  // constructor's) must be the steady clock, the clock of `earliest`.
   void WaitForFrame(std::chrono::steady_clock::time_point earliest,
                     std::chrono::steady_clock::time_point latest) const;
 

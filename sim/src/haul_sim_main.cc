@@ -287,8 +287,9 @@ class Runner {
     }
     for (const haul::mocap::FrameOfData& frame : out_.mocap_frames) {
       haul::mocap::EncodeFrameOfData(frame, plant_.natnet_version(), &packet_);
+      const int64_t sent_ns = wall_.NowNs();  // before the send: the bridge may hear it first
       server_->Send(packet_);
-      files_.trace.Line(std::to_string(frame.frame_number) + "," + std::to_string(wall_.NowNs()));
+      files_.trace.Line(std::to_string(frame.frame_number) + "," + std::to_string(sent_ns));
     }
     for (const haul::sim::SimEvent& e : plant_.TakeLog()) {
       files_.events.Write(haul::sim::EventJsonLine(e));

@@ -123,42 +123,56 @@ bool Wants(const Waiter& w, const struct can_frame& raw) {
   return false;
 }
 
-// Wakes every sleeping reader that wants `raw`. Called after the frame's commit.
-void WakeWaiters(Header& h, const struct can_frame& raw) {
+// Wakes every sleeping reader but the sender's own node (`node`) that wants `raw`. Called after
+// the frame's commit.
+void WakeWaiters(Header& h, uint32_t node, const struct can_frame& raw) {
   std::atomic_thread_fence(std::memory_order_seq_cst);  // pairs with Sleep's: no lost wake-up
   for (Waiter& w : h.waiters) {
-    if (w.sleeping.load(std::memory_order_relaxed) == 0 || !Wants(w, raw)) continue;
+    if (w.sleeping.load(std::memory_order_acquire) == 0 || !Wants(w, raw)) continue;
+    if (static_cast<uint32_t>(w.owner.load(std::memory_order_relaxed)) == node) continue;
     w.word.fetch_add(1, std::memory_order_release);
     FutexWakeAll(&w.word);
   }
 }
 
+// Whether the process that holds a waiter slot is gone. The nodes of a bus share a PID
+// namespace (they share /dev/shm and the ring's futexes); a node in another one would look gone.
 bool ProcessGone(uint64_t owner) {
   const pid_t pid = static_cast<pid_t>(owner >> 32);
   return pid > 0 && kill(pid, 0) < 0 && errno == ESRCH;
 }
 
-// A waiter slot for node `node` with the reader's filters, or nullptr when all are held by
-// live processes. A slot whose process died (SIGKILL leaves it held) is taken over.
-Waiter* TakeWaiter(Header& h, uint32_t node, const CanBusOptions& options) {
-  const uint64_t me = node | (static_cast<uint64_t>(getpid()) << 32);
-  for (int pass = 0; pass < 2; ++pass) {
-    for (Waiter& w : h.waiters) {
-      uint64_t held = w.owner.load(std::memory_order_acquire);
-      if (held != 0 && (pass == 0 || !ProcessGone(held))) continue;
-      if (!w.owner.compare_exchange_strong(held, me, std::memory_order_acq_rel)) continue;
-      w.sleeping.store(0, std::memory_order_relaxed);
-      w.error_frames.store(options.error_frames ? 1 : 0, std::memory_order_relaxed);
-      const size_t n = options.filters.size();
-      w.every_frame.store(n == 0 || n > kWaiterFilters ? 1 : 0, std::memory_order_relaxed);
-      for (size_t k = 0; k < n && k < kWaiterFilters; ++k) {
-        const CanFilter& f = options.filters[k];
-        w.filters[k].store(f.id | (static_cast<uint64_t>(f.mask) << 32), std::memory_order_relaxed);
-      }
-      w.filter_count.store(static_cast<uint32_t>(std::min<size_t>(n, kWaiterFilters)),
-                           std::memory_order_release);
-      return &w;
+// Frees the slots of nodes whose process died (SIGKILL runs no destructor, and one killed asleep
+// would cost every matching send a futex wake for the rest of the bus's life).
+void FreeDeadWaiters(Header& h) {
+  for (Waiter& w : h.waiters) {
+    uint64_t held = w.owner.load(std::memory_order_acquire);
+    if (held == 0 || !ProcessGone(held)) continue;
+    if (w.owner.compare_exchange_strong(held, 0, std::memory_order_acq_rel)) {
+      w.sleeping.store(0, std::memory_order_relaxed);  // nobody sleeps on a free slot
     }
+  }
+}
+
+// A waiter slot for node `node` with the reader's filters, or nullptr when all are held by
+// live processes.
+Waiter* TakeWaiter(Header& h, uint32_t node, const CanBusOptions& options) {
+  FreeDeadWaiters(h);
+  const uint64_t me = node | (static_cast<uint64_t>(getpid()) << 32);
+  for (Waiter& w : h.waiters) {
+    uint64_t held = 0;
+    if (!w.owner.compare_exchange_strong(held, me, std::memory_order_acq_rel)) continue;
+    w.sleeping.store(0, std::memory_order_relaxed);
+    w.error_frames.store(options.error_frames ? 1 : 0, std::memory_order_relaxed);
+    const size_t n = options.filters.size();
+    w.every_frame.store(n == 0 || n > kWaiterFilters ? 1 : 0, std::memory_order_relaxed);
+    for (size_t k = 0; k < n && k < kWaiterFilters; ++k) {
+      const CanFilter& f = options.filters[k];
+      w.filters[k].store(f.id | (static_cast<uint64_t>(f.mask) << 32), std::memory_order_relaxed);
+    }
+    w.filter_count.store(static_cast<uint32_t>(std::min<size_t>(n, kWaiterFilters)),
+                         std::memory_order_release);
+    return &w;
   }
   return nullptr;
 }
@@ -280,7 +294,7 @@ class UnixBus final : public FdCanBus {
     s.seq.store(seq, std::memory_order_release);
     h.commits.fetch_add(1, std::memory_order_release);
     if (h.sleepers.load(std::memory_order_acquire) > 0) FutexWakeAll(&h.commits);
-    WakeWaiters(h, raw);
+    WakeWaiters(h, node_, raw);
     ++counters_.sent;
     return SendResult::kOk;
   }
@@ -393,9 +407,12 @@ class UnixBus final : public FdCanBus {
     Header& h = ring_->header();
     const int64_t wait_ns = std::min(left_ns, stuck_since_ns_ >= 0 ? kStuckSlotNs : left_ns);
     const int wait_ms = static_cast<int>(std::max<int64_t>(1, (wait_ns + 999999) / 1000000));
-    if (waiter_ != nullptr) {
+    // Blocked at a slot still being written (stuck_since_ns_ set), the reader waits for any
+    // commit: that slot's frame may be one its filters drop, whose sender would not wake it,
+    // and the wanted frames behind it would wait for the stuck-slot timeout.
+    if (waiter_ != nullptr && stuck_since_ns_ < 0) {
       const uint32_t word = waiter_->word.load(std::memory_order_acquire);
-      waiter_->sleeping.store(1, std::memory_order_relaxed);
+      waiter_->sleeping.store(1, std::memory_order_release);
       std::atomic_thread_fence(std::memory_order_seq_cst);  // pairs with WakeWaiters'
       if (!CommittedAfterCursor()) FutexWait(&waiter_->word, word, wait_ms);
       waiter_->sleeping.store(0, std::memory_order_relaxed);

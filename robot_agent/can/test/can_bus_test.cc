@@ -7,13 +7,16 @@
 #include <signal.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
+#include <linux/futex.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
 
 #include <chrono>
+#include <climits>
 #include <cstdlib>
 #include <string>
 #include <thread>
@@ -120,8 +123,8 @@ TEST_F(UnixBusTest, FiltersApplyAndALateJoinerIsHeard) {
 
 // A sender killed between claiming a slot and committing it (as SIGKILL can do) is made by hand
 // in the ring file (layout version 2, unix_bus.cc: a 40-byte header, `claimed` at byte 16, 64
-// waiter slots of 96 bytes, then 40-byte slots, `seq` first, all-ones while written). Readers wait for that slot at most
-// kStuckSlotNs (50 ms), count it lost and go on to the frames after it.
+// waiter slots of 96 bytes, then 40-byte slots, `seq` first, all-ones while written). Readers
+// wait for that slot at most kStuckSlotNs (50 ms), count it lost and go on to the frames after it.
 TEST_F(UnixBusTest, ASenderKilledMidFrameCostsReadersOneFrameAndFiftyMs) {
   auto sender = OpenCanBus("unixbus:d");
   auto reader = OpenCanBus("unixbus:d");
@@ -149,6 +152,50 @@ TEST_F(UnixBusTest, ASenderKilledMidFrameCostsReadersOneFrameAndFiftyMs) {
   EXPECT_GE(waited_s, 0.045);
   EXPECT_LT(waited_s, 0.9);
   EXPECT_EQ(reader->counters().receive_overruns, 1u);
+  munmap(map, size);
+}
+
+// A sender preempted between its claim and its commit, whose frame the reader's filters drop,
+// with a wanted frame committed behind it: the reader, blocked at the unfinished slot, must
+// wake when that slot commits (its sender wakes no filtered reader), not at the 50 ms stuck-slot
+// timeout. The claim and the late commit are made by hand in the ring file, as above.
+TEST_F(UnixBusTest, AReaderBlockedBehindAFrameItDropsWakesWhenThatFrameCommits) {
+  CanBusOptions only_node_1;
+  only_node_1.filters = {{0x020, 0x7E0}};
+  auto sender = OpenCanBus("unixbus:o");
+  auto filtered = OpenCanBus("unixbus:o", only_node_1);
+  const int fd = open((dir_ + "/o/ring").c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  constexpr size_t kHeaderWords = (40 + 64 * 96) / 8;
+  const size_t size = kHeaderWords * 8 + kUnixBusCapacity * 40;
+  void* map = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+  close(fd);
+  ASSERT_NE(map, MAP_FAILED);
+  auto* words = static_cast<std::atomic<uint64_t>*>(map);
+  const uint64_t seq = words[2].fetch_add(1);  // claimed
+  std::atomic<uint64_t>* slot = &words[kHeaderWords + 5 * (seq % kUnixBusCapacity)];
+  slot[0].store(~uint64_t{0});                     // being written
+  ASSERT_EQ(sender->Send(Frame(0x021, 2)), SendResult::kOk);  // wanted, behind it
+  std::thread late_commit([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    slot[2].store(0x041);  // another node's id, from node 0 (no node has that number)
+    slot[3].store(1);
+    slot[0].store(seq, std::memory_order_release);
+    auto* commits = reinterpret_cast<std::atomic<uint32_t>*>(&words[3]);  // then sleepers
+    commits->fetch_add(1);
+    syscall(SYS_futex, reinterpret_cast<uint32_t*>(commits), FUTEX_WAKE, INT_MAX, nullptr,
+            nullptr, 0);
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  CanFrame got;
+  const ReceiveResult r = filtered->Receive(&got, 1000);
+  const double waited_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  late_commit.join();
+  ASSERT_EQ(r, ReceiveResult::kFrame);
+  EXPECT_EQ(got, Frame(0x021, 2));
+  EXPECT_LT(waited_ms, 40.0) << "waited for the stuck-slot timeout";
+  EXPECT_EQ(filtered->counters().receive_overruns, 0u);
   munmap(map, size);
 }
 
@@ -228,23 +275,27 @@ struct FilteredWait {
   long wake_ups = 0;
   bool got_own = false;
 };
-FilteredWait WaitThroughOthersTraffic(CanBus& sender, CanBus& filtered) {
+FilteredWait WaitThroughOthersTraffic(const std::string& bus) {
+  CanBusOptions only_node_1;
+  only_node_1.filters = {{0x020, 0x7E0}};
+  auto sender = OpenCanBus(bus);
+  auto filtered = OpenCanBus(bus, only_node_1);
   FilteredWait result;
   std::atomic<bool> asleep{false};
   std::thread reader([&] {
     const long before = ThreadWakeUps();
     asleep = true;
     CanFrame got;
-    result.got_own = filtered.Receive(&got, 3000) == ReceiveResult::kFrame && got.id == 0x021;
+    result.got_own = filtered->Receive(&got, 3000) == ReceiveResult::kFrame && got.id == 0x021;
     result.wake_ups = ThreadWakeUps() - before;
   });
   while (!asleep) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   for (int k = 0; k < 200; ++k) {
-    sender.Send(Frame(0x041 + (k % 8) * 0x20, 1));  // other nodes' ids: never pass
+    sender->Send(Frame(0x041 + (k % 8) * 0x20, 1));  // other nodes' ids: never pass
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  sender.Send(Frame(0x021, 2));  // node 1's
+  sender->Send(Frame(0x021, 2));  // node 1's
   reader.join();
   return result;
 }
@@ -252,11 +303,7 @@ FilteredWait WaitThroughOthersTraffic(CanBus& sender, CanBus& filtered) {
 // As the kernel's can-raw filters: a sender wakes only the readers whose filters pass its
 // frame, so a robot's agent sleeps through the other robots' traffic on a shared bus.
 TEST_F(UnixBusTest, AFilteredReaderSleepsThroughFramesItsFiltersDrop) {
-  CanBusOptions only_node_1;
-  only_node_1.filters = {{0x020, 0x7E0}};
-  auto sender = OpenCanBus("unixbus:z");
-  auto filtered = OpenCanBus("unixbus:z", only_node_1);
-  const FilteredWait w = WaitThroughOthersTraffic(*sender, *filtered);
+  const FilteredWait w = WaitThroughOthersTraffic("unixbus:z");
   EXPECT_TRUE(w.got_own);
   EXPECT_LT(w.wake_ups, 20) << "woken for frames its filters drop";
 }
@@ -277,11 +324,7 @@ TEST_F(UnixBusTest, WaiterSlotsOfKilledNodesAreTakenOver) {
     waitpid(pid, &status, 0);
     ASSERT_TRUE(WIFSIGNALED(status));
   }
-  CanBusOptions only_node_1;
-  only_node_1.filters = {{0x020, 0x7E0}};
-  auto sender = OpenCanBus("unixbus:k");
-  auto filtered = OpenCanBus("unixbus:k", only_node_1);
-  const FilteredWait w = WaitThroughOthersTraffic(*sender, *filtered);
+  const FilteredWait w = WaitThroughOthersTraffic("unixbus:k");
   EXPECT_TRUE(w.got_own);
   EXPECT_LT(w.wake_ups, 20) << "no waiter slot: woken for every frame";
 }

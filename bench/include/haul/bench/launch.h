@@ -13,8 +13,9 @@
 // DIR/metrics.json (the keys of `haul-bench run --json`, measured from the simulator's ground
 // truth, plus e2e_latency_ms {median, p99}, latency_breakdown_ms {HOP: {median, p90, p99}} for
 // each hop of kLatencyHops (launch_truth.h), and what every process did with its CPU use),
-// DIR/paths.svg, DIR/latency.svg and DIR/logs/ (every process's output, the ground truth and the traces). The last line printed is
-// "report: DIR". Exit status 0 when the mission reached the goal and no process crashed.
+// DIR/paths.svg, DIR/latency.svg and DIR/logs/ (every process's output, the ground truth and
+// the traces). The last line printed is "report: DIR". Exit status 0 when the mission reached
+// the goal and no process crashed.
 
 #include <cstdint>
 #include <iosfwd>
