@@ -37,7 +37,7 @@ add_library(haul::planner_online ALIAS haul_planner_online)
 target_include_directories(haul_planner_online
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(haul_planner_online PUBLIC haul::planner haul::idl haul::common)
+target_link_libraries(haul_planner_online PUBLIC haul::planner haul::baselines haul::idl haul::common)
 haul_warnings(haul_planner_online)
 # TeamWorld (test support, haul/planner/testing/team_world.h): a kinematic team under a payload
 # for the online tests, the fake team of tests/planner, the Cyclone peer of tests/ros2 and the

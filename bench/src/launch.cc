@@ -198,6 +198,16 @@ void CollectProcesses(const ProcessGroup& procs, RunOutcome* r) {
   for (const Child& c : r->processes) r->any_crashed = r->any_crashed || c.Crashed();
 }
 
+// What haul-planner plans with: the last --method among the planner's arguments, else the team
+// file's planner.method.
+std::string PlanningMethod(const TeamConfig& team, const std::vector<std::string>& planner_args) {
+  std::string method = team.planner.method;
+  for (size_t i = 0; i + 1 < planner_args.size(); ++i) {
+    if (planner_args[i] == "--method") method = planner_args[i + 1];
+  }
+  return method;
+}
+
 // The run's figures from the ground truth, the planner's statuses and the traces, into `r`.
 void MeasureRun(const TeamConfig& team, const std::string& logs, PlanLog* plan, RunOutcome* r) {
   r->truth = LoadTruth(logs + "/truth.csv", team);
@@ -241,6 +251,7 @@ TeamRunResult RunTeam(const TeamRun& o, std::ostream& err) {
   const Binaries bin = FindBinaries(o, team);
   RunOutcome r;
   r.scenario = Stem(o.scenario_file);
+  r.method = PlanningMethod(team, o.planner_args);
   r.bus = ChooseBus(o.bus);
   err << "haul-launch: " << team.robots.size() << " robots on " << r.bus << ", logs in " << logs
       << "\n";

@@ -40,7 +40,7 @@ void WriteBreakdown(JsonWriter* w, const LatencyBreakdown& b) {
 std::string MetricsJson(const TeamConfig& team, const RunOutcome& r) {
   const RunMetrics& m = r.metrics;
   JsonWriter w;
-  w.BeginObject().Key("scenario").String(r.scenario).Key("method").String("fg");
+  w.BeginObject().Key("scenario").String(r.scenario).Key("method").String(r.method);
   w.Key("robots").Integer(static_cast<long long>(team.robots.size()));
   w.Key("obstacles").Integer(static_cast<long long>(team.obstacles.size()));
   w.Key("steps").Integer(team.planner.steps).Key("reached_goal").Bool(m.reached_goal);
@@ -113,7 +113,7 @@ std::string SummaryTable(const RunOutcome& r) {
   // The same estimators as metrics.json (sim::Summarize).
   const sim::TimeStats solve = sim::Summarize(r.solve_ms), e2e = sim::Summarize(r.e2e_ms);
   std::snprintf(b, sizeof(b),
-                "run %s on %s\n"
+                "run %s on %s, method %s\n"
                 "  reached goal                %s\n"
                 "  distance to goal (m)        %.4f\n"
                 "  avg deviation (m)           %.4f\n"
@@ -125,7 +125,7 @@ std::string SummaryTable(const RunOutcome& r) {
                 "  solve ms median / p99       %.4f / %.4f (%zu solves)\n"
                 "  e2e latency ms median / p99 %.3f / %.3f (%zu samples)\n"
                 "  planner exit                %d\n",
-                r.scenario.c_str(), r.bus.c_str(), m.reached_goal ? "yes" : "no",
+                r.scenario.c_str(), r.bus.c_str(), r.method.c_str(), m.reached_goal ? "yes" : "no",
                 m.distance_to_goal_m, m.avg_deviation_m, m.max_inter_robot_error_m, m.path_length_m,
                 m.min_clearance_m, m.collision_free ? "yes" : "no", m.duration_s,
                 solve.median_ms, solve.p99_ms, r.solve_ms.size(), e2e.median_ms, e2e.p99_ms,

@@ -15,6 +15,7 @@ namespace haul::bench::internal {
 // What a run gave, for the report.
 struct RunOutcome {
   std::string scenario;  // the scenario file's stem
+  std::string method;    // what planned: the team file's planner.method, or --planner-arg --method
   std::string bus;
   RunMetrics metrics;
   std::vector<TruthSample> truth;

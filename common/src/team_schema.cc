@@ -140,19 +140,22 @@ Schema<RobotConfig> RobotSchema() {
 
 namespace {
 
-template <class T>
-typename Schema<T>::Reader PresetName(Member<T> m) {
-  return [m](const YamlNode& n, T* t) {
+// A text that must be one of `names` (a planner preset, a planning method): "expected a WHAT
+// (a or b), got 'c'".
+template <class T, size_t n_names>
+typename Schema<T>::Reader OneOfNames(Member<T> m, const char* const (&names)[n_names],
+                                      const char* what) {
+  return [m, &names, what](const YamlNode& n, T* t) {
     const std::string name = n.AsString();
     std::string known;
-    for (const char* p : kPlannerPresetNames) {
+    for (const char* p : names) {
       if (name == p) {
         t->*m = name;
         return;
       }
       known += (known.empty() ? "" : " or ") + std::string(p);
     }
-    n.Fail("expected a planner preset (" + known + "), got " + n.Describe());
+    n.Fail(std::string("expected ") + what + " (" + known + "), got " + n.Describe());
   };
 }
 
@@ -188,8 +191,13 @@ Schema<PlannerSettings> PlannerSchema() {
       .Integer("steps", &P::steps, kPlannerSteps, "N, waypoints from start to goal")
       .Number("step_time_s", &P::step_time_s, bounds::kStepTimeS,
               "Ts of the centroid motion model")
-      .Custom("preset", PresetName<P>(&P::preset), "one of", "paper-table, reference-code",
-              "paper-table", "noise preset (bench/scenarios/README.md)")
+      .Custom("preset", OneOfNames<P>(&P::preset, kPlannerPresetNames, "a planner preset"),
+              "one of", "paper-table, reference-code", "paper-table",
+              "noise preset (bench/scenarios/README.md)")
+      .Custom("method", OneOfNames<P>(&P::method, kPlannerMethodNames, "a planning method"),
+              "one of", "fg, mpc-c-g, mpc-c-gf, mpc-p-g, mpc-p-gf", "fg",
+              "what plans each tick: MR.CAP's factor graph or a paper baseline (MPC-C / MPC-P, "
+              "gradient-based or gradient-free)")
       .Custom("goal", ReadGoal, "pose", "[x_m, y_m, yaw_rad]", "",
               "payload-centroid goal in the world frame", Need::kRequired)
       .Number("goal_tolerance_m", &P::goal_tolerance_m, bounds::kToleranceM,

@@ -493,6 +493,18 @@ TEST(TeamConfigBounds, UnknownPresetIsNamedWithItsKey) {
             "reference-code), got magic");
 }
 
+// Issue 16: the planning method is a team-file key, checked at load with its key.
+TEST(TeamConfigBounds, PlanningMethodIsReadAndAnUnknownOneIsNamed) {
+  EXPECT_EQ(ParseTeamConfig(kGood, "team.yaml").planner.method, "fg");
+  EXPECT_EQ(ParseTeamConfig(Replace(kGood, "planner: {", "planner: {method: mpc-p-g, "),
+                            "team.yaml")
+                .planner.method,
+            "mpc-p-g");
+  EXPECT_EQ(ErrorOf(Replace(kGood, "planner: {", "planner: {method: rrt, ")),
+            "team.yaml: planner.method: expected a planning method (fg or mpc-c-g or mpc-c-gf "
+            "or mpc-p-g or mpc-p-gf), got rrt");
+}
+
 // Issue 19, messages: what is not a YAML file says so.
 TEST(TeamConfigBounds, ADirectoryIsNotCalledEmpty) {
   try {

@@ -7,6 +7,7 @@
 
 #include "haul/common/checks.h"
 #include "haul/common/names.h"
+#include "haul/planner/methods.h"
 #include "online_internal.h"
 
 namespace haul::planner {
@@ -114,7 +115,7 @@ struct OnlineController::Impl {
   TeamConfig config;
   ExecutionOptions execution;
   FactorGraphOptions planner_options;
-  std::unique_ptr<FactorGraphPlanner> planner;
+  std::unique_ptr<Planner> planner;  // config.planner.method's (methods.h)
   std::vector<Member> team;
   std::vector<RobotMotion> motions;  // scratch, one per member
   std::vector<int> signs;            // scratch: +1 forward, -1 reverse driving
@@ -182,7 +183,7 @@ OnlineController::Impl::Impl(const TeamConfig& c, const ExecutionOptions& e)
     team.push_back({&config.robots[i], specs[i], 0});
   }
   planner_options = PlannerOptionsFromConfig(config, specs);
-  planner = std::make_unique<FactorGraphPlanner>(planner_options);
+  planner = MakePlanner(config.planner.method, planner_options);
 }
 
 // The configured mission (goal, steps, obstacles) from `start_W`.
@@ -640,11 +641,12 @@ OnlineOutputs OnlineController::Tick(const OnlineTime& now, const OnlineInputs& 
 
 double OnlineController::WarmUp() {
   const auto t0 = std::chrono::steady_clock::now();
-  FactorGraphPlanner scratch(impl_->planner_options);
+  const std::unique_ptr<Planner> scratch =
+      MakePlanner(impl_->config.planner.method, impl_->planner_options);
   const Pose2& goal = impl_->config.planner.goal;
   const Task task = impl_->MissionTask({goal.x_m - 1.0, goal.y_m, goal.yaw_rad});
-  scratch.Reset(task);
-  for (int i = 0; i < 3; ++i) scratch.Plan({task.start_W, 0, 0.0});
+  scratch->Reset(task);
+  for (int i = 0; i < 3; ++i) scratch->Plan({task.start_W, 0, 0.0});
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 

@@ -45,7 +45,21 @@ struct Args {
   double max_duration_s = 0.0;  // 0: no limit
   int domain_id = -1;           // -1: the team file's
   std::string summary_json;     // empty: none
+  std::string method;           // empty: planner.method of the team file
 };
+
+// --method's value: one of the team file's planner.method names.
+std::string CheckMethod(const std::string& v, std::string* out) {
+  std::string known;
+  for (const char* m : haul::kPlannerMethodNames) {
+    if (v == m) {
+      *out = v;
+      return "";
+    }
+    known += (known.empty() ? "" : ", ") + std::string(m);
+  }
+  return "expected one of " + known + ", got '" + v + "'";
+}
 
 constexpr haul::Bound kMaxDurationS{0.001, 1e6, "s"};
 
@@ -58,6 +72,10 @@ haul::Flags MakeFlags(Args* a) {
                "DDS domain 0..232 (default: dds.domain_id of the team file)")
       .Text("--summary-json", "FILE", &a->summary_json,
             "at exit, write the loop's timing summary (the summary line's figures) as JSON")
+      .Custom("--method", "NAME",
+              [a](const std::string& v) { return CheckMethod(v, &a->method); },
+              "what plans each tick, instead of the team file's planner.method:\n"
+              "fg (MR.CAP's factor graph), mpc-c-g, mpc-c-gf, mpc-p-g or mpc-p-gf")
       .Footer("exit: 0 goal reached, 3 stopped by a fault, 2 usage/config/formation error, 1 other\n");
   return flags;
 }
@@ -220,8 +238,9 @@ haul::Outcome Run(const Args& args, const haul::TeamConfig& config, OnlineContro
   InputStore store(config, mono);
   haul::planner::TeamLinks links(participant, config, &store);
   haul::msg::Publisher<haul::msg::PlanStatus> status(participant);
-  std::fprintf(stderr, "haul-planner: team %s, %zu robots, domain %u, profiles %s, %s\n",
-               config.team_name.c_str(), config.robots.size(), po.domain_id,
+  std::fprintf(stderr, "haul-planner: team %s, %zu robots, method %s, domain %u, profiles %s, %s\n",
+               config.team_name.c_str(), config.robots.size(), config.planner.method.c_str(),
+               po.domain_id,
                participant.profiles_file().empty() ? "(none: Fast DDS defaults)"
                                                    : participant.profiles_file().c_str(),
                participant.SecuritySummary().c_str());
@@ -245,7 +264,8 @@ int main(int argc, char** argv) {
   Args args;
   haul::Flags flags = MakeFlags(&args);
   return haul::RunMain(flags, argc, argv, [&args](const haul::StopSignal& stop) -> haul::Outcome {
-    const haul::TeamConfig config = haul::LoadTeamConfig(args.config);
+    haul::TeamConfig config = haul::LoadTeamConfig(args.config);
+    if (!args.method.empty()) config.planner.method = args.method;
     std::unique_ptr<OnlineController> controller;
     try {
       controller = std::make_unique<OnlineController>(config);

@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iterator>
 #include <set>
 #include <string>
 
 #include "haul/common/clock.h"
+#include "haul/planner/methods.h"
 #include "haul/planner/testing/team_world.h"
 
 namespace haul::planner {
@@ -266,6 +268,27 @@ TEST(OnlineController, ReachesTheGoalThenHoldsStopThenIsDone) {
   EXPECT_LE(Distance(Position(loop.world().payload_W()), {1.0, 0.0}), 0.02);
   EXPECT_EQ(loop.controller().exit_message().rfind("goal reached: centroid ", 0), 0u);
   EXPECT_GT(loop.controller().solves(), 100);
+}
+
+// Issue 16: every method drives the same online loop. Each baseline plans the same mission to
+// the goal, through the same states and commands as fg; the status names no method, the
+// commands are what the agents check.
+TEST(OnlineController, EveryPlanningMethodReachesTheGoal) {
+  for (const char* method : kPlannerMethodNames) {
+    Loop loop(Replace(kTwoRobots, "planner: {", std::string("planner: {method: ") + method + ", "));
+    loop.RunUntilDone(30.0);
+    ASSERT_TRUE(loop.controller().done()) << method;
+    EXPECT_EQ(loop.controller().exit_code(), kExitGoal)
+        << method << ": " << loop.controller().exit_message();
+    EXPECT_LE(Distance(Position(loop.world().payload_W()), {1.0, 0.0}), 0.02) << method;
+    EXPECT_GT(loop.controller().solves(), 100) << method;
+  }
+}
+
+// The team file's names and the planner's are one list.
+TEST(OnlineController, TheTeamFilesMethodsAreThePlannersMethods) {
+  std::vector<std::string> names(std::begin(kPlannerMethodNames), std::end(kPlannerMethodNames));
+  EXPECT_EQ(names, PlannerMethods());
 }
 
 TEST(OnlineController, GoalStateSendsStopForGoalHold) {

@@ -112,12 +112,18 @@ bool FromString(const std::string& text, RobotLossPolicy* policy);  // false: no
 // The planner's noise presets as the team file names them (planner.preset); the planner maps
 // them to its Preset values (planner/src/problem.cc), and the loader refuses any other name.
 inline constexpr const char* kPlannerPresetNames[] = {"paper-table", "reference-code"};
+// What plans each tick (planner.method): MR.CAP's factor graph or one of the paper's baselines,
+// as planner/include/haul/planner/methods.h names them (planner_methods_test keeps the two
+// lists equal).
+inline constexpr const char* kPlannerMethodNames[] = {"fg", "mpc-c-g", "mpc-c-gf", "mpc-p-g",
+                                                      "mpc-p-gf"};
 
 struct PlannerSettings {
   double control_rate_hz = 50.0;
   int steps = 20;                      // N, waypoints from start to goal
   double step_time_s = 8.0;            // Ts of the centroid motion model
   std::string preset = "paper-table";  // noise preset (see bench/scenarios/README.md)
+  std::string method = "fg";           // what plans each tick: one of kPlannerMethodNames
   Pose2 goal;                          // payload-centroid goal in the world frame
   double goal_tolerance_m = 0.01;
   double system_radius_m = 0.5;         // disk covering payload and robots
