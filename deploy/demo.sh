@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds haul (Release) and runs the main job: four simulated robots
-# carry a payload around obstacles to the goal (the paper's Experiment 3 setting, goal (3, 0)),
+# carry a payload around an obstacle in its way to the goal (the paper's Experiment 3 team and
+# mission, goal (3, 0); sim/scenarios/demo_team.yaml),
 # through the same processes, DDS topics and CAN frames that drive real robots: haul-sim plays
 # the motor controllers and the mocap system, one haul-agent per robot drives its controllers
 # over CAN, haul-mocap-bridge decodes the NatNet stream, haul-planner plans and commands.
 # haul-launch starts them, stops them all at the end and writes a report (metrics.json,
-# paths.svg, logs/); the last line printed says where. About 40 s after the build.
+# paths.svg, latency.svg, logs/); the last line printed says where. About 40 s after the build.
 #
 # The CAN bus is vcan0 when the host has one, else haul's userspace bus. When this script may
 # (root, or user namespaces), the run happens in a private network namespace with only
@@ -28,5 +29,5 @@ fi
 
 out=${HAUL_DEMO_OUT:-build/demo-report}
 rm -rf "$out"
-build/release/bench/haul-launch --config sim/scenarios/exp3_team.yaml \
+build/release/bench/haul-launch --config sim/scenarios/demo_team.yaml \
   --scenario sim/scenarios/exp3_demo.yaml --out "$out"

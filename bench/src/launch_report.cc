@@ -1,6 +1,7 @@
 // haul-launch's report (launch_report.h).
 #include "launch_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -74,6 +75,55 @@ std::string MetricsJson(const TeamConfig& team, const RunOutcome& r) {
   return w.str() + "\n";
 }
 
+namespace {
+
+double Cross(const Vec2& o, const Vec2& a, const Vec2& b) {
+  return (a.x_m - o.x_m) * (b.y_m - o.y_m) - (a.y_m - o.y_m) * (b.x_m - o.x_m);
+}
+
+// The convex hull of `p`, counter-clockwise, closed (the first point again at the end):
+// Andrew's monotone chain.
+std::vector<Vec2> ClosedHull(std::vector<Vec2> p) {
+  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) {
+    return a.x_m < b.x_m || (a.x_m == b.x_m && a.y_m < b.y_m);
+  });
+  if (p.size() < 3) return p;
+  std::vector<Vec2> hull(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {  // lower chain
+    while (k >= 2 && Cross(hull[k - 2], hull[k - 1], p[i]) <= 0) --k;
+    hull[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, lower = k + 1; i-- > 0;) {  // upper chain
+    while (k >= lower && Cross(hull[k - 2], hull[k - 1], p[i]) <= 0) --k;
+    hull[k++] = p[i];
+  }
+  hull.resize(k);  // ends with the first point
+  return hull;
+}
+
+// Every kSnapshotS of the run: the payload's outline (the hull of the robots under it) and each
+// robot's footprint (a disc of its wheel separation), so the picture shows the team, not only
+// its tracks.
+void AddSnapshots(const TeamConfig& team, const std::vector<TruthSample>& truth, MapSpec* spec) {
+  constexpr double kSnapshotS = 5.0;
+  double next_s = truth.empty() ? 0.0 : truth.front().t_s;
+  for (const TruthSample& s : truth) {
+    if (s.t_s < next_s && &s != &truth.back()) continue;
+    next_s = s.t_s + kSnapshotS;
+    std::vector<Vec2> robots;
+    for (size_t i = 0; i < s.robots_W.size() && i < team.robots.size(); ++i) {
+      robots.push_back(Position(s.robots_W[i]));
+      spec->circles.push_back({robots.back(), team.robots[i].wheel_separation_m / 2.0,
+                               "#bbbbbb", "#777777", false});
+    }
+    const bool first = spec->paths.empty() || spec->paths.back().name != "payload outline";
+    spec->paths.push_back({"payload outline", ClosedHull(robots), "#d62728", 1.0, first});
+  }
+}
+
+}  // namespace
+
 std::string LatencyPicture(const RunOutcome& r) {
   return LatencySvg("haul run " + r.scenario + " on " + r.bus +
                         ": latency from a mocap packet to the CAN frame, hop by hop",
@@ -84,7 +134,7 @@ std::string PathsSvg(const TeamConfig& team, const RunOutcome& r) {
   static const char* kColors[] = {"#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd",
                                   "#8c564b", "#e377c2", "#17becf", "#7f7f7f"};
   MapSpec spec;
-  spec.title = "haul run " + r.scenario + ": payload and robots";
+  spec.title = "haul run " + r.scenario + ": payload and robots, outline and footprints every 5 s";
   MapPath payload{"payload", {}, "#d62728", 2.5, true};
   std::vector<MapPath> robots;
   for (size_t i = 0; i < team.robots.size(); ++i) {
@@ -97,6 +147,7 @@ std::string PathsSvg(const TeamConfig& team, const RunOutcome& r) {
   }
   for (const MapPath& p : robots) spec.paths.push_back(p);
   spec.paths.push_back(payload);
+  AddSnapshots(team, r.truth, &spec);
   const double bubble = team.planner.system_radius_m;
   for (const Obstacle& o : team.obstacles) {
     spec.circles.push_back({{o.x_m, o.y_m}, o.radius_m + bubble, "none", "#999999", true});

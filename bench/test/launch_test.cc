@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "launch_report.h"
 #include "launch_truth.h"
 #include "map_svg.h"
 
@@ -81,6 +82,30 @@ TEST(ComputeRunMetrics, MeasuresGoalDeviationClearanceAndInterRobotError) {
   EXPECT_NEAR(m.duration_s, 10.0, 1e-12);
   truth.back().payload_W.x_m = 1.9;  // 10 cm short
   EXPECT_FALSE(ComputeRunMetrics(team, truth).reached_goal);
+}
+
+size_t Count(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// Issue 16: the paths picture shows the team every 5 s: the payload's outline (the robots' hull,
+// closed) and each robot's footprint, besides the tracks and the obstacle with its safety disc.
+TEST(PathsSvg, ShowsTheOutlineAndTheFootprintsEveryFiveSeconds) {
+  const TeamConfig team = TwoRobotTeam();
+  internal::RunOutcome r;
+  r.scenario = "s";
+  for (int k = 0; k <= 24; ++k) {  // 12 s at 2 Hz
+    const double x = 0.1 * k;
+    r.truth.push_back({0.5 * k, {x, 0, 0}, {{x, 0.5, 0}, {x, -0.5, 0}}});
+  }
+  const std::string svg = internal::PathsSvg(team, r);
+  EXPECT_EQ(Count(svg, "payload outline"), 1u) << "one legend entry";
+  EXPECT_EQ(Count(svg, "stroke=\"#d62728\" stroke-width=\"1\""), 4u) << "t = 0, 5, 10 and the end";
+  // Footprints: 2 robots x 4 snapshots, of their wheel separation; the obstacle: 2 circles.
+  EXPECT_EQ(Count(svg, "fill=\"#bbbbbb\""), 8u);
+  EXPECT_EQ(Count(svg, "<circle"), 8u + 2u + 2u) << "footprints, obstacle and disc, start and goal";
 }
 
 TEST(LatencyBreakdown, JoinsFramesSentWithTheFirstCanWriteForThem) {
