@@ -20,17 +20,11 @@ void WriteStats(JsonWriter* w, const char* key, const std::vector<double>& v) {
   w->Key("max").Number(v.empty() ? NAN : t.max_ms).Key("total").Number(t.total_ms).EndObject();
 }
 
-// latency_breakdown_ms: {HOP: {median, p90, p99}} for each of kLatencyHops, then how many
-// commands it covers and how many traced commands lacked a stamp.
+// latency_breakdown_ms: {HOP: {median, p90, p99, max, total}} for each of kLatencyHops, then
+// how many commands it covers and how many traced commands lacked a stamp.
 void WriteBreakdown(JsonWriter* w, const LatencyBreakdown& b) {
   w->Key("latency_breakdown_ms").BeginObject();
-  for (size_t h = 0; h < kLatencyHops.size(); ++h) {
-    const std::vector<double>& v = b.hops_ms[h];
-    const sim::TimeStats t = sim::Summarize(v);
-    w->Key(kLatencyHops[h]).BeginObject().Key("median").Number(v.empty() ? NAN : t.median_ms);
-    w->Key("p90").Number(v.empty() ? NAN : t.p90_ms);
-    w->Key("p99").Number(v.empty() ? NAN : t.p99_ms).EndObject();
-  }
+  for (size_t h = 0; h < kLatencyHops.size(); ++h) WriteStats(w, kLatencyHops[h], b.hops_ms[h]);
   w->EndObject();
   w->Key("latency_breakdown_samples").Integer(static_cast<long long>(b.hops_ms.back().size()));
   w->Key("latency_breakdown_incomplete").Integer(static_cast<long long>(b.incomplete));

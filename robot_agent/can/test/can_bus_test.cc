@@ -121,27 +121,70 @@ TEST_F(UnixBusTest, FiltersApplyAndALateJoinerIsHeard) {
   EXPECT_EQ(got, Frame(0x7FF, 9));
 }
 
-// A sender killed between claiming a slot and committing it (as SIGKILL can do) is made by hand
-// in the ring file (layout version 2, unix_bus.cc: a 40-byte header, `claimed` at byte 16, 64
-// waiter slots of 96 bytes, then 40-byte slots, `seq` first, all-ones while written). Readers
-// wait for that slot at most kStuckSlotNs (50 ms), count it lost and go on to the frames after it.
+// A ring file written by hand, as a sender the tests play would: layout version 2 (unix_bus.cc:
+// a 40-byte header, `claimed` at byte 16, `commits` at byte 24, 64 waiter slots of 96 bytes,
+// then 40-byte slots of five words, `seq` first, all-ones while written).
+class RingByHand {
+ public:
+  static constexpr size_t kHeaderWords = (40 + 64 * 96) / 8;
+  static constexpr size_t kSize = kHeaderWords * 8 + kUnixBusCapacity * 40;
+
+  // Maps `path`; problem() says why not (or that the file's size is not the layout's).
+  explicit RingByHand(const std::string& path) {
+    const int fd = open(path.c_str(), O_RDWR);
+    struct stat st;
+    if (fd < 0 || fstat(fd, &st) != 0) {
+      problem_ = "cannot open " + path;
+    } else if (static_cast<size_t>(st.st_size) != kSize) {
+      problem_ = "the ring's layout changed: update the test";
+    } else {
+      void* map = mmap(nullptr, kSize, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+      if (map == MAP_FAILED) problem_ = "cannot map " + path;
+      else words_ = static_cast<std::atomic<uint64_t>*>(map);
+    }
+    if (fd >= 0) close(fd);
+  }
+  ~RingByHand() {
+    if (words_ != nullptr) munmap(words_, kSize);
+  }
+  const std::string& problem() const { return problem_; }
+
+  // Claims the next sequence, its slot marked as being written; returns the sequence.
+  uint64_t ClaimUnwritten() {
+    const uint64_t seq = words_[2].fetch_add(1);
+    Slot(seq)[0].store(~uint64_t{0});
+    return seq;
+  }
+  std::atomic<uint64_t>* Slot(uint64_t seq) {
+    return &words_[kHeaderWords + 5 * (seq % kUnixBusCapacity)];
+  }
+  // Commits the claimed `seq` with `can_id` from node 0 (no node has that number), as Send
+  // does: the slot, then the commit word and a wake-up of its sleepers.
+  void Commit(uint64_t seq, uint32_t can_id) {
+    std::atomic<uint64_t>* slot = Slot(seq);
+    slot[2].store(can_id);
+    slot[3].store(1);
+    slot[0].store(seq, std::memory_order_release);
+    auto* commits = reinterpret_cast<std::atomic<uint32_t>*>(&words_[3]);
+    commits->fetch_add(1);
+    syscall(SYS_futex, reinterpret_cast<uint32_t*>(commits), FUTEX_WAKE, INT_MAX, nullptr,
+            nullptr, 0);
+  }
+
+ private:
+  std::atomic<uint64_t>* words_ = nullptr;
+  std::string problem_;
+};
+
+// A sender killed between claiming a slot and committing it (as SIGKILL can do), made by hand
+// in the ring file. Readers wait for that slot at most kStuckSlotNs (50 ms), count it lost and
+// go on to the frames after it.
 TEST_F(UnixBusTest, ASenderKilledMidFrameCostsReadersOneFrameAndFiftyMs) {
   auto sender = OpenCanBus("unixbus:d");
   auto reader = OpenCanBus("unixbus:d");
-  const std::string path = dir_ + "/d/ring";
-  const int fd = open(path.c_str(), O_RDWR);
-  ASSERT_GE(fd, 0) << path;
-  constexpr size_t kHeaderWords = (40 + 64 * 96) / 8;
-  const size_t size = kHeaderWords * 8 + kUnixBusCapacity * 40;
-  struct stat st;
-  ASSERT_EQ(fstat(fd, &st), 0);
-  ASSERT_EQ(static_cast<size_t>(st.st_size), size) << "the ring's layout changed: update the test";
-  void* map = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
-  close(fd);
-  ASSERT_NE(map, MAP_FAILED);
-  auto* words = static_cast<std::atomic<uint64_t>*>(map);
-  const uint64_t seq = words[2].fetch_add(1);  // claimed
-  words[kHeaderWords + 5 * (seq % kUnixBusCapacity)].store(~uint64_t{0});  // being written
+  RingByHand ring(dir_ + "/d/ring");
+  ASSERT_EQ(ring.problem(), "");
+  ring.ClaimUnwritten();
   ASSERT_EQ(sender->Send(Frame(0x001, 7)), SendResult::kOk);
   const auto t0 = std::chrono::steady_clock::now();
   CanFrame got;
@@ -152,7 +195,6 @@ TEST_F(UnixBusTest, ASenderKilledMidFrameCostsReadersOneFrameAndFiftyMs) {
   EXPECT_GE(waited_s, 0.045);
   EXPECT_LT(waited_s, 0.9);
   EXPECT_EQ(reader->counters().receive_overruns, 1u);
-  munmap(map, size);
 }
 
 // A sender preempted between its claim and its commit, whose frame the reader's filters drop,
@@ -164,27 +206,13 @@ TEST_F(UnixBusTest, AReaderBlockedBehindAFrameItDropsWakesWhenThatFrameCommits) 
   only_node_1.filters = {{0x020, 0x7E0}};
   auto sender = OpenCanBus("unixbus:o");
   auto filtered = OpenCanBus("unixbus:o", only_node_1);
-  const int fd = open((dir_ + "/o/ring").c_str(), O_RDWR);
-  ASSERT_GE(fd, 0);
-  constexpr size_t kHeaderWords = (40 + 64 * 96) / 8;
-  const size_t size = kHeaderWords * 8 + kUnixBusCapacity * 40;
-  void* map = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
-  close(fd);
-  ASSERT_NE(map, MAP_FAILED);
-  auto* words = static_cast<std::atomic<uint64_t>*>(map);
-  const uint64_t seq = words[2].fetch_add(1);  // claimed
-  std::atomic<uint64_t>* slot = &words[kHeaderWords + 5 * (seq % kUnixBusCapacity)];
-  slot[0].store(~uint64_t{0});                     // being written
+  RingByHand ring(dir_ + "/o/ring");
+  ASSERT_EQ(ring.problem(), "");
+  const uint64_t seq = ring.ClaimUnwritten();
   ASSERT_EQ(sender->Send(Frame(0x021, 2)), SendResult::kOk);  // wanted, behind it
   std::thread late_commit([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    slot[2].store(0x041);  // another node's id, from node 0 (no node has that number)
-    slot[3].store(1);
-    slot[0].store(seq, std::memory_order_release);
-    auto* commits = reinterpret_cast<std::atomic<uint32_t>*>(&words[3]);  // then sleepers
-    commits->fetch_add(1);
-    syscall(SYS_futex, reinterpret_cast<uint32_t*>(commits), FUTEX_WAKE, INT_MAX, nullptr,
-            nullptr, 0);
+    ring.Commit(seq, 0x041);  // another node's id: the filters drop it
   });
   const auto t0 = std::chrono::steady_clock::now();
   CanFrame got;
@@ -196,7 +224,6 @@ TEST_F(UnixBusTest, AReaderBlockedBehindAFrameItDropsWakesWhenThatFrameCommits) 
   EXPECT_EQ(got, Frame(0x021, 2));
   EXPECT_LT(waited_ms, 40.0) << "waited for the stuck-slot timeout";
   EXPECT_EQ(filtered->counters().receive_overruns, 0u);
-  munmap(map, size);
 }
 
 // What a starved reader would have had on CAN: no socket queue (net.unix.max_dgram_qlen is 10
