@@ -11,7 +11,7 @@
 // frames still reach the controllers; SIGTERM, then SIGKILL after a grace period; each in its
 // own process group and tied to the launcher's life, so nothing is left running); then writes
 // DIR/metrics.json (the keys of `haul-bench run --json`, measured from the simulator's ground
-// truth, plus e2e_latency_ms {median, p99}, latency_breakdown_ms {HOP: {median, p90, p99}} for
+// truth, plus e2e_latency_ms {median, p99}, latency_breakdown_ms {HOP: {median, p90, p99, ...}} for
 // each hop of kLatencyHops (launch_truth.h), and what every process did with its CPU use),
 // DIR/paths.svg, DIR/latency.svg and DIR/logs/ (every process's output, the ground truth and
 // the traces). The last line printed is "report: DIR". Exit status 0 when the mission reached
