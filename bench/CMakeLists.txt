@@ -10,6 +10,8 @@ add_library(haul_bench
   src/svg_plot.cc
   src/sweep.cc
   src/map_svg.cc
+  src/scenes.cc
+  src/scenes_cmd.cc
 )
 add_library(haul::bench ALIAS haul_bench)
 # Unity builds (the asan preset) would merge compare.cc and sweep.cc, whose file-local names clash.
@@ -31,6 +33,8 @@ haul_add_test(bench_cli_test SOURCES test/cli_test.cc LIBS haul::bench)
 target_include_directories(bench_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(bench_cli_test PRIVATE
   HAUL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/bench/scenarios")
+haul_add_test(bench_scenes_test SOURCES test/scenes_test.cc LIBS haul::bench TIMEOUT 300)
+target_include_directories(bench_scenes_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 haul_add_test(bench_compare_test SOURCES test/compare_test.cc LIBS haul::bench TIMEOUT 300)
 target_include_directories(bench_compare_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(bench_compare_test PRIVATE

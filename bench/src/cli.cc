@@ -19,6 +19,7 @@
 #include "haul/sim/metrics.h"
 #include "haul/sim/mission.h"
 #include "report.h"
+#include "scenes_cmd.h"
 #include "sweep.h"
 
 namespace haul::bench {
@@ -168,9 +169,10 @@ std::string UsageText() {
          "interleaved\n"
          "  scalability  the paper's Fig. 4: time against robots and against obstacles (tables, "
          "SVG)\n"
-         "  sweep     exhaustive parameter search over a YAML grid, best set per method\n\n" +
+         "  sweep     exhaustive parameter search over a YAML grid, best set per method\n"
+         "  scenes    every method on the seeded hard scenes (walls, traps, a corridor, clutter)\n\n" +
          RunFlags(&run).Usage() + "\n" + Table1Usage() + "\n" + ScalabilityUsage() + "\n" +
-         SweepUsage() + "\n" + MappingFlags(&robots, &repeats).Usage() +
+         SweepUsage() + "\n" + ScenesUsage() + "\n" + MappingFlags(&robots, &repeats).Usage() +
          "\nExit codes: 0 success, 1 run-time failure, 2 usage error (unknown flag, bad value, bad "
          "file).\n";
 }
@@ -196,8 +198,9 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
     if (args[0] == "table1") return Table1(args, out, err);
     if (args[0] == "scalability") return Scalability(args, out, err);
     if (args[0] == "sweep") return Sweep(args, out, err);
+    if (args[0] == "scenes") return Scenes(args, out, err);
     throw UsageError("unknown command '" + args[0] +
-                     "' (known: run, mapping, table1, scalability, sweep)");
+                     "' (known: run, mapping, table1, scalability, sweep, scenes)");
   } catch (const UsageError& e) {
     err << "haul-bench: " << e.what() << "\n(see haul-bench --help)\n";
     return kExitUsage;
