@@ -16,6 +16,11 @@ constexpr double kMinTravelM = 1e-9;         // smaller translations are not exe
 constexpr double kPivotSpeedFraction = 0.5;  // pivots run at half the wheel limit
 constexpr double kPivotToleranceRad = 1e-6;
 constexpr int kMaxPivotPasses = 4;
+// Settling: wheels held at zero in these steps until each turns slower than this fraction of
+// its limit, at most this long.
+constexpr double kSettleStepS = 0.01;
+constexpr double kSettledFraction = 1e-4;
+constexpr double kMaxSettleS = 3.0;
 
 double PivotRateLimit(const planner::RobotSpec& r) {
   return kPivotSpeedFraction * r.wheel_radius_m * r.max_wheel_speed_radps /
@@ -55,8 +60,12 @@ void Executor::Execute(const planner::CentroidVelocity& u_W, double duration_s, 
 }
 
 // All robots pivot in place together, each at its own rate, so they finish at the same time.
-// Repeated while motor lag leaves a residual heading error.
+// Repeated while motor lag leaves a residual heading error. With lagging motors every pass
+// starts from stopped wheels: a wheel still spinning from the last phase would turn its robot
+// on after the heading was measured, and robots that pivoted opposite ways (a half turn, read
+// as +pi by one and -pi by another) would then drive off in diverging directions.
 void Executor::PivotTo(TeamSim* sim) {
+  Settle(sim);
   for (int pass = 0; pass < kMaxPivotPasses; ++pass) {
     double duration = 0.0;
     for (size_t i = 0; i < robots_.size(); ++i) {
@@ -68,6 +77,25 @@ void Executor::PivotTo(TeamSim* sim) {
       wheels_[i] = planner::WheelSpeedsFromTwist({0.0, headings_[i] / duration}, robots_[i]);
     }
     sim->Drive(wheels_, duration);
+    Settle(sim);
+  }
+}
+
+// Holds every wheel at zero until it has stopped, as a robot waits for its encoders to read
+// zero before the next phase. Nothing to wait for with ideal motors.
+void Executor::Settle(TeamSim* sim) {
+  if (sim->options().motor_time_constant_s <= 0.0) return;
+  std::vector<planner::WheelSpeeds> zero(robots_.size());
+  const auto stopped = [&] {
+    for (size_t i = 0; i < robots_.size(); ++i) {
+      const planner::WheelSpeeds& w = sim->wheel_speeds()[i];
+      const double limit = kSettledFraction * robots_[i].max_wheel_speed_radps;
+      if (std::abs(w.left_radps) > limit || std::abs(w.right_radps) > limit) return false;
+    }
+    return true;
+  };
+  for (double t = 0.0; t < kMaxSettleS && !stopped(); t += kSettleStepS) {
+    sim->Drive(zero, kSettleStepS);
   }
 }
 

@@ -100,6 +100,9 @@ TEST(Mission, WheelNoiseAndMotorLagStillReachTheGoal) {
   EXPECT_LT(m.distance_to_goal_m, 0.01);
   EXPECT_GT(m.max_inter_robot_error_m, 0.0);  // noise strains the formation
   EXPECT_GE(m.max_inter_robot_error_m, m.mean_inter_robot_error_m);
+  // ... but does not break it: the pivots wait for the lagging wheels to stop (before that,
+  // 2.3 m here: robots that pivoted opposite ways drove off on the lag's tail).
+  EXPECT_LT(m.max_inter_robot_error_m, 0.05);
 }
 
 TEST(Mission, StopsAtTheGoalNotAfterAFixedCount) {

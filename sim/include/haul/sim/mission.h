@@ -49,6 +49,7 @@ class Executor {
 
  private:
   void PivotTo(TeamSim* sim);
+  void Settle(TeamSim* sim);
   void DriveMotions(double duration_s, TeamSim* sim);
 
   std::vector<planner::RobotSpec> robots_;

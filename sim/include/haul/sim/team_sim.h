@@ -59,6 +59,7 @@ class TeamSim {
   const std::vector<Pose2>& robots_W() const { return X_WR_; }
   const std::vector<planner::RobotSpec>& robots() const { return robots_; }
   double time_s() const { return time_s_; }
+  const TeamSimOptions& options() const { return options_; }
   bool disturbance_applied() const { return disturbance_applied_; }
   // Wheel speeds as the wheels turn (after the motor lag, before noise and slip), per robot.
   const std::vector<planner::WheelSpeeds>& wheel_speeds() const { return actual_; }
