@@ -54,6 +54,11 @@ std::string MetricsJson(const Report& r) {
   w.Key("solves").Integer(m.solves);
   WriteTimes(&w, "solve_time_ms", m.solve_time);
   WriteTimes(&w, "setup_time_ms", m.setup_time);
+  const sim::Metrics::Breakdown& b = m.solve_breakdown;
+  w.Key("solve_breakdown_ms_mean").BeginObject().Key("setup").Number(b.setup_ms);
+  w.Key("preprocess").Number(b.preprocess_ms).Key("evaluation").Number(b.evaluation_ms);
+  w.Key("linear_solve").Number(b.linear_solve_ms).Key("other").Number(b.other_ms);
+  w.Key("iterations").Number(b.iterations).EndObject();
   w.Key("mapping_time_ms").Number(m.mapping_time_ms);
   w.Key("reset_time_ms").Number(m.reset_time_ms);
   w.Key("sim_time_s").Number(m.sim_time_s);
@@ -65,6 +70,27 @@ std::string MetricsJson(const Report& r) {
   w.EndObject();
   return w.str() + "\n";
 }
+
+namespace {
+
+// "setup 0.002 + preprocess 0.010 + evaluation ... ms, 3.1 iterations"; the solver's part
+// only when it gives one (the MPC baselines' NLopt does not).
+std::string BreakdownText(const sim::Metrics::Breakdown& b) {
+  char text[256];
+  if (b.preprocess_ms + b.evaluation_ms + b.linear_solve_ms + b.other_ms <= 0.0) {
+    std::snprintf(text, sizeof(text), "setup %.4f ms (the solver gives no breakdown), %.1f iterations",
+                  b.setup_ms, b.iterations);
+  } else {
+    std::snprintf(text, sizeof(text),
+                  "setup %.4f + preprocess %.4f + evaluation %.4f + linear solve %.4f + other "
+                  "%.4f ms, %.1f iterations",
+                  b.setup_ms, b.preprocess_ms, b.evaluation_ms, b.linear_solve_ms, b.other_ms,
+                  b.iterations);
+  }
+  return text;
+}
+
+}  // namespace
 
 std::string MetricsTable(const Report& r) {
   const sim::Metrics& m = r.metrics;
@@ -85,6 +111,7 @@ std::string MetricsTable(const Report& r) {
   t += Row("solves", std::to_string(m.solves));
   t += Row("solve ms med/p90/max/total", Times(m.solve_time));
   t += Row("setup ms med/p90/max/total", Times(m.setup_time));
+  t += Row("per solve, mean", BreakdownText(m.solve_breakdown));
   t += Row("mapping total (ms)", Fixed(m.mapping_time_ms, 4));
   t += Row("reset/reference (ms)", Fixed(m.reset_time_ms, 4));
   t += Row("simulated time (s)", Fixed(m.sim_time_s, 1));

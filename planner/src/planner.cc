@@ -49,6 +49,19 @@ ceres::Solver::Options MakeCeresOptions(const SolverOptions& in) {
   return out;
 }
 
+// Ceres' own account of one solve, added to `summary`.
+void AddBreakdown(const ceres::Solver::Summary& ceres_summary, SolveSummary* summary) {
+  const double evaluation = ceres_summary.residual_evaluation_time_in_seconds +
+                            ceres_summary.jacobian_evaluation_time_in_seconds;
+  summary->preprocess_time_s += ceres_summary.preprocessor_time_in_seconds;
+  summary->evaluation_time_s += evaluation;
+  summary->linear_solve_time_s += ceres_summary.linear_solver_time_in_seconds;
+  summary->other_solver_time_s +=
+      std::max(0.0, ceres_summary.minimizer_time_in_seconds - evaluation -
+                        ceres_summary.linear_solver_time_in_seconds) +
+      ceres_summary.postprocessor_time_in_seconds;
+}
+
 }  // namespace
 
 bool FactorGraphOptions::IsValid(std::string* error) const {
@@ -296,6 +309,7 @@ void FactorGraphPlanner::Impl::Solve(SolveSummary* summary) {
     const auto solve_start = Clock::now();
     ceres::Solve(ceres_options, problem.get(), &ceres_summary);
     summary->solve_time_s += SecondsSince(solve_start);
+    AddBreakdown(ceres_summary, summary);
     // Ceres lists iteration 0 (the initial evaluation) too; count only the LM steps tried.
     summary->iterations += static_cast<int>(ceres_summary.iterations.size()) - 1;
     if (round == 0) summary->initial_cost = ceres_summary.initial_cost;

@@ -101,9 +101,21 @@ Metrics ComputeMetrics(const Scenario& scenario, const MissionResult& result) {
   m.collision_free = m.min_clearance_m >= 0.0;
   m.solves = static_cast<int>(result.solves.size());
   std::vector<double> solve_ms, setup_ms;
+  Metrics::Breakdown& b = m.solve_breakdown;
   for (const planner::SolveSummary& s : result.solves) {
     solve_ms.push_back(1e3 * s.solve_time_s);
     setup_ms.push_back(1e3 * s.setup_time_s);
+    b.setup_ms += 1e3 * s.setup_time_s;
+    b.preprocess_ms += 1e3 * s.preprocess_time_s;
+    b.evaluation_ms += 1e3 * s.evaluation_time_s;
+    b.linear_solve_ms += 1e3 * s.linear_solve_time_s;
+    b.other_ms += 1e3 * s.other_solver_time_s;
+    b.iterations += s.iterations;
+  }
+  const double n = std::max<size_t>(1, result.solves.size());
+  for (double* v : {&b.setup_ms, &b.preprocess_ms, &b.evaluation_ms, &b.linear_solve_ms,
+                    &b.other_ms, &b.iterations}) {
+    *v /= n;
   }
   m.solve_time = Summarize(solve_ms);
   m.setup_time = Summarize(setup_ms);

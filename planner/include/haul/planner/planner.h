@@ -27,6 +27,15 @@ struct SolveSummary {
   int residual_blocks = 0;
   int active_obstacle_terms = 0;
   int penalty_rounds = 0;  // extra solves with stiffened obstacle terms (see ProblemOptions)
+  // Where solve_time_s went, over all penalty rounds, as the solver itself reports it (Ceres'
+  // Solver::Summary; zero for a solver that does not say): preprocessing (checking the problem,
+  // building the reduced program and the evaluator), residual and Jacobian evaluation, linear
+  // solves (for sparse Cholesky, the first one also builds J'J's structure and orders and
+  // analyses it), and the rest (the minimizer's own work, postprocessing).
+  double preprocess_time_s = 0.0;
+  double evaluation_time_s = 0.0;
+  double linear_solve_time_s = 0.0;
+  double other_solver_time_s = 0.0;
 };
 
 struct PlanRequest {

@@ -49,6 +49,12 @@ struct Metrics {
   int solves = 0;
   TimeStats solve_time;
   TimeStats setup_time;
+  // Mean per solve of SolveSummary's breakdown (all zero for a solver that gives none), and of
+  // the iterations.
+  struct Breakdown {
+    double setup_ms = 0.0, preprocess_ms = 0.0, evaluation_ms = 0.0, linear_solve_ms = 0.0,
+           other_ms = 0.0, iterations = 0.0;
+  } solve_breakdown;
   double mapping_time_ms = 0.0;
   double reset_time_ms = 0.0;
   double sim_time_s = 0.0;
