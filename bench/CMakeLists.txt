@@ -24,11 +24,6 @@ haul_warnings(haul_bench)
 target_compile_definitions(haul_bench PRIVATE
   HAUL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/bench/scenarios")
 
-add_executable(haul_bench_cli src/main.cc)
-set_target_properties(haul_bench_cli PROPERTIES OUTPUT_NAME haul-bench)
-target_link_libraries(haul_bench_cli PRIVATE haul::bench)
-haul_warnings(haul_bench_cli)
-
 haul_add_test(bench_cli_test SOURCES test/cli_test.cc LIBS haul::bench)
 target_include_directories(bench_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(bench_cli_test PRIVATE
@@ -50,6 +45,7 @@ add_library(haul_launch
   src/launch_truth.cc
   src/launch_report.cc
   src/latency_svg.cc
+  src/closed_loop.cc
 )
 target_include_directories(haul_launch
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -60,8 +56,17 @@ add_executable(haul_launch_cli src/launch_main.cc)
 set_target_properties(haul_launch_cli PROPERTIES OUTPUT_NAME haul-launch)
 target_link_libraries(haul_launch_cli PRIVATE haul_launch)
 haul_warnings(haul_launch_cli)
+# haul-bench: the offline commands (haul::bench) and closed-loop (haul_launch's, the processes).
+add_executable(haul_bench_cli src/main.cc)
+set_target_properties(haul_bench_cli PROPERTIES OUTPUT_NAME haul-bench)
+target_include_directories(haul_bench_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(haul_bench_cli PRIVATE haul_launch)
+haul_warnings(haul_bench_cli)
 haul_add_test(bench_launch_test SOURCES test/launch_test.cc LIBS haul_launch)
 target_include_directories(bench_launch_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+haul_add_test(bench_closed_loop_test SOURCES test/closed_loop_test.cc LIBS haul_launch haul::plant)
+target_include_directories(bench_closed_loop_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(bench_closed_loop_test PRIVATE HAUL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # haul-drill: failure-injection drills (tests/drills) run through haul-launch's run.
 add_library(haul_drill

@@ -158,9 +158,14 @@ int Mapping(const std::vector<std::string>& args, std::ostream& out) {
 
 }  // namespace
 
-std::string UsageText() {
+std::string UsageText(const std::vector<ExtraCommand>& extra) {
   RunOptions run;
   int robots = 0, repeats = 0;
+  std::string extra_lines, extra_usage;
+  for (const ExtraCommand& c : extra) {
+    extra_lines += "  " + c.name + "  " + c.summary + "\n";
+    extra_usage += "\n" + c.usage();
+  }
   return "usage: haul-bench COMMAND [FLAGS]\n\n"
          "Commands:\n"
          "  run       run one offline mission and print its metrics\n"
@@ -170,26 +175,29 @@ std::string UsageText() {
          "  scalability  the paper's Fig. 4: time against robots and against obstacles (tables, "
          "SVG)\n"
          "  sweep     exhaustive parameter search over a YAML grid, best set per method\n"
-         "  scenes    every method on the seeded hard scenes (walls, traps, a corridor, clutter)\n\n" +
+         "  scenes    every method on the seeded hard scenes (walls, traps, a corridor, clutter)\n" +
+         extra_lines + "\n" +
          RunFlags(&run).Usage() + "\n" + Table1Usage() + "\n" + ScalabilityUsage() + "\n" +
-         SweepUsage() + "\n" + ScenesUsage() + "\n" + MappingFlags(&robots, &repeats).Usage() +
+         SweepUsage() + "\n" + ScenesUsage() + extra_usage + "\n" +
+         MappingFlags(&robots, &repeats).Usage() +
          "\nExit codes: 0 success, 1 run-time failure, 2 usage error (unknown flag, bad value, bad "
          "file).\n";
 }
 
-int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+           const std::vector<ExtraCommand>& extra) {
   if (args.empty()) {
-    err << "haul-bench: missing command\n" << UsageText();
+    err << "haul-bench: missing command\n" << UsageText(extra);
     return kExitUsage;
   }
   if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-    out << UsageText();
+    out << UsageText(extra);
     return kExitOk;
   }
   try {
     for (const std::string& a : args) {
       if (a == "--help" || a == "-h") {
-        out << UsageText();
+        out << UsageText(extra);
         return kExitOk;
       }
     }
@@ -199,8 +207,12 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
     if (args[0] == "scalability") return Scalability(args, out, err);
     if (args[0] == "sweep") return Sweep(args, out, err);
     if (args[0] == "scenes") return Scenes(args, out, err);
-    throw UsageError("unknown command '" + args[0] +
-                     "' (known: run, mapping, table1, scalability, sweep, scenes)");
+    std::string known = "run, mapping, table1, scalability, sweep, scenes";
+    for (const ExtraCommand& c : extra) {
+      if (args[0] == c.name) return c.run(args, out, err);
+      known += ", " + c.name;
+    }
+    throw UsageError("unknown command '" + args[0] + "' (known: " + known + ")");
   } catch (const UsageError& e) {
     err << "haul-bench: " << e.what() << "\n(see haul-bench --help)\n";
     return kExitUsage;

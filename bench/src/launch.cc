@@ -113,11 +113,11 @@ Binaries FindBinaries(const Options& o, const TeamConfig& team) {
 std::vector<std::string> StartTeam(const Options& o, const TeamConfig& team, const Binaries& bin,
                                    const std::string& bus, const std::string& logs,
                                    ProcessGroup* procs, Timeline* timeline) {
-  procs->Start("haul-sim",
-               {bin.sim, "--config", o.team_file, "--scenario", o.scenario_file, "--bus", bus,
-                "--truth", logs + "/truth.csv", "--events-log", logs + "/events.log",
-                "--mocap-trace", logs + "/mocap_trace.csv"},
-               logs + "/haul-sim.log");
+  std::vector<std::string> sim = {bin.sim, "--config", o.team_file, "--scenario", o.scenario_file,
+                                  "--bus", bus, "--truth", logs + "/truth.csv", "--events-log",
+                                  logs + "/events.log", "--mocap-trace", logs + "/mocap_trace.csv"};
+  if (o.sim_seed > 0) sim.insert(sim.end(), {"--seed", std::to_string(o.sim_seed)});
+  procs->Start("haul-sim", sim, logs + "/haul-sim.log");
   timeline->Add("start haul-sim");
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // axes and NatNet server up
   for (const RobotConfig& r : team.robots) {
@@ -238,6 +238,8 @@ TeamRunResult ResultOf(const RunOutcome& r, const Timeline& timeline) {
   }
   result.timeline = timeline.entries;
   result.e2e_ms = r.e2e_ms;
+  result.method = r.method;
+  result.solve_ms = r.solve_ms;
   result.summary = SummaryTable(r);
   return result;
 }

@@ -30,6 +30,7 @@ std::string CheckDirectory(const std::string& dir) {
 }
 
 constexpr Bound kLaunchTimeoutS{1e-6, 86400.0, "s"};
+constexpr Bound kSimSeed{1.0, 9007199254740992.0, ""};  // 0 is taken: "haul-sim's default"
 
 }  // namespace
 
@@ -98,7 +99,9 @@ Flags LaunchFlags(Options* o) {
               "give up (and fail) when the mission has not ended after S s (default 150)")
       .Custom("--bin-dir", "DIR", [o](const std::string& v) { o->bin_dir = v; return CheckDirectory(v); },
               "where the haul binaries are (default: the build tree, then PATH)")
-      .Texts("--planner-arg", "ARG", &o->planner_args, "pass ARG to haul-planner (repeatable)");
+      .Texts("--planner-arg", "ARG", &o->planner_args, "pass ARG to haul-planner (repeatable)")
+      .Integer("--sim-seed", "N", &o->sim_seed, kSimSeed,
+               "haul-sim --seed N: every random draw of the plant (default: haul-sim's, 1)");
   return flags;
 }
 

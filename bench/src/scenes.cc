@@ -198,7 +198,7 @@ std::string SceneYaml(const SceneSpec& spec) {
        ", 0, 0]\nsteps: 20\npreset: paper-table\ntime_step_s: 8\n";
   y += "system_radius_m: " + Number(kSystemRadius) + "\nrobot_radius_m: " + Number(kRobotRadius) +
        "\nsafety_margin_m: " + Number(kMargin) + "\n";
-  y += "sim: {wheel_speed_noise_radps: 0.05, seed: " +
+  y += "sim: {motor_time_constant_s: 0.1, wheel_speed_noise_radps: 0.05, seed: " +
        std::to_string(spec.seed) + "}\nformation:\n";
   for (const Vec2& o : formation) y += "  - {x_m: " + Number(o.x_m) + ", y_m: " + Number(o.y_m) + "}\n";
   y += discs.empty() ? "obstacles: []\n" : "obstacles:\n";

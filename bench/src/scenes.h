@@ -5,9 +5,8 @@
 //
 // Every scene: the payload goes from (0, 0, 0) to (7, 0, 0) in N = 20 steps of 8 s (the paper's
 // loop, preset paper-table), with its team (below), robots of radius 0.12 m, a 0.25 m safety
-// margin, and wheel-speed noise of 0.05 rad/s per 0.05 s sub-step (seeded by the scene's seed;
-// no motor lag: the offline executor breaks the formation when lag and noise meet, see the
-// scenes section of bench/scenarios/README.md). Obstacles are discs.
+// margin, and TurtleBot-like wheels: a first-order lag of 0.1 s and wheel-speed noise of
+// 0.05 rad/s per 0.05 s sub-step, seeded by the scene's seed. Obstacles are discs.
 //
 // Families (the geometry is drawn from the seed, within the ranges given):
 //   wall-gap        a wall of discs across the way at x in [2.5, 4.5], from y = -5 to 5, with

@@ -2,7 +2,7 @@
 // haul-launch: runs the whole simulated team through the real processes and writes a report.
 //
 //   haul-launch --config TEAM.yaml --scenario SIM.yaml --out DIR [--bus auto|SPEC]
-//               [--timeout-s S] [--bin-dir DIR] [--planner-arg ARG]...
+//               [--timeout-s S] [--bin-dir DIR] [--planner-arg ARG]... [--sim-seed N]
 //
 // Starts haul-sim (the plant: virtual ODrive axes on the CAN bus, NatNet mocap over UDP), one
 // haul-agent per robot of the team file (haul-ros2-base, the simulated ROS 2 base driver, for a
@@ -55,6 +55,7 @@ struct TeamRun {
   double timeout_s = 150.0;
   std::vector<std::string> planner_args;
   double planner_start_s = 0.0;  // > 0: haul-planner starts this long after haul-sim
+  uint64_t sim_seed = 0;         // > 0: haul-sim --seed (every random draw of the plant)
   std::vector<ScheduledAction> actions;
   std::vector<ExtraProcess> extras;
 };
@@ -83,6 +84,8 @@ struct TeamRunResult {
   std::vector<ProcessOutcome> processes;
   std::vector<TimelineEntry> timeline;
   std::vector<double> e2e_ms;
+  std::string method;             // the planning method the run used
+  std::vector<double> solve_ms;   // the planner's solve time of every re-plan
   std::string summary;  // haul-launch's summary table
 };
 
