@@ -13,6 +13,7 @@ namespace {
 constexpr double kGoalX = 7.0;
 constexpr double kRobotRadius = 0.12;
 constexpr double kSystemRadius = 0.5;
+constexpr double kBarRadius = 0.3;  // corridor-turn's payload disc (footprints)
 constexpr double kMargin = 0.25;
 constexpr double kWallDisc = 0.2;     // radius of the discs that make walls
 constexpr double kWallSpacing = 0.3;  // centre to centre: the discs overlap, no leak
@@ -196,8 +197,12 @@ std::string SceneYaml(const SceneSpec& spec) {
   std::string y = "# haul-bench scenes: " + SceneName(spec) + " (bench/src/scenes.h)\n";
   y += "name: " + SceneName(spec) + "\nstart: [0, 0, 0]\ngoal: [" + Number(kGoalX) +
        ", 0, 0]\nsteps: 20\npreset: paper-table\ntime_step_s: 8\n";
-  y += "system_radius_m: " + Number(kSystemRadius) + "\nrobot_radius_m: " + Number(kRobotRadius) +
-       "\nsafety_margin_m: " + Number(kMargin) + "\n";
+  // The corridor's team carries a bar across its line: its own disc is small, and the robots'
+  // discs (footprints) say where the team is.
+  const bool corridor = spec.family == "corridor-turn";
+  y += "system_radius_m: " + Number(corridor ? kBarRadius : kSystemRadius) +
+       "\nrobot_radius_m: " + Number(kRobotRadius) + "\nsafety_margin_m: " + Number(kMargin) +
+       "\n" + (corridor ? "footprints: true\n" : "");
   y += "sim: {motor_time_constant_s: 0.1, wheel_speed_noise_radps: 0.05, seed: " +
        std::to_string(spec.seed) + "}\nformation:\n";
   for (const Vec2& o : formation) y += "  - {x_m: " + Number(o.x_m) + ", y_m: " + Number(o.y_m) + "}\n";

@@ -18,6 +18,9 @@
 //                   discs whose only exit is a corridor 1.5..2.5 m long toward the goal, wider
 //                   than the line is deep (plus both safety margins) but narrower than the
 //                   line's footprint is wide: the payload can leave only turned by 90 degrees.
+//                   These scenes set `footprints: true` (the payload, a bar, has a 0.3 m disc;
+//                   the robots' discs say where the team is), so fg can plan the turn; the
+//                   MPC baselines, which have no footprint terms, keep the covering bubble.
 //   clutter-sparse, clutter-medium, clutter-dense
 //                   0.1, 0.2, 0.3 discs per square metre (radius 0.1..0.3 m) in x in [1, 6],
 //                   y in [-2.5, 2.5], none within the safety disc (plus 0.3 m) of start or goal.

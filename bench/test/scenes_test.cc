@@ -162,6 +162,15 @@ TEST(ScenesCommand, PrintsARowPerCellAndTheSummaryAndWritesJsonAndMaps) {
   EXPECT_TRUE(map.good());
 }
 
+TEST(ScenesCommand, OnlyFgWithFootprintsTurnsTheTeamThroughTheCorridor) {
+  const Outcome o = Cli({"scenes", "--families", "corridor-turn", "--robots", "4", "--seeds", "3",
+                         "--methods", "fg,mpc-c-g,mpc-p-g", "--references", "detour", "--quiet"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find("     4  detour   fg          3/3 "), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("     4  detour   mpc-c-g     0/3 "), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("     4  detour   mpc-p-g     0/3 "), std::string::npos) << o.out;
+}
+
 TEST(ScenesCommand, BadFlagsAreUsageErrorsNamingTheFlagAndValue) {
   Outcome o = Cli({"scenes", "--families", "maze"});
   EXPECT_EQ(o.code, 2);

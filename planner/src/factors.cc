@@ -160,4 +160,54 @@ bool ObstacleSegmentCost::Evaluate(double const* const* parameters, double* resi
   return true;
 }
 
+void RobotObstacleCost::Set(const Vec2& center_W, double safety_radius_m, double sigma,
+                            const Vec2& offset_P, const Sample& sample) {
+  center_W_ = center_W;
+  radius_m_ = safety_radius_m;
+  inv_sigma_ = 1.0 / sigma;
+  offset_P_ = offset_P;
+  sample_ = sample;
+}
+
+Vec2 RobotObstacleCost::RobotCenter(const double* a, const double* b, Vec2* d_yaw) const {
+  const double alpha = sample_.alpha;
+  const double yaw = a[2] + sample_.beta * WrapAngle(b[2] - a[2]);
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const Vec2& o = offset_P_;
+  if (d_yaw != nullptr) *d_yaw = {-s * o.x_m - c * o.y_m, c * o.x_m - s * o.y_m};
+  return {(1.0 - alpha) * a[0] + alpha * b[0] + c * o.x_m - s * o.y_m,
+          (1.0 - alpha) * a[1] + alpha * b[1] + s * o.x_m + c * o.y_m};
+}
+
+double RobotObstacleCost::Intrusion(const double* a, const double* b) const {
+  return radius_m_ - Distance(RobotCenter(a, b, nullptr), center_W_);
+}
+
+bool RobotObstacleCost::Evaluate(double const* const* parameters, double* residuals,
+                                 double** jacobians) const {
+  Vec2 d_yaw;
+  const Vec2 q = RobotCenter(parameters[0], parameters[1], &d_yaw);
+  const double d = Distance(q, center_W_);
+  const bool inside = d < radius_m_;
+  residuals[0] = inside ? inv_sigma_ * (1.0 - d / radius_m_) : 0.0;
+  if (jacobians == nullptr) return true;
+  // n: unit vector from the robot's centre to the obstacle's; dr/dq = n / (R sigma).
+  double nx = 0.0, ny = 0.0;
+  if (inside && d > 1e-12) {
+    nx = (center_W_.x_m - q.x_m) / d;
+    ny = (center_W_.y_m - q.y_m) / d;
+  }
+  const double scale = inv_sigma_ / radius_m_;
+  const double along[2] = {1.0 - sample_.alpha, sample_.alpha};
+  const double turn[2] = {1.0 - sample_.beta, sample_.beta};
+  const double n_dot_yaw = nx * d_yaw.x_m + ny * d_yaw.y_m;
+  for (int i = 0; i < 2; ++i) {
+    if (jacobians[i] == nullptr) continue;
+    jacobians[i][0] = scale * along[i] * nx;
+    jacobians[i][1] = scale * along[i] * ny;
+    jacobians[i][2] = scale * turn[i] * n_dot_yaw;
+  }
+  return true;
+}
+
 }  // namespace haul::planner::internal

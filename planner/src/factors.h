@@ -51,6 +51,9 @@ class SpeedCost final : public ceres::SizedCostFunction<5, 3> {
   SpeedCost() = default;
   void Set(const std::array<double, 3>& reference, double frame_yaw_rad,
            const std::array<double, 3>& sigmas, const Limits& limits);
+  // Multiplies the hinges (and so their Jacobians) by `factor`: the penalty rounds stiffen them
+  // with the obstacle terms, so a stiffened obstacle cannot buy a speed beyond the limit.
+  void StiffenLimits(double factor) { limits_.sigma /= factor; }
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
@@ -95,6 +98,35 @@ class ObstacleSegmentCost final : public ceres::SizedCostFunction<1, 3, 3> {
   Vec2 center_W_;
   double radius_m_ = 1.0;
   double inv_sigma_ = 1.0;
+};
+
+// Obstacle factor on one robot's disc during the step from C_n = a to C_{n+1} = b, at one
+// sample of the step: the centroid at (1 - alpha) a + alpha b, the heading at
+// a.yaw + beta wrap(b.yaw - a.yaw), the robot at the centroid plus R(heading) offset. With q the
+// robot's centre and d its distance to the obstacle's, r = max(0, 1 - d / R) / sigma, R being
+// the obstacle's radius plus the robot's plus the margin.
+class RobotObstacleCost final : public ceres::SizedCostFunction<1, 3, 3> {
+ public:
+  struct Sample {
+    double alpha = 1.0;  // where along the step's translation
+    double beta = 1.0;   // how far through the step's turn
+  };
+  RobotObstacleCost() = default;
+  void Set(const Vec2& center_W, double safety_radius_m, double sigma, const Vec2& offset_P,
+           const Sample& sample);
+  void Stiffen(double factor) { inv_sigma_ *= factor; }
+  double Intrusion(const double* a, const double* b) const;
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  // The robot's centre for a and b, and dq/dyaw at that heading.
+  Vec2 RobotCenter(const double* a, const double* b, Vec2* d_yaw) const;
+  Vec2 center_W_;
+  double radius_m_ = 1.0;
+  double inv_sigma_ = 1.0;
+  Vec2 offset_P_;
+  Sample sample_;
 };
 
 }  // namespace haul::planner::internal

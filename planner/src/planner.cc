@@ -84,6 +84,13 @@ struct FactorGraphPlanner::Impl {
     return options.problem.system_radius_m + options.problem.safety_margin_m + o.radius_m;
   }
   bool ObstacleActive(int n, const Obstacle& o) const;
+  // Footprint terms per (step, obstacle) slot: one per robot and sample (ProblemOptions).
+  size_t FootprintTerms() const { return options.problem.robot_offsets_P.size() * 4; }
+  double RobotSafetyRadius(const Obstacle& o) const {
+    return options.problem.robot_radius_m + options.problem.safety_margin_m + o.radius_m;
+  }
+  void SyncFootprint(int n, size_t slot, const Obstacle& obstacle, bool active);
+  bool StiffenViolatedFootprints();
   void StartProblem(int first);
   void DropStepsBefore(int first);
   void SyncStep(int n, double dt_s, const std::array<double, 3>& reference_control);
@@ -107,11 +114,12 @@ struct FactorGraphPlanner::Impl {
   std::vector<internal::SpeedCost> speed_costs;
   std::vector<internal::MotionCost> motion_costs;
   std::vector<internal::ObstacleSegmentCost> obstacle_costs;  // N x obstacles
+  std::vector<internal::RobotObstacleCost> robot_costs;       // (N x obstacles) x FootprintTerms
   // The problem and the residual blocks it holds (nullptr = absent). With reuse_problem it
   // lives for the whole mission and is updated; otherwise it is rebuilt every solve.
   std::unique_ptr<ceres::Problem> problem;
   int built_first = -1;
-  std::vector<ceres::ResidualBlockId> prior_ids, speed_ids, motion_ids, obstacle_ids;
+  std::vector<ceres::ResidualBlockId> prior_ids, speed_ids, motion_ids, obstacle_ids, robot_ids;
 };
 
 void FactorGraphPlanner::Impl::Reset(const Task& new_task) {
@@ -143,11 +151,16 @@ void FactorGraphPlanner::Impl::Reset(const Task& new_task) {
   motion_costs = std::vector<internal::MotionCost>(N);
   obstacle_costs =
       std::vector<internal::ObstacleSegmentCost>(static_cast<size_t>(N) * task.obstacles.size());
+  robot_costs = std::vector<internal::RobotObstacleCost>(obstacle_costs.size() * FootprintTerms());
   problem.reset();
 }
 
 bool FactorGraphPlanner::Impl::ObstacleActive(int n, const Obstacle& o) const {
-  const double reach = SafetyRadius(o) + options.problem.activation_margin_m;
+  double reach = SafetyRadius(o);
+  for (const Vec2& offset : options.problem.robot_offsets_P) {
+    reach = std::max(reach, Norm(offset) + RobotSafetyRadius(o));
+  }
+  reach += options.problem.activation_margin_m;
   const double d_estimate =
       SegmentDistance(Position(PoseAt(n)), Position(PoseAt(n + 1)), o.center_W, nullptr);
   const double d_reference =
@@ -166,6 +179,7 @@ void FactorGraphPlanner::Impl::StartProblem(int first) {
   speed_ids.assign(N, nullptr);
   motion_ids.assign(N, nullptr);
   obstacle_ids.assign(static_cast<size_t>(N) * task.obstacles.size(), nullptr);
+  robot_ids.assign(obstacle_ids.size() * FootprintTerms(), nullptr);
 }
 
 // Removing a step's blocks also removes every residual on them.
@@ -176,6 +190,8 @@ void FactorGraphPlanner::Impl::DropStepsBefore(int first) {
     if (problem->HasParameterBlock(PoseBlock(n))) problem->RemoveParameterBlock(PoseBlock(n));
     speed_ids[n] = motion_ids[n] = prior_ids[n] = nullptr;
     std::fill(obstacle_ids.begin() + n * M, obstacle_ids.begin() + (n + 1) * M, nullptr);
+    const size_t K = M * FootprintTerms();
+    std::fill(robot_ids.begin() + n * K, robot_ids.begin() + (n + 1) * K, nullptr);
   }
   built_first = first;
 }
@@ -211,6 +227,27 @@ void FactorGraphPlanner::Impl::SyncObstacles(int n) {
     } else if (!active && obstacle_ids[slot] != nullptr) {
       problem->RemoveResidualBlock(obstacle_ids[slot]);
       obstacle_ids[slot] = nullptr;
+    }
+    SyncFootprint(n, slot, obstacle, active);
+  }
+}
+
+// The slot's robot-disc terms follow the slot's activity, like its segment term.
+void FactorGraphPlanner::Impl::SyncFootprint(int n, size_t slot, const Obstacle& obstacle,
+                                             bool active) {
+  static constexpr internal::RobotObstacleCost::Sample kSamples[4] = {
+      {0.0, 0.5}, {0.0, 1.0}, {0.5, 1.0}, {1.0, 1.0}};
+  const std::vector<Vec2>& offsets = options.problem.robot_offsets_P;
+  for (size_t k = 0; k < FootprintTerms(); ++k) {
+    const size_t term = slot * FootprintTerms() + k;
+    robot_costs[term].Set(obstacle.center_W, RobotSafetyRadius(obstacle),
+                          options.problem.noise.obstacle, offsets[k / 4], kSamples[k % 4]);
+    if (active && robot_ids[term] == nullptr) {
+      robot_ids[term] =
+          problem->AddResidualBlock(&robot_costs[term], nullptr, PoseBlock(n), PoseBlock(n + 1));
+    } else if (!active && robot_ids[term] != nullptr) {
+      problem->RemoveResidualBlock(robot_ids[term]);
+      robot_ids[term] = nullptr;
     }
   }
 }
@@ -318,7 +355,9 @@ void FactorGraphPlanner::Impl::Solve(SolveSummary* summary) {
     summary->usable = ceres_summary.IsSolutionUsable();
     summary->penalty_rounds = round;
     if (!summary->usable || round >= options.problem.max_penalty_rounds) return;
-    if (!StiffenViolatedObstacles()) return;
+    const bool segments = StiffenViolatedObstacles();
+    if (!StiffenViolatedFootprints() && !segments) return;
+    for (int n = built_first; n < Steps(); ++n) speed_costs[n].StiffenLimits(10.0);
   }
 }
 
@@ -339,6 +378,23 @@ bool FactorGraphPlanner::Impl::StiffenViolatedObstacles() {
     } else {
       cost.Stiffen(10.0);
     }
+    changed = true;
+  }
+  return changed;
+}
+
+// The same for the robot-disc terms: only active ones, since an inactive slot's terms are far.
+bool FactorGraphPlanner::Impl::StiffenViolatedFootprints() {
+  bool changed = false;
+  const size_t per_step = task.obstacles.size() * FootprintTerms();
+  for (size_t term = built_first * per_step; term < robot_ids.size(); ++term) {
+    if (robot_ids[term] == nullptr) continue;
+    const int n = static_cast<int>(term / per_step);
+    internal::RobotObstacleCost& cost = robot_costs[term];
+    if (cost.Intrusion(PoseBlock(n), PoseBlock(n + 1)) <= options.problem.obstacle_tolerance_m) {
+      continue;
+    }
+    cost.Stiffen(10.0);
     changed = true;
   }
   return changed;

@@ -6,6 +6,8 @@
 #include "haul/common/team_config.h"
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 #include <stdexcept>
 
@@ -88,6 +90,17 @@ bool SolverOptions::IsValid(std::string* error) const {
          CheckPositive("solver.time_budget_s", time_budget_s, error);
 }
 
+namespace {
+bool CheckOffsets(const std::vector<Vec2>& offsets, std::string* error) {
+  for (size_t i = 0; i < offsets.size(); ++i) {
+    if (!std::isfinite(offsets[i].x_m) || !std::isfinite(offsets[i].y_m)) {
+      return FailWith(error, "robot_offsets_P[" + std::to_string(i) + "] must be finite");
+    }
+  }
+  return true;
+}
+}  // namespace
+
 bool ProblemOptions::IsValid(std::string* error) const {
   return CheckPositive("time_step_s", time_step_s, error) &&
          CheckPositive("system_radius_m", system_radius_m, error) &&
@@ -100,6 +113,8 @@ bool ProblemOptions::IsValid(std::string* error) const {
          CheckNonNegative("detour_buffer_m", detour_buffer_m, error) &&
          CheckNonNegative("obstacle_tolerance_m", obstacle_tolerance_m, error) &&
          CheckNonNegative("max_penalty_rounds", max_penalty_rounds, error) &&
+         CheckNonNegative("robot_radius_m", robot_radius_m, error) &&
+         CheckOffsets(robot_offsets_P, error) &&
          CheckSigmas(noise.state, "state", error) &&
          CheckSigmas(noise.terminal, "terminal", error) &&
          CheckSigmas(noise.control, "control", error) && CheckSigmas(noise.motion, "motion", error);
@@ -146,7 +161,59 @@ std::vector<Pose2> ReferencePath(const Task& task) {
   return path;
 }
 
-std::vector<Pose2> PlanningReference(const Task& task, const ProblemOptions& options) {
+namespace {
+
+// The smallest clearance of any robot's disc (footprints) at pose X: distance between centres
+// minus the obstacle's radius, the robot's and the margin.
+double FootprintClearance(const Pose2& X, const std::vector<Obstacle>& obstacles,
+                          const ProblemOptions& options) {
+  double clearance = std::numeric_limits<double>::infinity();
+  for (const Vec2& offset : options.robot_offsets_P) {
+    const Vec2 robot = TransformPoint(X, offset);
+    for (const Obstacle& o : obstacles) {
+      clearance = std::min(clearance, Distance(robot, o.center_W) - o.radius_m -
+                                          options.robot_radius_m - options.safety_margin_m);
+    }
+  }
+  return clearance;
+}
+
+// With footprints, a reference pose whose robots would touch an obstacle is turned, in 5 degree
+// steps up to a quarter either way, to the clear heading nearest the previous pose's (so the
+// team does not swap a quarter turn one way for one the other way halfway through a gap), or to
+// the heading with the most clearance when none is clear. The priors then pull the team into a
+// heading that fits.
+void TurnToFit(const std::vector<Obstacle>& obstacles, const ProblemOptions& options,
+               std::vector<Pose2>* path) {
+  constexpr int kSteps = 18;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double step_rad = 0.5 * kPi / kSteps;
+  for (size_t n = 1; n + 1 < path->size(); ++n) {
+    Pose2& X = (*path)[n];
+    if (FootprintClearance(X, obstacles, options) >= 0.0) continue;
+    const double previous = (*path)[n - 1].yaw_rad;
+    // Ranked by: clear (or, if none is, clearance), then the turn from the previous pose, then
+    // the most clearance (which side of a gap has more room decides a first turn).
+    std::array<double, 3> best = {-kInf, -kInf, -kInf};
+    double best_yaw = X.yaw_rad;
+    for (int k = -kSteps; k <= kSteps; ++k) {
+      const Pose2 turned{X.x_m, X.y_m, WrapAngle(X.yaw_rad + k * step_rad)};
+      const double clearance = FootprintClearance(turned, obstacles, options);
+      const double jump = std::abs(WrapAngle(turned.yaw_rad - previous));
+      // Clearance to the millimetre: headings the team's symmetry makes equal stay equal.
+      const double mm = std::round(1e3 * std::min(0.0, clearance));
+      const std::array<double, 3> rank = {mm, -std::round(jump / step_rad), clearance};
+      if (rank > best) {
+        best = rank;
+        best_yaw = turned.yaw_rad;
+      }
+    }
+    X.yaw_rad = best_yaw;
+  }
+}
+
+// The reference's positions: the straight line, or the detour around the obstacles.
+std::vector<Pose2> RoutedReference(const Task& task, const ProblemOptions& options) {
   std::vector<Pose2> path = ReferencePath(task);
   if (!options.route_around_obstacles || task.obstacles.empty()) return path;
   // Search in the task frame T (origin at the start, x toward the goal) so that the grid turns
@@ -175,6 +242,16 @@ std::vector<Pose2> PlanningReference(const Task& task, const ProblemOptions& opt
   path.front().y_m = start.y_m;
   path.back().x_m = goal.x_m;
   path.back().y_m = goal.y_m;
+  return path;
+}
+
+}  // namespace
+
+std::vector<Pose2> PlanningReference(const Task& task, const ProblemOptions& options) {
+  std::vector<Pose2> path = RoutedReference(task, options);
+  if (options.route_around_obstacles && !options.robot_offsets_P.empty()) {
+    TurnToFit(task.obstacles, options, &path);
+  }
   return path;
 }
 

@@ -194,6 +194,45 @@ TEST(ObstacleSegmentCost, FiniteJacobianWhenThePathCrossesTheCentre) {
   EXPECT_GT(std::abs(Ja[1]) + std::abs(Jb[1]), 0.0);  // it still pushes the path sideways
 }
 
+TEST(RobotObstacleCost, AnalyticJacobianMatchesNumericAtAnySampleOfTheStep) {
+  Random rnd(21);
+  int inside = 0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    RobotObstacleCost cost;
+    const Vec2 o{rnd.Uniform(-1, 1), rnd.Uniform(-1, 1)};
+    const double R = rnd.Uniform(0.3, 1.5);
+    const Vec2 offset{rnd.Uniform(-1, 1), rnd.Uniform(-1, 1)};
+    cost.Set(o, R, rnd.Uniform(0.05, 1.0), offset, {rnd.Uniform(0, 1), rnd.Uniform(0, 1)});
+    const std::vector<double> a{rnd.Uniform(-2, 2), rnd.Uniform(-2, 2), rnd.Uniform(-kPi, kPi)};
+    // The turn within a step stays short of a half turn (the wrap's jump is not a step's).
+    const std::vector<double> b{rnd.Uniform(-2, 2), rnd.Uniform(-2, 2), a[2] + rnd.Uniform(-2, 2)};
+    const double intrusion = cost.Intrusion(a.data(), b.data());
+    if (std::abs(intrusion) < 1e-4 || intrusion > R - 1e-4) continue;  // the kinks
+    if (intrusion > 0) ++inside;
+    ExpectJacobiansMatch(cost, {a, b}, "robot obstacle", trial);
+  }
+  EXPECT_GT(inside, kTrials / 10);
+}
+
+TEST(RobotObstacleCost, TurningTheTeamMovesTheRobotOffTheObstacle) {
+  // A robot 1 m to the payload's left; an obstacle 1 m left of the centroid, radius 0.5.
+  RobotObstacleCost cost;
+  cost.Set({0.0, 1.0}, 0.5, 1.0, {0.0, 1.0}, {1.0, 1.0});
+  const double a[3] = {0.0, 0.0, 0.0};
+  double b[3] = {0.0, 0.0, 0.0};
+  const double* params[] = {a, b};
+  double r = 0.0;
+  ASSERT_TRUE(cost.Evaluate(params, &r, nullptr));
+  EXPECT_NEAR(r, 1.0, 1e-12);  // right on the obstacle's centre
+  b[2] = kPi / 2;              // turned a quarter: the robot is at (-1, 0), 1.41 m away
+  ASSERT_TRUE(cost.Evaluate(params, &r, nullptr));
+  EXPECT_EQ(r, 0.0);
+  // Halfway through the turn (beta 0.5) the robot is at 45 degrees, 0.77 m away: inside 0.8.
+  cost.Set({0.0, 1.0}, 0.8, 1.0, {0.0, 1.0}, {0.0, 0.5});
+  ASSERT_TRUE(cost.Evaluate(params, &r, nullptr));
+  EXPECT_NEAR(r, 1.0 - std::hypot(std::sin(kPi / 4), 1.0 - std::cos(kPi / 4)) / 0.8, 1e-9);
+}
+
 TEST(SegmentDistance, ClampsToTheEndPoints) {
   double t = -1.0;
   EXPECT_NEAR(SegmentDistance({0, 0}, {1, 0}, {2, 1}, &t), std::hypot(1.0, 1.0), 1e-12);

@@ -270,3 +270,88 @@ TEST(PlanningReference, GoesAroundBlockingObstaclesAndKeepsTheStraightLineOtherw
 
 }  // namespace
 }  // namespace haul::planner
+
+namespace haul::planner {
+namespace {
+
+// A line of four robots across the way (1.5 m wide), walls of discs along y = +-0.77 from
+// x = 2 to 4: the corridor's 1.14 m between the discs' edges fits the line turned, not across.
+struct Corridor {
+  Task task;
+  FactorGraphOptions options;
+};
+
+Corridor CorridorTask() {
+  Corridor c;
+  c.task.start_W = {0.0, 0.0, 0.0};
+  c.task.goal_W = {6.0, 0.0, 0.0};
+  c.task.steps = 20;
+  for (double x = 2.0; x <= 4.0 + 1e-9; x += 0.25) {
+    c.task.obstacles.push_back({{x, 0.77}, 0.2});
+    c.task.obstacles.push_back({{x, -0.77}, 0.2});
+  }
+  c.options = PaperOptions();
+  c.options.problem.system_radius_m = 0.3;
+  c.options.problem.robot_radius_m = 0.12;
+  c.options.problem.robot_offsets_P = {{0.15, 0.75}, {0.15, -0.75}, {-0.15, 0.75}, {-0.15, -0.75}};
+  c.options.problem.max_speed_mps = 0.26;
+  c.options.problem.max_yaw_rate_radps = 0.3;
+  return c;
+}
+
+TEST(PlanningReference, WithFootprintsTurnsThePosesWhoseRobotsWouldTouchAnObstacle) {
+  const Corridor c = CorridorTask();
+  const std::vector<Pose2> turned = PlanningReference(c.task, c.options.problem);
+  ProblemOptions bubble = c.options.problem;
+  bubble.robot_offsets_P.clear();
+  const std::vector<Pose2> straight = PlanningReference(c.task, bubble);
+  int inside = 0;
+  for (size_t n = 0; n < turned.size(); ++n) {
+    EXPECT_DOUBLE_EQ(straight[n].yaw_rad, 0.0);
+    if (turned[n].x_m > 2.2 && turned[n].x_m < 3.8) {
+      ++inside;
+      EXPECT_GT(std::abs(turned[n].yaw_rad), 1.2) << "pose " << n;
+    } else if (turned[n].x_m < 1.0 || turned[n].x_m > 5.0) {
+      EXPECT_DOUBLE_EQ(turned[n].yaw_rad, 0.0) << "pose " << n;  // clear: left alone
+    }
+  }
+  EXPECT_GE(inside, 4);
+  // One way round all through the corridor: no swap of +90 for -90 halfway.
+  for (size_t n = 1; n < turned.size(); ++n) {
+    EXPECT_LT(std::abs(WrapAngle(turned[n].yaw_rad - turned[n - 1].yaw_rad)), 1.6) << n;
+  }
+}
+
+// The receding loop of the planner alone, executing each plan's first step exactly.
+std::vector<Pose2> Drive(const Corridor& c) {
+  FactorGraphPlanner planner(c.options);
+  planner.Reset(c.task);
+  std::vector<Pose2> executed = {c.task.start_W};
+  for (int step = 0; step < c.task.steps; ++step) {
+    const PlanResult plan = planner.Plan({executed.back(), step, 0.0});
+    if (plan.poses_W.size() < 2) break;
+    executed.push_back(plan.poses_W[1]);
+  }
+  return executed;
+}
+
+TEST(FactorGraphPlanner, WithFootprintsTurnsTheTeamThroughAGapItsBubbleCannotPass) {
+  const Corridor c = CorridorTask();
+  const std::vector<Pose2> path = Drive(c);
+  ASSERT_EQ(path.size(), 21u);
+  EXPECT_LT(Distance(Position(path.back()), Position(c.task.goal_W)), 0.05);
+  for (const Pose2& X : path) {
+    for (const Vec2& offset : c.options.problem.robot_offsets_P) {
+      const Vec2 robot = TransformPoint(X, offset);
+      for (const Obstacle& o : c.task.obstacles) {
+        EXPECT_GT(Distance(robot, o.center_W), o.radius_m + 0.12) << "at x " << X.x_m;
+      }
+    }
+    if (X.x_m > 2.3 && X.x_m < 3.7) {
+      EXPECT_GT(std::abs(X.yaw_rad), 1.2) << "at x " << X.x_m;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace haul::planner

@@ -1,6 +1,7 @@
 #include "haul/sim/metrics.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 
 namespace haul::sim {
@@ -21,6 +22,20 @@ void PathMetrics(const Scenario& s, const MissionResult& r, Metrics* m) {
   m->avg_deviation_m = AvgDeviation(s, r);
   m->path_length_m = PathLength(r.path_W);
   m->distance_to_goal_m = FinalDistance(r.path_W, Position(s.task.goal_W));
+}
+
+// The smallest clearance of any robot's disc along its traced path (between samples too).
+double FootprintClearance(const Scenario& scenario, const MissionResult& result) {
+  double clearance = std::numeric_limits<double>::infinity();
+  for (size_t robot = 0; robot < scenario.robots.size(); ++robot) {
+    std::vector<Pose2> path;
+    for (const std::vector<Vec2>& sample : result.robots_trace_W) {
+      path.push_back({sample[robot].x_m, sample[robot].y_m, 0.0});
+    }
+    clearance = std::min(clearance,
+                         MinClearance(path, scenario.task.obstacles, scenario.robot_radius_m));
+  }
+  return clearance;
 }
 
 }  // namespace
@@ -98,6 +113,9 @@ Metrics ComputeMetrics(const Scenario& scenario, const MissionResult& result) {
   m.mean_inter_robot_error_m = inter_robot.mean_m;
   const double bubble = scenario.planner.problem.system_radius_m;
   m.min_clearance_m = MinClearance(result.path_W, scenario.task.obstacles, bubble);
+  if (scenario.footprints) {
+    m.min_clearance_m = std::min(m.min_clearance_m, FootprintClearance(scenario, result));
+  }
   m.collision_free = m.min_clearance_m >= 0.0;
   m.solves = static_cast<int>(result.solves.size());
   std::vector<double> solve_ms, setup_ms;

@@ -106,7 +106,19 @@ void Executor::DriveMotions(double duration_s, TeamSim* sim) {
     wheels_[i] = planner::WheelSpeedsFromTwist({t.linear_mps / factor, t.angular_radps / factor},
                                                robots_[i]);
   }
-  sim->Drive(wheels_, duration_s * factor);
+  const double total_s = duration_s * factor;
+  for (double done_s = 0.0; done_s < total_s - 1e-12;) {
+    const double chunk_s = std::min(kTraceStepS, total_s - done_s);
+    sim->Drive(wheels_, chunk_s);
+    done_s += chunk_s;
+    Trace(*sim);
+  }
+}
+
+void Executor::Trace(const TeamSim& sim) {
+  std::vector<Vec2> positions;
+  for (const Pose2& X : sim.robots_W()) positions.push_back(Position(X));
+  trace_.push_back(std::move(positions));
 }
 
 namespace {
@@ -150,6 +162,7 @@ MissionResult RunMission(const Scenario& scenario, planner::Planner& planner,
                          const ProgressFn& progress) {
   TeamSim sim(scenario.robots, scenario.task.start_W, scenario.sim);
   Executor executor(scenario.robots);
+  executor.Trace(sim);
   MissionResult result;
   const auto reset_start = Clock::now();
   planner.Reset(scenario.task);
@@ -175,6 +188,7 @@ MissionResult RunMission(const Scenario& scenario, planner::Planner& planner,
   result.reached_goal = Distance(Position(sim.payload_W()), goal) <= scenario.loop.goal_tolerance_m;
   result.sim_time_s = sim.time_s();
   result.mapping_time_s = executor.mapping_time_s();
+  result.robots_trace_W = executor.trace();
   return result;
 }
 

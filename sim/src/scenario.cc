@@ -207,6 +207,11 @@ void PlannerFields(Schema<ScenarioFile>* s) {
             "when obstacles block the straight start-goal line, the priors' reference goes "
             "around them (grid A*, shortened, resampled by arc length); false is the paper's "
             "straight reference, which can only weave")
+      .Bool("footprints", [](F& f) -> bool& { return f.s.footprints; },
+            "true: fg also keeps each robot's disc (robot_radius_m) off the obstacles and may "
+            "turn the team to fit; the bubble is then the payload's disc (system_radius_m), and "
+            "clearance is judged on it and on every robot's disc. The MPC baselines keep the "
+            "bubble. false: the paper's bubble only")
       .Integer("max_penalty_rounds",
                [](F& f) -> int& { return f.s.planner.problem.max_penalty_rounds; },
                kPenaltyRounds,
@@ -248,6 +253,11 @@ Scenario Finish(const YamlNode& root, ScenarioFile f) {
   }
   planner::ProblemOptions& p = s.planner.problem;
   p.system_radius_m = BubbleRadius(s.system_radius_m, s.robot_radius_m, s.robots);
+  if (s.footprints) {
+    p.system_radius_m = s.system_radius_m;
+    p.robot_radius_m = s.robot_radius_m;
+    for (const planner::RobotSpec& r : s.robots) p.robot_offsets_P.push_back(r.offset_P);
+  }
   p.max_speed_mps = planner::TeamMaxSpeed(s.robots);
   p.max_yaw_rate_radps = planner::TeamMaxYawRate(s.robots);
   std::string error;

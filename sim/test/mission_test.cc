@@ -105,6 +105,32 @@ TEST(Mission, WheelNoiseAndMotorLagStillReachTheGoal) {
   EXPECT_LT(m.max_inter_robot_error_m, 0.05);
 }
 
+TEST(Mission, FootprintClearanceSeesARobotThatTheCentroidsDiscMisses) {
+  // A line of two robots 1.2 m apart across the way; a post 0.6 m beside the straight path,
+  // clear of the payload's 0.2 m disc but right where the left robot drives.
+  Scenario scenario = ParseScenario(R"(start: [0, 0, 0]
+goal: [3, 0, 0]
+steps: 6
+preset: paper-table
+system_radius_m: 0.2
+robot_radius_m: 0.1
+safety_margin_m: 0.0
+route_around_obstacles: false
+max_penalty_rounds: 0
+footprints: true
+formation: [{x_m: 0, y_m: 0.6}, {x_m: 0, y_m: -0.6}]
+obstacles: [{x_m: 1.5, y_m: 0.6, radius_m: 0.05}]
+noise: {obstacle: 1e6}
+)", "post.yaml");
+  // (An obstacle term a million times weaker than the paper's: the team drives straight on.)
+  MissionResult result;
+  const Metrics judged = RunAndMeasure(scenario, &result);
+  EXPECT_GT(MinClearance(result.path_W, scenario.task.obstacles, 0.2), 0.3);
+  EXPECT_LT(judged.min_clearance_m, 0.0);
+  EXPECT_FALSE(judged.collision_free);
+  EXPECT_GT(result.robots_trace_W.size(), result.robots_W.size());  // traced between re-plans
+}
+
 TEST(Mission, StopsAtTheGoalNotAfterAFixedCount) {
   Scenario scenario = Load("exp2_gazebo.yaml");
   scenario.task.start_W = scenario.task.goal_W;

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "haul/common/yaml_config.h"
@@ -37,6 +38,23 @@ TEST(Scenario, MinimalFileGetsPresetAndDefaults) {
   EXPECT_EQ(s.planner.problem.system_radius_m, 0.5);  // both robots fit in the 0.5 m bubble
   EXPECT_FALSE(s.sim.disturbance.has_value());
   EXPECT_EQ(s.loop.mode, LoopMode::kStep);
+}
+
+TEST(Scenario, FootprintsMakeTheBubbleThePayloadsDiscAndGiveThePlannerTheRobots) {
+  const Scenario bubble = ParseScenario(std::string(kMinimal) + "robot_radius_m: 0.4\n", "s.yaml");
+  EXPECT_FALSE(bubble.footprints);
+  EXPECT_NEAR(bubble.planner.problem.system_radius_m, std::hypot(0.3, 0.3) + 0.4, 1e-12);
+  EXPECT_TRUE(bubble.planner.problem.robot_offsets_P.empty());
+  const Scenario s = ParseScenario(
+      std::string(kMinimal) + "robot_radius_m: 0.4\nsystem_radius_m: 0.2\nfootprints: true\n",
+      "s.yaml");
+  EXPECT_TRUE(s.footprints);
+  EXPECT_EQ(s.planner.problem.system_radius_m, 0.2);
+  EXPECT_EQ(s.planner.problem.robot_radius_m, 0.4);
+  ASSERT_EQ(s.planner.problem.robot_offsets_P.size(), 2u);
+  EXPECT_EQ(s.planner.problem.robot_offsets_P[1].x_m, -0.3);
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "footprints: maybe\n").find("footprints"),
+            std::string::npos);
 }
 
 TEST(Scenario, ReadsEveryOptionalSection) {

@@ -21,6 +21,9 @@ namespace haul::sim {
 struct MissionResult {
   std::vector<Pose2> path_W;                  // executed centroid pose at every re-plan + end
   std::vector<std::vector<Vec2>> robots_W;    // robot positions at the same samples
+  // Robot positions every Executor::kTraceStepS of driving (and at the start): the arcs and
+  // drives between re-plans, for the footprints' clearance.
+  std::vector<std::vector<Vec2>> robots_trace_W;
   std::vector<Pose2> reference_W;             // the initial straight-line path, N+1 poses
   std::vector<planner::SolveSummary> solves;  // one per re-plan
   bool reached_goal = false;
@@ -46,6 +49,10 @@ class Executor {
   void Execute(const planner::CentroidVelocity& u_W, double duration_s, TeamSim* sim);
   // Wall time spent in the per-robot mapping (MapRotation / MapTranslation) so far.
   double mapping_time_s() const { return mapping_time_s_; }
+  // Robot positions at the start (Trace) and every kTraceStepS of driving since.
+  static constexpr double kTraceStepS = 0.25;
+  void Trace(const TeamSim& sim);
+  const std::vector<std::vector<Vec2>>& trace() const { return trace_; }
 
  private:
   void PivotTo(TeamSim* sim);
@@ -57,6 +64,7 @@ class Executor {
   std::vector<double> headings_;
   std::vector<planner::WheelSpeeds> wheels_;
   double mapping_time_s_ = 0.0;
+  std::vector<std::vector<Vec2>> trace_;
 };
 
 }  // namespace haul::sim

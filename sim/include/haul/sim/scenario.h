@@ -42,6 +42,10 @@ struct Scenario {
   std::vector<planner::RobotSpec> robots;
   double system_radius_m = 0.5;  // the file's value; the bubble also covers the robots
   double robot_radius_m = 0.0;
+  // fg also keeps every robot's disc off the obstacles and may turn the team to fit; the
+  // planner's bubble is then the payload's disc (system_radius_m) and clearance is judged on it
+  // and on every robot's disc (ProblemOptions::robot_offsets_P).
+  bool footprints = false;
   TeamSimOptions sim;
   LoopOptions loop;
 };
