@@ -12,6 +12,7 @@
 #include "haul/common/se2.h"
 #include "haul/common/team_config.h"
 #include "haul/sim/plant_scenario.h"
+#include "scenes.h"
 
 namespace haul::bench {
 namespace {
@@ -139,6 +140,24 @@ TEST(ExperimentTwoFiles, HaveThePapersTeamTaskAndGazeboRates) {
   const double rim_accel = plant.motors.vel_ramp_rev_s2 * 2.0 * kPi *
                            team.robots[0].wheel_radius_m / team.robots[0].gear_ratio;
   EXPECT_NEAR(rim_accel, 1.0, 0.01);
+}
+
+TEST(UTrapTeamFile, IsTheScenesUTrapWithItsRobotsAndObstacles) {
+  const TeamConfig team =
+      LoadTeamConfig(std::string(HAUL_SOURCE_DIR) + "/sim/scenarios/u_trap_team.yaml");
+  const sim::Scenario scene = MakeScene({"u-trap", 4, 1000});
+  ASSERT_EQ(team.obstacles.size(), scene.task.obstacles.size());
+  for (size_t i = 0; i < team.obstacles.size(); ++i) {
+    EXPECT_NEAR(team.obstacles[i].x_m, scene.task.obstacles[i].center_W.x_m, 1e-4) << i;
+    EXPECT_NEAR(team.obstacles[i].y_m, scene.task.obstacles[i].center_W.y_m, 1e-4) << i;
+    EXPECT_NEAR(team.obstacles[i].radius_m, scene.task.obstacles[i].radius_m, 1e-4) << i;
+  }
+  ASSERT_EQ(team.robots.size(), scene.robots.size());
+  for (size_t i = 0; i < team.robots.size(); ++i) {
+    EXPECT_NEAR(team.robots[i].formation_m->x_m, scene.robots[i].offset_P.x_m, 1e-4) << i;
+    EXPECT_NEAR(team.robots[i].formation_m->y_m, scene.robots[i].offset_P.y_m, 1e-4) << i;
+  }
+  EXPECT_NEAR(team.planner.system_radius_m, scene.planner.problem.system_radius_m, 0.005);
 }
 
 }  // namespace
