@@ -196,7 +196,7 @@ Flags ClosedLoopFlags(ClosedLoopOptions* o) {
               "a run that has not ended after S s is stopped and counts as not reached (150)")
       .Text("--bin-dir", "DIR", &r->bin_dir, "the haul binaries (default: this build tree)")
       .Text("--json", "OUT", &o->json, "every run's figures and each method's, as JSON")
-      .Switch("--quiet", &o->quiet, "no progress on stderr");
+      .Switch("--quiet", &o->quiet, "no progress on stderr (haul-launch's or the runs')");
   return flags;
 }
 
@@ -282,7 +282,7 @@ int ClosedLoop(const std::vector<std::string>& args, std::ostream& out, std::ost
     for (const std::string& method : o.methods) {
       if (stop.Requested()) break;
       runs.push_back(RunOnce(o, method, o.first_seed + k, static_cast<int>(runs.size()), err));
-      err << ProgressLine(runs.back(), static_cast<int>(runs.size()), total) << std::flush;
+      if (!o.quiet) err << ProgressLine(runs.back(), static_cast<int>(runs.size()), total);
     }
   }
   out << "closed loop: " << o.run.team_file << " with " << o.run.scenario_file << ", "

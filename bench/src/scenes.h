@@ -14,7 +14,8 @@
 //                   safety disc.
 //   u-trap          a U of discs open toward the start, its bottom at x in [4.5, 5.5] in front
 //                   of the goal, 1.5..2.5 m deep, wide enough inside for the team to enter.
-//   corridor-turn   the team in a line across the way (0.5 m apart); the start is in a room of
+//   corridor-turn   the team in two rows 0.3 m apart across the way (robots spread over 1.5 m,
+//                   or 0.3 m apart when more fit); the start is in a room of
 //                   discs whose only exit is a corridor 1.5..2.5 m long toward the goal, wider
 //                   than the line is deep (plus both safety margins) but narrower than the
 //                   line's footprint is wide: the payload can leave only turned by 90 degrees.

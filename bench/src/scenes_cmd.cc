@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
+#include <limits>
 #include <ostream>
 #include <stdexcept>
 
@@ -155,13 +155,14 @@ std::string Line(const Cell& c) {
   return b;
 }
 
-const char* kHeader =
+constexpr const char* kHeader =
     "robots  ref      method    success  coll stuck  goal m  clear m   IRE m  mission ms"
     "    p90 ms  solve ms  length m\n";
 
 std::string Legend() {
   return "success: reached the goal (within the loop's tolerance) with no collision; coll: runs\n"
-         "that cut into a safety disc; stuck: runs that never reached the goal; goal m: median\n"
+         "that cut into the bubble (with footprints: the payload's or a robot's disc), margin not\n"
+         "counted; stuck: runs that never reached the goal; goal m: median\n"
          "final distance; clear m: smallest clearance of any run (< 0: a collision); IRE m: largest\n"
          "inter-robot distance error of any run; mission ms: median and p90 of a mission's solver\n"
          "time; solve ms: median of the runs' median re-plan; length m: median over successes.\n";
@@ -236,7 +237,7 @@ void PrintSummary(const std::vector<FamilyCells>& families, const ScenesOptions&
   }
 }
 
-const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b"};
+constexpr const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b"};
 
 // The first scene of the family's first team size, every method's centroid path on it.
 void DrawFamily(const FamilyCells& cells, size_t reference, const ScenesOptions& o) {

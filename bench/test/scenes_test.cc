@@ -84,8 +84,10 @@ TEST(Scenes, TheWallHasOneGapWiderThanTheSafetyDiscAndNoOther) {
     EXPECT_EQ(line.size(), s.task.obstacles.size());
     const std::vector<double> openings = Openings(line);
     ASSERT_EQ(openings.size(), 1u) << "seed " << seed;
+    // The drawn gap is 0.2..0.6 m wider than the safety disc; the kept discs' edges stand up
+    // to one spacing (0.3 m) beyond it on each side.
     EXPECT_GE(openings[0], 2.0 * SafetyRadius(s) + 0.2 - 1e-6) << "seed " << seed;
-    EXPECT_LE(openings[0], 2.0 * SafetyRadius(s) + 0.6 + 0.3) << "seed " << seed;
+    EXPECT_LE(openings[0], 2.0 * SafetyRadius(s) + 0.6 + 2 * 0.3) << "seed " << seed;
   }
 }
 

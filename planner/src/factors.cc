@@ -169,37 +169,46 @@ void RobotObstacleCost::Set(const Vec2& center_W, double safety_radius_m, double
   sample_ = sample;
 }
 
-Vec2 RobotObstacleCost::RobotCenter(const double* a, const double* b, Vec2* d_yaw) const {
-  const double alpha = sample_.alpha;
-  const double yaw = a[2] + sample_.beta * WrapAngle(b[2] - a[2]);
+Vec2 RobotObstacleCost::RobotCenter(const double* a, const double* b, double* along,
+                                    Vec2* d_yaw) const {
+  const double yaw = sample_.drive ? b[2] : a[2] + sample_.beta * WrapAngle(b[2] - a[2]);
   const double c = std::cos(yaw), s = std::sin(yaw);
   const Vec2& o = offset_P_;
-  if (d_yaw != nullptr) *d_yaw = {-s * o.x_m - c * o.y_m, c * o.x_m - s * o.y_m};
-  return {(1.0 - alpha) * a[0] + alpha * b[0] + c * o.x_m - s * o.y_m,
-          (1.0 - alpha) * a[1] + alpha * b[1] + s * o.x_m + c * o.y_m};
+  const Vec2 arm{c * o.x_m - s * o.y_m, s * o.x_m + c * o.y_m};
+  if (d_yaw != nullptr) *d_yaw = {-arm.y_m, arm.x_m};
+  double t = 0.0;  // a turn sample stands at a
+  if (sample_.drive) {
+    SegmentDistance({a[0] + arm.x_m, a[1] + arm.y_m}, {b[0] + arm.x_m, b[1] + arm.y_m}, center_W_,
+                    &t);
+  }
+  if (along != nullptr) *along = t;
+  return {(1.0 - t) * a[0] + t * b[0] + arm.x_m, (1.0 - t) * a[1] + t * b[1] + arm.y_m};
 }
 
 double RobotObstacleCost::Intrusion(const double* a, const double* b) const {
-  return radius_m_ - Distance(RobotCenter(a, b, nullptr), center_W_);
+  return radius_m_ - Distance(RobotCenter(a, b, nullptr, nullptr), center_W_);
 }
 
 bool RobotObstacleCost::Evaluate(double const* const* parameters, double* residuals,
                                  double** jacobians) const {
   Vec2 d_yaw;
-  const Vec2 q = RobotCenter(parameters[0], parameters[1], &d_yaw);
+  double t = 0.0;
+  const Vec2 q = RobotCenter(parameters[0], parameters[1], &t, &d_yaw);
   const double d = Distance(q, center_W_);
   const bool inside = d < radius_m_;
   residuals[0] = inside ? inv_sigma_ * (1.0 - d / radius_m_) : 0.0;
   if (jacobians == nullptr) return true;
-  // n: unit vector from the robot's centre to the obstacle's; dr/dq = n / (R sigma).
+  // n: unit vector from the robot's centre to the obstacle's; dr/dq = n / (R sigma). For the
+  // drive, q is the segment's nearest point and the envelope theorem lets t stay fixed.
   double nx = 0.0, ny = 0.0;
   if (inside && d > 1e-12) {
     nx = (center_W_.x_m - q.x_m) / d;
     ny = (center_W_.y_m - q.y_m) / d;
   }
   const double scale = inv_sigma_ / radius_m_;
-  const double along[2] = {1.0 - sample_.alpha, sample_.alpha};
-  const double turn[2] = {1.0 - sample_.beta, sample_.beta};
+  const double along[2] = {1.0 - t, t};
+  const double beta = sample_.drive ? 1.0 : sample_.beta;
+  const double turn[2] = {1.0 - beta, beta};
   const double n_dot_yaw = nx * d_yaw.x_m + ny * d_yaw.y_m;
   for (int i = 0; i < 2; ++i) {
     if (jacobians[i] == nullptr) continue;

@@ -100,16 +100,17 @@ class ObstacleSegmentCost final : public ceres::SizedCostFunction<1, 3, 3> {
   double inv_sigma_ = 1.0;
 };
 
-// Obstacle factor on one robot's disc during the step from C_n = a to C_{n+1} = b, at one
-// sample of the step: the centroid at (1 - alpha) a + alpha b, the heading at
-// a.yaw + beta wrap(b.yaw - a.yaw), the robot at the centroid plus R(heading) offset. With q the
-// robot's centre and d its distance to the obstacle's, r = max(0, 1 - d / R) / sigma, R being
-// the obstacle's radius plus the robot's plus the margin.
+// Obstacle factor on one robot's disc during the step from C_n = a to C_{n+1} = b, played as
+// the executor plays it: first a turn in place at a, then a drive to b at b's heading. A sample
+// is either a point of the turn (the centroid at a, the heading a.yaw + beta wrap(b.yaw - a.yaw))
+// or the whole drive (the robot's segment from a to b at b's heading; its point nearest the
+// obstacle counts). With q the robot's centre there and d its distance to the obstacle's,
+// r = max(0, 1 - d / R) / sigma, R being the obstacle's radius plus the robot's plus the margin.
 class RobotObstacleCost final : public ceres::SizedCostFunction<1, 3, 3> {
  public:
   struct Sample {
-    double alpha = 1.0;  // where along the step's translation
-    double beta = 1.0;   // how far through the step's turn
+    double beta = 1.0;   // how far through the step's turn (a turn sample)
+    bool drive = false;  // true: the drive, as a segment (beta is then 1)
   };
   RobotObstacleCost() = default;
   void Set(const Vec2& center_W, double safety_radius_m, double sigma, const Vec2& offset_P,
@@ -120,8 +121,9 @@ class RobotObstacleCost final : public ceres::SizedCostFunction<1, 3, 3> {
                 double** jacobians) const override;
 
  private:
-  // The robot's centre for a and b, and dq/dyaw at that heading.
-  Vec2 RobotCenter(const double* a, const double* b, Vec2* d_yaw) const;
+  // The robot's centre for a and b, how far along the step's drive it is (0: at a, 1: at b),
+  // and dq/dyaw at that heading.
+  Vec2 RobotCenter(const double* a, const double* b, double* along, Vec2* d_yaw) const;
   Vec2 center_W_;
   double radius_m_ = 1.0;
   double inv_sigma_ = 1.0;

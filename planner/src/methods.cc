@@ -1,24 +1,10 @@
 #include "haul/planner/methods.h"
 
-#include <algorithm>
 #include <stdexcept>
 
 #include "haul/planner/mpc.h"
 
 namespace haul::planner {
-namespace {
-
-// The MPC baselines have no footprint terms: given footprints, they plan with the bubble that
-// covers the payload's disc and every robot's.
-ProblemOptions BubbleOnly(ProblemOptions p) {
-  for (const Vec2& offset : p.robot_offsets_P) {
-    p.system_radius_m = std::max(p.system_radius_m, Norm(offset) + p.robot_radius_m);
-  }
-  p.robot_offsets_P.clear();
-  return p;
-}
-
-}  // namespace
 
 std::vector<std::string> PlannerMethods() {
   std::vector<std::string> methods = {"fg"};
@@ -30,7 +16,7 @@ std::unique_ptr<Planner> MakePlanner(std::string_view method, const FactorGraphO
   if (method == "fg") return std::make_unique<FactorGraphPlanner>(options);
   for (const std::string& m : MpcMethods()) {
     if (method != m) continue;
-    MpcOptions mpc = MpcPresetOptions(m, BubbleOnly(options.problem));
+    MpcOptions mpc = MpcPresetOptions(m, options.problem);
     mpc.max_evaluations = options.solver.max_iterations;
     mpc.time_budget_s = options.solver.time_budget_s;
     return std::make_unique<MpcPlanner>(m, mpc);

@@ -377,12 +377,23 @@ double MpcPlanner::Impl::Solve(const internal::MpcStage& s, std::vector<double>*
   return f;
 }
 
+// The MPC baselines have no footprint terms: given footprints, they plan with the bubble that
+// covers the payload's disc and every robot's.
+ProblemOptions BubbleOnly(ProblemOptions p) {
+  for (const Vec2& offset : p.robot_offsets_P) {
+    p.system_radius_m = std::max(p.system_radius_m, Norm(offset) + p.robot_radius_m);
+  }
+  p.robot_offsets_P.clear();
+  return p;
+}
+
 MpcPlanner::MpcPlanner(std::string method, const MpcOptions& options)
     : impl_(std::make_unique<Impl>()) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("MpcPlanner: " + error);
   impl_->method = std::move(method);
   impl_->options = options;
+  impl_->options.problem = BubbleOnly(options.problem);
 }
 
 MpcPlanner::~MpcPlanner() = default;

@@ -85,11 +85,15 @@ struct FactorGraphPlanner::Impl {
   }
   bool ObstacleActive(int n, const Obstacle& o) const;
   // Footprint terms per (step, obstacle) slot: one per robot and sample (ProblemOptions).
-  size_t FootprintTerms() const { return options.problem.robot_offsets_P.size() * 4; }
+  static constexpr size_t kFootprintSamples = 3;
+  size_t FootprintTerms() const {
+    return options.problem.robot_offsets_P.size() * kFootprintSamples;
+  }
+  void SetFootprintCost(size_t term);
   double RobotSafetyRadius(const Obstacle& o) const {
     return options.problem.robot_radius_m + options.problem.safety_margin_m + o.radius_m;
   }
-  void SyncFootprint(int n, size_t slot, const Obstacle& obstacle, bool active);
+  void SyncFootprint(int n, size_t slot, bool active);
   bool StiffenViolatedFootprints();
   void StartProblem(int first);
   void DropStepsBefore(int first);
@@ -228,20 +232,27 @@ void FactorGraphPlanner::Impl::SyncObstacles(int n) {
       problem->RemoveResidualBlock(obstacle_ids[slot]);
       obstacle_ids[slot] = nullptr;
     }
-    SyncFootprint(n, slot, obstacle, active);
+    SyncFootprint(n, slot, active);
   }
 }
 
+// Term `term` (of slot term / FootprintTerms()) at the preset's weight.
+void FactorGraphPlanner::Impl::SetFootprintCost(size_t term) {
+  static constexpr internal::RobotObstacleCost::Sample kSamples[kFootprintSamples] = {
+      {0.5, false}, {1.0, false}, {1.0, true}};
+  const size_t slot = term / FootprintTerms(), k = term % FootprintTerms();
+  const Obstacle& obstacle = task.obstacles[slot % task.obstacles.size()];
+  robot_costs[term].Set(obstacle.center_W, RobotSafetyRadius(obstacle),
+                        options.problem.noise.obstacle,
+                        options.problem.robot_offsets_P[k / kFootprintSamples],
+                        kSamples[k % kFootprintSamples]);
+}
+
 // The slot's robot-disc terms follow the slot's activity, like its segment term.
-void FactorGraphPlanner::Impl::SyncFootprint(int n, size_t slot, const Obstacle& obstacle,
-                                             bool active) {
-  static constexpr internal::RobotObstacleCost::Sample kSamples[4] = {
-      {0.0, 0.5}, {0.0, 1.0}, {0.5, 1.0}, {1.0, 1.0}};
-  const std::vector<Vec2>& offsets = options.problem.robot_offsets_P;
+void FactorGraphPlanner::Impl::SyncFootprint(int n, size_t slot, bool active) {
   for (size_t k = 0; k < FootprintTerms(); ++k) {
     const size_t term = slot * FootprintTerms() + k;
-    robot_costs[term].Set(obstacle.center_W, RobotSafetyRadius(obstacle),
-                          options.problem.noise.obstacle, offsets[k / 4], kSamples[k % 4]);
+    SetFootprintCost(term);
     if (active && robot_ids[term] == nullptr) {
       robot_ids[term] =
           problem->AddResidualBlock(&robot_costs[term], nullptr, PoseBlock(n), PoseBlock(n + 1));
@@ -331,7 +342,8 @@ PlanResult FactorGraphPlanner::Plan(const PlanRequest& request) {
   SolveSummary summary;
   summary.residual_blocks = m.problem->NumResidualBlocks();
   summary.active_obstacle_terms = static_cast<int>(
-      m.obstacle_ids.size() - std::count(m.obstacle_ids.begin(), m.obstacle_ids.end(), nullptr));
+      m.obstacle_ids.size() - std::count(m.obstacle_ids.begin(), m.obstacle_ids.end(), nullptr) +
+      m.robot_ids.size() - std::count(m.robot_ids.begin(), m.robot_ids.end(), nullptr));
   summary.setup_time_s = SecondsSince(setup_start);
 
   m.Solve(&summary);
@@ -357,6 +369,9 @@ void FactorGraphPlanner::Impl::Solve(SolveSummary* summary) {
     if (!summary->usable || round >= options.problem.max_penalty_rounds) return;
     const bool segments = StiffenViolatedObstacles();
     if (!StiffenViolatedFootprints() && !segments) return;
+    // With footprints (point terms, not segments) a stiff obstacle term could buy a step beyond
+    // the speed limit that jumps a robot over a disc; the hinges stiffen with the obstacles.
+    if (FootprintTerms() == 0) continue;
     for (int n = built_first; n < Steps(); ++n) speed_costs[n].StiffenLimits(10.0);
   }
 }
@@ -383,18 +398,24 @@ bool FactorGraphPlanner::Impl::StiffenViolatedObstacles() {
   return changed;
 }
 
-// The same for the robot-disc terms: only active ones, since an inactive slot's terms are far.
+// The same for the robot-disc terms: a violated active term is stiffened, a violated inactive
+// one (the solve moved a robot toward a far obstacle) is added, with its cost set first.
 bool FactorGraphPlanner::Impl::StiffenViolatedFootprints() {
   bool changed = false;
-  const size_t per_step = task.obstacles.size() * FootprintTerms();
+  const size_t M = task.obstacles.size();
+  const size_t per_step = M * FootprintTerms();
   for (size_t term = built_first * per_step; term < robot_ids.size(); ++term) {
-    if (robot_ids[term] == nullptr) continue;
     const int n = static_cast<int>(term / per_step);
     internal::RobotObstacleCost& cost = robot_costs[term];
+    if (robot_ids[term] == nullptr) SetFootprintCost(term);
     if (cost.Intrusion(PoseBlock(n), PoseBlock(n + 1)) <= options.problem.obstacle_tolerance_m) {
       continue;
     }
-    cost.Stiffen(10.0);
+    if (robot_ids[term] == nullptr) {
+      robot_ids[term] = problem->AddResidualBlock(&cost, nullptr, PoseBlock(n), PoseBlock(n + 1));
+    } else {
+      cost.Stiffen(10.0);
+    }
     changed = true;
   }
   return changed;

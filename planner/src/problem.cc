@@ -179,15 +179,15 @@ double FootprintClearance(const Pose2& X, const std::vector<Obstacle>& obstacles
 }
 
 // With footprints, a reference pose whose robots would touch an obstacle is turned, in 5 degree
-// steps up to a quarter either way, to the clear heading nearest the previous pose's (so the
-// team does not swap a quarter turn one way for one the other way halfway through a gap), or to
-// the heading with the most clearance when none is clear. The priors then pull the team into a
-// heading that fits.
+// steps all round, to the clear heading nearest the previous pose's (so the team does not swap
+// a quarter turn one way for one the other way halfway through a gap), or to the heading with
+// the most clearance when none is clear. The priors then pull the team into a heading that
+// fits.
 void TurnToFit(const std::vector<Obstacle>& obstacles, const ProblemOptions& options,
                std::vector<Pose2>* path) {
-  constexpr int kSteps = 18;
+  constexpr int kSteps = 36;  // a half turn
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  const double step_rad = 0.5 * kPi / kSteps;
+  const double step_rad = kPi / kSteps;
   for (size_t n = 1; n + 1 < path->size(); ++n) {
     Pose2& X = (*path)[n];
     if (FootprintClearance(X, obstacles, options) >= 0.0) continue;
@@ -196,7 +196,7 @@ void TurnToFit(const std::vector<Obstacle>& obstacles, const ProblemOptions& opt
     // the most clearance (which side of a gap has more room decides a first turn).
     std::array<double, 3> best = {-kInf, -kInf, -kInf};
     double best_yaw = X.yaw_rad;
-    for (int k = -kSteps; k <= kSteps; ++k) {
+    for (int k = -kSteps + 1; k <= kSteps; ++k) {
       const Pose2 turned{X.x_m, X.y_m, WrapAngle(X.yaw_rad + k * step_rad)};
       const double clearance = FootprintClearance(turned, obstacles, options);
       const double jump = std::abs(WrapAngle(turned.yaw_rad - previous));

@@ -202,7 +202,7 @@ TEST(RobotObstacleCost, AnalyticJacobianMatchesNumericAtAnySampleOfTheStep) {
     const Vec2 o{rnd.Uniform(-1, 1), rnd.Uniform(-1, 1)};
     const double R = rnd.Uniform(0.3, 1.5);
     const Vec2 offset{rnd.Uniform(-1, 1), rnd.Uniform(-1, 1)};
-    cost.Set(o, R, rnd.Uniform(0.05, 1.0), offset, {rnd.Uniform(0, 1), rnd.Uniform(0, 1)});
+    cost.Set(o, R, rnd.Uniform(0.05, 1.0), offset, {rnd.Uniform(0, 1), trial % 2 == 0});
     const std::vector<double> a{rnd.Uniform(-2, 2), rnd.Uniform(-2, 2), rnd.Uniform(-kPi, kPi)};
     // The turn within a step stays short of a half turn (the wrap's jump is not a step's).
     const std::vector<double> b{rnd.Uniform(-2, 2), rnd.Uniform(-2, 2), a[2] + rnd.Uniform(-2, 2)};
@@ -217,7 +217,7 @@ TEST(RobotObstacleCost, AnalyticJacobianMatchesNumericAtAnySampleOfTheStep) {
 TEST(RobotObstacleCost, TurningTheTeamMovesTheRobotOffTheObstacle) {
   // A robot 1 m to the payload's left; an obstacle 1 m left of the centroid, radius 0.5.
   RobotObstacleCost cost;
-  cost.Set({0.0, 1.0}, 0.5, 1.0, {0.0, 1.0}, {1.0, 1.0});
+  cost.Set({0.0, 1.0}, 0.5, 1.0, {0.0, 1.0}, {1.0, false});
   const double a[3] = {0.0, 0.0, 0.0};
   double b[3] = {0.0, 0.0, 0.0};
   const double* params[] = {a, b};
@@ -228,9 +228,26 @@ TEST(RobotObstacleCost, TurningTheTeamMovesTheRobotOffTheObstacle) {
   ASSERT_TRUE(cost.Evaluate(params, &r, nullptr));
   EXPECT_EQ(r, 0.0);
   // Halfway through the turn (beta 0.5) the robot is at 45 degrees, 0.77 m away: inside 0.8.
-  cost.Set({0.0, 1.0}, 0.8, 1.0, {0.0, 1.0}, {0.0, 0.5});
+  cost.Set({0.0, 1.0}, 0.8, 1.0, {0.0, 1.0}, {0.5, false});
   ASSERT_TRUE(cost.Evaluate(params, &r, nullptr));
   EXPECT_NEAR(r, 1.0 - std::hypot(std::sin(kPi / 4), 1.0 - std::cos(kPi / 4)) / 0.8, 1e-9);
+}
+
+TEST(RobotObstacleCost, TheDriveSampleSeesAnObstacleBetweenTheWaypoints) {
+  // The robot 0.5 m to the payload's left; the payload drives from (-2, 0) to (2, 0) at yaw 0,
+  // so the robot passes (0, 0.5): right over an obstacle there, which neither end comes near.
+  RobotObstacleCost drive, end;
+  drive.Set({0.0, 0.5}, 0.3, 1.0, {0.0, 0.5}, {1.0, true});
+  end.Set({0.0, 0.5}, 0.3, 1.0, {0.0, 0.5}, {1.0, false});
+  const double a[3] = {-2.0, 0.0, 0.0};
+  const double b[3] = {2.0, 0.0, 0.0};
+  const double* params[] = {a, b};
+  double r = 0.0;
+  ASSERT_TRUE(end.Evaluate(params, &r, nullptr));
+  EXPECT_EQ(r, 0.0);
+  ASSERT_TRUE(drive.Evaluate(params, &r, nullptr));
+  EXPECT_NEAR(r, 1.0, 1e-12);
+  EXPECT_NEAR(drive.Intrusion(a, b), 0.3, 1e-12);
 }
 
 TEST(SegmentDistance, ClampsToTheEndPoints) {

@@ -335,9 +335,32 @@ std::vector<Pose2> Drive(const Corridor& c) {
   return executed;
 }
 
+// The smallest distance of any robot's centre to any obstacle's edge along the executed poses.
+double RobotClearance(const Corridor& c, const std::vector<Pose2>& path) {
+  double clearance = 1e9;
+  for (const Pose2& X : path) {
+    for (const Vec2& offset : c.options.problem.robot_offsets_P) {
+      for (const Obstacle& o : c.task.obstacles) {
+        clearance = std::min(clearance,
+                             Distance(TransformPoint(X, offset), o.center_W) - o.radius_m);
+      }
+    }
+  }
+  return clearance;
+}
+
+TEST(FactorGraphPlanner, WithoutFootprintsThePayloadsDiscAloneDrivesTheRobotsIntoTheWalls) {
+  Corridor c = CorridorTask();
+  c.options.problem.robot_offsets_P.clear();  // the 0.3 m payload disc fits; the robots do not
+  const std::vector<Pose2> path = Drive(c);
+  c = CorridorTask();
+  EXPECT_LT(RobotClearance(c, path), 0.12);  // some robot's disc (0.12 m) on a wall disc
+}
+
 TEST(FactorGraphPlanner, WithFootprintsTurnsTheTeamThroughAGapItsBubbleCannotPass) {
   const Corridor c = CorridorTask();
   const std::vector<Pose2> path = Drive(c);
+  EXPECT_GT(RobotClearance(c, path), 0.12 + 0.2);  // and most of the 0.25 m margin kept
   ASSERT_EQ(path.size(), 21u);
   EXPECT_LT(Distance(Position(path.back()), Position(c.task.goal_W)), 0.05);
   for (const Pose2& X : path) {

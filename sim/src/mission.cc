@@ -65,20 +65,29 @@ void Executor::Execute(const planner::CentroidVelocity& u_W, double duration_s, 
 // on after the heading was measured, and robots that pivoted opposite ways (a half turn, read
 // as +pi by one and -pi by another) would then drive off in diverging directions.
 void Executor::PivotTo(TeamSim* sim) {
-  Settle(sim);
   for (int pass = 0; pass < kMaxPivotPasses; ++pass) {
-    double duration = 0.0;
-    for (size_t i = 0; i < robots_.size(); ++i) {
-      headings_[i] = WrapAngle(motions_[i].heading_W_rad - sim->robots_W()[i].yaw_rad);
-      duration = std::max(duration, std::abs(headings_[i]) / PivotRateLimit(robots_[i]));
-    }
+    double duration = PivotDuration(*sim);
     if (duration * PivotRateLimit(robots_[0]) < kPivotToleranceRad) return;
+    if (pass == 0) {  // a pivot is due: from stopped wheels, the headings measured again
+      Settle(sim);
+      duration = PivotDuration(*sim);
+    }
     for (size_t i = 0; i < robots_.size(); ++i) {
       wheels_[i] = planner::WheelSpeedsFromTwist({0.0, headings_[i] / duration}, robots_[i]);
     }
     sim->Drive(wheels_, duration);
     Settle(sim);
   }
+}
+
+// Each robot's turn to its motion's heading into headings_; the pivot's duration at the rates.
+double Executor::PivotDuration(const TeamSim& sim) {
+  double duration = 0.0;
+  for (size_t i = 0; i < robots_.size(); ++i) {
+    headings_[i] = WrapAngle(motions_[i].heading_W_rad - sim.robots_W()[i].yaw_rad);
+    duration = std::max(duration, std::abs(headings_[i]) / PivotRateLimit(robots_[i]));
+  }
+  return duration;
 }
 
 // Holds every wheel at zero until it has stopped, as a robot waits for its encoders to read
@@ -106,9 +115,12 @@ void Executor::DriveMotions(double duration_s, TeamSim* sim) {
     wheels_[i] = planner::WheelSpeedsFromTwist({t.linear_mps / factor, t.angular_radps / factor},
                                                robots_[i]);
   }
+  // Chunks of whole sub-steps, so tracing does not change the integration.
+  const double dt_s = sim->options().dt_s;
+  const double chunk_max_s = dt_s * std::max(1.0, std::round(kTraceStepS / dt_s));
   const double total_s = duration_s * factor;
   for (double done_s = 0.0; done_s < total_s - 1e-12;) {
-    const double chunk_s = std::min(kTraceStepS, total_s - done_s);
+    const double chunk_s = std::min(chunk_max_s, total_s - done_s);
     sim->Drive(wheels_, chunk_s);
     done_s += chunk_s;
     Trace(*sim);

@@ -25,7 +25,7 @@ struct SolveSummary {
   double solve_time_s = 0.0;  // wall time around the solver call only
   double setup_time_s = 0.0;  // wall time spent updating the problem before the solve
   int residual_blocks = 0;
-  int active_obstacle_terms = 0;
+  int active_obstacle_terms = 0;  // segment terms, and with footprints the robot-disc terms
   int penalty_rounds = 0;  // extra solves with stiffened obstacle terms (see ProblemOptions)
   // Where solve_time_s went, over all penalty rounds, as the solver itself reports it (Ceres'
   // Solver::Summary; zero for a solver that does not say): preprocessing (checking the problem,

@@ -91,10 +91,10 @@ struct ProblemOptions {
   int max_penalty_rounds = 4;
   // Footprints (an extension of MR.CAP; empty: the paper's bubble only). With the robots'
   // offsets given, system_radius_m is the payload's own disc, and every obstacle near a step also
-  // gets a term per robot disc (robot_radius_m + safety_margin_m + the obstacle's radius) at four
-  // samples of the step: halfway through and at the end of its turn at C_n, halfway along its
-  // translation, and at C_{n+1} (the order the executor plays a step in). The team can then turn
-  // to fit where its bubble would not.
+  // gets terms per robot disc (robot_radius_m + safety_margin_m + the obstacle's radius) at three
+  // samples of the step: halfway through and at the end of its turn at C_n, and its whole drive
+  // to C_{n+1} (the order the executor plays a step in). The team can then turn to fit where
+  // its bubble would not.
   std::vector<Vec2> robot_offsets_P;
   double robot_radius_m = 0.0;
   bool IsValid(std::string* error) const;
@@ -126,8 +126,8 @@ double SegmentDistance(const Vec2& a, const Vec2& b, const Vec2& point, double* 
 // The reference the planner's priors pull toward: ReferencePath(task), or, when obstacles block
 // it and options.route_around_obstacles is set, the detour described at ProblemOptions. Same
 // headings as ReferencePath, except with footprints (and route_around_obstacles): a pose whose
-// robots would touch an obstacle is turned by the smallest turn, in 5 degree steps up to a
-// quarter either way, that clears them.
+// robots would touch an obstacle is turned, in 5 degree steps, to the clear heading nearest the
+// previous pose's.
 std::vector<Pose2> PlanningReference(const Task& task, const ProblemOptions& options);
 
 // World-frame centroid velocity, the control variable U_n.

@@ -49,13 +49,15 @@ class Executor {
   void Execute(const planner::CentroidVelocity& u_W, double duration_s, TeamSim* sim);
   // Wall time spent in the per-robot mapping (MapRotation / MapTranslation) so far.
   double mapping_time_s() const { return mapping_time_s_; }
-  // Robot positions at the start (Trace) and every kTraceStepS of driving since.
+  // Robot positions at the start (Trace) and about every kTraceStepS of driving since (in whole
+  // simulation sub-steps).
   static constexpr double kTraceStepS = 0.25;
   void Trace(const TeamSim& sim);
   const std::vector<std::vector<Vec2>>& trace() const { return trace_; }
 
  private:
   void PivotTo(TeamSim* sim);
+  double PivotDuration(const TeamSim& sim);
   void Settle(TeamSim* sim);
   void DriveMotions(double duration_s, TeamSim* sim);
 
