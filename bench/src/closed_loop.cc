@@ -6,10 +6,10 @@
 #include <limits>
 #include <ostream>
 #include <sstream>
-#include <stdexcept>
 
 #include <unistd.h>
 
+#include "compare.h"
 #include "flags.h"
 #include "haul/bench/launch.h"
 #include "haul/common/json_writer.h"
@@ -201,13 +201,7 @@ Flags ClosedLoopFlags(ClosedLoopOptions* o) {
 }
 
 void CheckOptions(const ClosedLoopOptions& o) {
-  for (const std::string& m : o.methods) {
-    try {
-      planner::MakePlanner(m, planner::FactorGraphOptions{});
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("--methods: ") + e.what());
-    }
-  }
+  CheckMethods(o.methods);
   if (!o.paper.empty() && o.paper != "exp2") {
     throw UsageError("--paper: unknown '" + o.paper + "' (known: exp2)");
   }

@@ -100,6 +100,8 @@ sim::Scenario LoadScenarioFlag(const CompareOptions& o, const std::string& fallb
   }
 }
 
+}  // namespace
+
 void CheckMethods(const std::vector<std::string>& methods) {
   const std::vector<std::string> known = planner::PlannerMethods();
   for (const std::string& m : methods) {
@@ -113,6 +115,8 @@ void CheckMethods(const std::vector<std::string>& methods) {
     }
   }
 }
+
+namespace {
 
 std::function<void(const std::string&)> Progress(bool quiet, std::ostream& err) {
   if (quiet) return nullptr;

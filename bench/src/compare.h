@@ -45,6 +45,9 @@ sim::Scenario WithRobotCount(const sim::Scenario& scenario, int robots);
 // obstacles in order, then (6, -0.4) and (1.5, 0.35).
 sim::Scenario WithObstacleCount(const sim::Scenario& scenario, int count);
 
+// Throws UsageError "--methods: unknown method 'X' (known: ...)" for a name no planner has.
+void CheckMethods(const std::vector<std::string>& methods);
+
 int Table1(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int Scalability(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 // Their flags, for haul-bench --help.

@@ -7,6 +7,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "compare.h"
 #include "flags.h"
 #include "haul/common/json_writer.h"
 #include "haul/planner/methods.h"
@@ -68,13 +69,7 @@ void CheckOptions(const ScenesOptions& o) {
   for (int r : o.robots) {
     if (r < 2 || r > 64) throw UsageError("--robots: expected 2..64, got " + std::to_string(r));
   }
-  for (const std::string& m : o.methods) {
-    try {
-      planner::MakePlanner(m, planner::FactorGraphOptions{});
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("--methods: ") + e.what());
-    }
-  }
+  CheckMethods(o.methods);
   for (const std::string& r : o.references) {
     if (r != "detour" && r != "straight") {
       throw UsageError("--references: unknown reference '" + r + "' (known: detour, straight)");
