@@ -94,6 +94,7 @@ struct FactorGraphPlanner::Impl {
     return options.problem.robot_radius_m + options.problem.safety_margin_m + o.radius_m;
   }
   void SyncFootprint(int n, size_t slot, bool active);
+  void SyncStepTerm(bool active, int n, ceres::CostFunction* cost, ceres::ResidualBlockId* id);
   bool StiffenViolatedFootprints();
   void StartProblem(int first);
   void DropStepsBefore(int first);
@@ -225,13 +226,7 @@ void FactorGraphPlanner::Impl::SyncObstacles(int n) {
     // Every solve starts from the preset's weight; penalty rounds stiffen it afresh.
     obstacle_costs[slot].Set(obstacle.center_W, SafetyRadius(obstacle),
                              options.problem.noise.obstacle);
-    if (active && obstacle_ids[slot] == nullptr) {
-      obstacle_ids[slot] =
-          problem->AddResidualBlock(&obstacle_costs[slot], nullptr, PoseBlock(n), PoseBlock(n + 1));
-    } else if (!active && obstacle_ids[slot] != nullptr) {
-      problem->RemoveResidualBlock(obstacle_ids[slot]);
-      obstacle_ids[slot] = nullptr;
-    }
+    SyncStepTerm(active, n, &obstacle_costs[slot], &obstacle_ids[slot]);
     SyncFootprint(n, slot, active);
   }
 }
@@ -253,13 +248,18 @@ void FactorGraphPlanner::Impl::SyncFootprint(int n, size_t slot, bool active) {
   for (size_t k = 0; k < FootprintTerms(); ++k) {
     const size_t term = slot * FootprintTerms() + k;
     SetFootprintCost(term);
-    if (active && robot_ids[term] == nullptr) {
-      robot_ids[term] =
-          problem->AddResidualBlock(&robot_costs[term], nullptr, PoseBlock(n), PoseBlock(n + 1));
-    } else if (!active && robot_ids[term] != nullptr) {
-      problem->RemoveResidualBlock(robot_ids[term]);
-      robot_ids[term] = nullptr;
-    }
+    SyncStepTerm(active, n, &robot_costs[term], &robot_ids[term]);
+  }
+}
+
+// Puts `cost` on C_n, C_{n+1} into the problem when `active`, takes it out when not.
+void FactorGraphPlanner::Impl::SyncStepTerm(bool active, int n, ceres::CostFunction* cost,
+                                            ceres::ResidualBlockId* id) {
+  if (active && *id == nullptr) {
+    *id = problem->AddResidualBlock(cost, nullptr, PoseBlock(n), PoseBlock(n + 1));
+  } else if (!active && *id != nullptr) {
+    problem->RemoveResidualBlock(*id);
+    *id = nullptr;
   }
 }
 
