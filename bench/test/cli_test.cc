@@ -1,5 +1,6 @@
 // haul-bench's command line, its JSON writer and its report.
 #include "haul/bench/cli.h"
+#include "run_cli.h"
 
 #include <gtest/gtest.h>
 
@@ -13,19 +14,8 @@
 namespace haul::bench {
 namespace {
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-Outcome Cli(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  Outcome o;
-  o.code = RunCli(args, out, err);
-  o.out = out.str();
-  o.err = err.str();
-  return o;
-}
+using cli_testing::Cli;
+using cli_testing::Outcome;
 
 const std::string kExp2 = std::string(HAUL_SCENARIO_DIR) + "/exp2_gazebo.yaml";
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "haul/bench/cli.h"
+#include "run_cli.h"
 #include "haul/bench/launch.h"
 #include "haul/common/se2.h"
 #include "haul/common/team_config.h"
@@ -82,36 +83,36 @@ TEST(ClosedLoopVerdict, NamesTheBestMethodAndJudgesFgAgainstThePaper) {
   EXPECT_NE(v.find("none reached the goal"), std::string::npos) << v;
 }
 
-int Cli(const std::vector<std::string>& args, std::string* err) {
-  std::ostringstream out, e;
-  const int code = RunCli(args, out, e, {{"closed-loop", "", ClosedLoop, ClosedLoopUsage}});
-  *err = e.str();
-  return code;
+// haul-bench with closed-loop handed in, as its main does.
+cli_testing::Outcome Cli(const std::vector<std::string>& args) {
+  return cli_testing::Cli(args, {{"closed-loop", "the methods through the team", ClosedLoop,
+                              ClosedLoopUsage}});
 }
 
 TEST(ClosedLoopCommand, BadFlagsAreUsageErrorsNamingTheFlagAndValue) {
-  std::string err;
-  EXPECT_EQ(Cli({"closed-loop", "--scenario", "s.yaml", "--out", "/tmp/x"}, &err), 2);
-  EXPECT_NE(err.find("--config"), std::string::npos) << err;
-  EXPECT_EQ(Cli({"closed-loop", "--config", "t.yaml", "--scenario", "s.yaml", "--out", "/tmp/x",
-                 "--methods", "rrt"}, &err), 2);
-  EXPECT_NE(err.find("rrt"), std::string::npos) << err;
-  EXPECT_EQ(Cli({"closed-loop", "--config", "t.yaml", "--scenario", "s.yaml", "--out", "/tmp/x",
-                 "--paper", "exp9"}, &err), 2);
-  EXPECT_NE(err.find("--paper"), std::string::npos) << err;
-  EXPECT_NE(err.find("exp9"), std::string::npos) << err;
-  EXPECT_EQ(Cli({"closed-loop", "--config", "t.yaml", "--scenario", "s.yaml", "--out", "/tmp/x",
-                 "--seeds", "0"}, &err), 2);
-  EXPECT_NE(err.find("--seeds"), std::string::npos) << err;
+  cli_testing::Outcome o = Cli({"closed-loop", "--scenario", "s.yaml", "--out", "/tmp/x"});
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find("--config"), std::string::npos) << o.err;
+  o = Cli({"closed-loop", "--config", "t.yaml", "--scenario", "s.yaml", "--out", "/tmp/x",
+           "--methods", "rrt"});
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find("rrt"), std::string::npos) << o.err;
+  o = Cli({"closed-loop", "--config", "t.yaml", "--scenario", "s.yaml", "--out", "/tmp/x",
+           "--paper", "exp9"});
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find("--paper"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("exp9"), std::string::npos) << o.err;
+  o = Cli({"closed-loop", "--config", "t.yaml", "--scenario", "s.yaml", "--out", "/tmp/x",
+           "--seeds", "0"});
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find("--seeds"), std::string::npos) << o.err;
 }
 
 TEST(ClosedLoopCommand, HelpListsItBesideTheOfflineCommands) {
-  std::ostringstream out, err;
-  EXPECT_EQ(RunCli({"--help"}, out, err, {{"closed-loop", "the methods through the team",
-                                           ClosedLoop, ClosedLoopUsage}}),
-            0);
-  EXPECT_NE(out.str().find("  closed-loop  the methods through the team"), std::string::npos);
-  EXPECT_NE(out.str().find("--paper NAME"), std::string::npos) << out.str();
+  const cli_testing::Outcome o = Cli({"--help"});
+  EXPECT_EQ(o.code, 0);
+  EXPECT_NE(o.out.find("  closed-loop  the methods through the team"), std::string::npos);
+  EXPECT_NE(o.out.find("--paper NAME"), std::string::npos) << o.out;
 }
 
 TEST(LaunchFlags, SimSeedMustBePositive) {

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "haul/bench/cli.h"
+#include "run_cli.h"
 #include "haul/sim/metrics.h"
 
 namespace haul::bench {
@@ -132,19 +133,8 @@ TEST(Scenes, ClutterHasItsDensityOfDiscs) {
   }
 }
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-Outcome Cli(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  Outcome o;
-  o.code = RunCli(args, out, err);
-  o.out = out.str();
-  o.err = err.str();
-  return o;
-}
+using cli_testing::Cli;
+using cli_testing::Outcome;
 
 TEST(ScenesCommand, PrintsARowPerCellAndTheSummaryAndWritesJsonAndMaps) {
   const std::string dir = ::testing::TempDir();
