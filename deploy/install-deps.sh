@@ -13,6 +13,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   user-mode-linux kmod libsystemd-dev libpcap-dev clang libclang-rt-14-dev
   openssl libssl-dev systemd stress-ng
+  qemu-system-x86 busybox-static udev  # hardware-in-the-loop guests (tests/vcan/README.md)
 )
 
 missing=()
