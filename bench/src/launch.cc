@@ -69,9 +69,10 @@ std::vector<std::string> RobotProcessArgs(const Options& o, const RobotConfig& r
                                           const std::string& logs) {
   const std::string id = std::to_string(r.id);
   if (IsRos2(r)) return {bin.ros2_base, "--config", o.team_file, "--robot", id, "--can", bus};
-  return {bin.agent, "--config", o.team_file,
-          "--robot", id,         "--can",
-          bus,       "--trace",  logs + "/agent_" + id + "_trace.csv"};
+  return {bin.agent,  "--config", o.team_file, "--robot",
+          id,         "--can",    bus,         "--trace",
+          logs + "/agent_" + id + "_trace.csv", "--counters",
+          logs + "/agent_" + id + "_counters.json"};
 }
 
 // The processes that drive the robots' motors, in team order.

@@ -52,6 +52,7 @@ class Agent::State {
     drivers_[kRight] = MakeMotorDriver(robot.can.protocol, robot.can.right_node_id);
     direction_[kLeft] = robot.left_direction;
     direction_[kRight] = robot.right_direction;
+    filters_ = Agent::ReceiveFilters(robot);
   }
 
   // ---- inputs ----
@@ -107,6 +108,8 @@ class Agent::State {
       Log("bus", "CAN error frame: " + can::DescribeErrorFrame(frame), now);
       return;
     }
+    ++counters_.frames_heard;
+    if (!Wanted(frame)) ++counters_.foreign_frames;
     std::vector<can::CanFrame> out;
     for (auto& d : drivers_) {
       if (d->Handle(frame, now, &out)) break;
@@ -584,6 +587,14 @@ class Agent::State {
   AgentCounters counters_;
   std::map<std::string, Throttle> throttles_;
   std::vector<std::string> log_;
+  std::vector<can::CanFilter> filters_;  // ReceiveFilters: what the bus should deliver
+
+  bool Wanted(const can::CanFrame& frame) const {
+    for (const can::CanFilter& f : filters_) {
+      if ((frame.id & f.mask) == (f.id & f.mask)) return true;
+    }
+    return false;
+  }
 };
 
 Agent::Agent(const RobotConfig& robot, can::CanBus& bus, const Clock& wall_clock)

@@ -29,7 +29,7 @@ std::string ReadTwist(const std::string& value, CliOptions* o) {
 
 haul::Flags MakeCliFlags(CliOptions* o) {
   haul::Flags flags("haul-agent",
-                    "--config FILE --robot ID [--can BUS] [--trace FILE]\n"
+                    "--config FILE --robot ID [--can BUS] [--trace FILE] [--counters FILE]\n"
                     "       haul-agent --config FILE --robot ID [--can BUS] --dry-run "
                     "--twist V_MPS,W_RADPS\n"
                     "       haul-agent --config FILE --robot ID [--can BUS] --stop-motors\n"
@@ -49,6 +49,9 @@ haul::Flags MakeCliFlags(CliOptions* o) {
             "at exit, write a CSV row for every command acted on: the mocap frame it came\n"
             "from, the wall ns its CAN frames were written, then the command's latency\n"
             "stamps (robot.idl LatencyStamps) and when it reached this agent")
+      .Text("--counters", "FILE", &o->counters_file,
+            "at exit, write the agent's counters (commands, frames heard, foreign frames,\n"
+            "error frames) and the bus's (sent, queue full, received) as one JSON object")
       .Switch("--dry-run", &o->dry_run,
               "print, in candump log format, the frames sent in steady state for the\n"
               "twist of --twist, without opening any bus or DDS; then exit")

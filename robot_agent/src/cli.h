@@ -15,6 +15,7 @@ struct CliOptions {
   uint32_t robot_id = 0;
   std::string can_bus;     // overrides the robot's can.interface when not empty
   std::string trace_file;  // --trace: frame_number,can_write_wall_ns per command acted on
+  std::string counters_file;  // --counters: the agent's and the bus's counters at exit (JSON)
   bool dry_run = false;
   bool stop_motors = false;  // --stop-motors: zero speed and idle to both axes, then exit
   bool has_twist = false;

@@ -8,6 +8,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "haul/common/clock.h"
+#include "haul/common/json_writer.h"
 #include "haul/common/stats.h"
 #include "haul/common/team_config.h"
 #include "haul/common/yaml_config.h"
@@ -36,6 +38,7 @@ struct Loaded {
   RobotConfig robot;
   std::string bus;
   std::string trace_file;
+  std::string counters_file;
 };
 
 // Exit status 2 with a message naming the file or the flag, or the loaded robot.
@@ -63,6 +66,7 @@ bool Load(const CliOptions& o, Loaded* loaded, std::ostream& err) {
   }
   loaded->robot = *robot;
   loaded->trace_file = o.trace_file;
+  loaded->counters_file = o.counters_file;
   loaded->bus = o.can_bus.empty() ? robot->can.interface : o.can_bus;
   try {
     can::ParseCanBusSpec(loaded->bus);
@@ -121,6 +125,7 @@ class Process {
     reading_ = false;
     reader.join();
     PrintSummary();
+    WriteCounters();
     return status_code;
   }
 
@@ -286,6 +291,29 @@ class Process {
                     latencies_ns_.size());
       Say(text);
     }
+  }
+
+  // --counters: telemetry as data, for drills (haul-drill reads it), written once at exit.
+  void WriteCounters() const {
+    if (loaded_.counters_file.empty()) return;
+    const AgentCounters c = agent_->counters();
+    const can::CanBusCounters b = bus_->counters();
+    JsonWriter w;
+    w.BeginObject().Key("robot").Integer(loaded_.robot.id).Key("bus").String(bus_->Name());
+    const std::pair<const char*, uint64_t> fields[] = {
+        {"accepted", c.accepted}, {"rejected_malformed", c.rejected_malformed},
+        {"rejected_out_of_range", c.rejected_out_of_range},
+        {"rejected_expired", c.rejected_expired}, {"frames_sent", c.frames_sent},
+        {"send_back_pressure", c.send_back_pressure}, {"send_errors", c.send_errors},
+        {"bus_error_frames", c.bus_error_frames}, {"frames_heard", c.frames_heard},
+        {"foreign_frames", c.foreign_frames}, {"unsafe_setpoints", c.unsafe_setpoints},
+        {"bus_sent", b.sent}, {"bus_back_pressure", b.back_pressure},
+        {"bus_received", b.received}, {"bus_receive_overruns", b.receive_overruns}};
+    for (const auto& [key, value] : fields) w.Key(key).Integer(static_cast<long long>(value));
+    w.EndObject();
+    std::ofstream out(loaded_.counters_file);
+    out << w.str() << "\n";
+    if (!out) Say("--counters: cannot write " + loaded_.counters_file);
   }
 
   // The latency trace, written once at exit so the control path does no file I/O.

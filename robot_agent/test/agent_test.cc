@@ -525,6 +525,21 @@ TEST_F(AgentTest, ErrorFramesAreFlaggedAndBusOffIsAFault) {
   EXPECT_EQ(agent_.counters().bus_error_frames, 2u);
 }
 
+TEST_F(AgentTest, FramesOutsideItsFiltersAreCountedAsForeign) {
+  StartAndWaitReady();
+  const uint64_t heard = agent_.counters().frames_heard;
+  can::CanFrame flood;
+  flood.id = 0x7FF;  // node 63: no controller of this robot
+  flood.len = 8;
+  agent_.OnFrame(flood, now_);
+  can::CanFrame own;
+  own.id = (1u << 5) | 0x01;  // its left controller's heartbeat (node 1)
+  own.len = 8;
+  agent_.OnFrame(own, now_);
+  EXPECT_EQ(agent_.counters().frames_heard, heard + 2);
+  EXPECT_EQ(agent_.counters().foreign_frames, 1u) << "only the frame of node 63 is foreign";
+}
+
 // ---- issue 19: nothing unsafe reaches a wheel ----
 
 bool AllSetpointsFinite(const std::vector<Sent>& sent, float limit_rev_s) {

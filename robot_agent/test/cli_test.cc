@@ -84,9 +84,13 @@ TEST(AgentCli, UsageListsEveryFlagAndTheExitStatus) {
   CliOptions o;
   const std::string usage = MakeCliFlags(&o).Usage();
   EXPECT_EQ(
-      usage.rfind("usage: haul-agent --config FILE --robot ID [--can BUS] [--trace FILE]\n", 0), 0u)
+      usage.rfind("usage: haul-agent --config FILE --robot ID [--can BUS] [--trace FILE] "
+                  "[--counters FILE]\n",
+                  0),
+      0u)
       << usage;
-  for (const char* flag : {"--config FILE", "--robot ID", "--can BUS", "--trace FILE", "--dry-run",
+  for (const char* flag : {"--config FILE", "--robot ID", "--can BUS", "--trace FILE",
+                           "--counters FILE", "--dry-run",
                            "--twist V_MPS,W_RADPS", "--stop-motors", "--help"}) {
     EXPECT_NE(usage.find(std::string("  ") + flag + " "), std::string::npos) << flag;
   }

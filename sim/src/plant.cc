@@ -159,6 +159,7 @@ EventLog::Fields WindowFields(const PlantEvent& e) {
   if (e.type == PlantEventType::kCanFlood) {
     f.push_back({"rate_hz", Format("%g", e.rate_hz)});
     f.push_back({"can_id", Format("%g", static_cast<double>(e.can_id))});
+    f.push_back({"error_every", std::to_string(e.error_every)});
   }
   if (e.type == PlantEventType::kCanDrop) f.push_back({"fraction", Format("%g", e.fraction)});
   return f;
@@ -237,6 +238,27 @@ bool Plant::Impl::Drop() {
   return fraction > 0.0 && uniform(drop_rng) < fraction;
 }
 
+namespace {
+
+// The flood's frame number `n`: a foreign data frame, or (every error_every-th) an error frame
+// of class controller problem, TX error warning (linux/can/error.h: CAN_ERR_CRTL, data[1]
+// CAN_ERR_CRTL_TX_WARNING), which SocketCAN delivers only to sockets that ask for errors.
+can::CanFrame FloodFrame(const PlantEvent& e, uint64_t n) {
+  can::CanFrame f;
+  f.len = 8;
+  if (e.error_every > 0 && n % e.error_every == e.error_every - 1) {
+    f.error = true;
+    f.id = 0x004;    // CAN_ERR_CRTL
+    f.data[1] = 0x08;  // CAN_ERR_CRTL_TX_WARNING
+    return f;
+  }
+  f.id = e.can_id;
+  for (int i = 0; i < 8; ++i) f.data[i] = static_cast<uint8_t>(n >> (8 * i));
+  return f;
+}
+
+}  // namespace
+
 void Plant::Impl::Flood(std::vector<can::CanFrame>* out) {
   for (Window& w : windows) {
     if (w.event.type != PlantEventType::kCanFlood) continue;
@@ -245,11 +267,7 @@ void Plant::Impl::Flood(std::vector<can::CanFrame>* out) {
     const auto total = static_cast<uint64_t>(w.event.duration_s * w.event.rate_hz);
     const uint64_t due = std::min(static_cast<uint64_t>(elapsed_s * w.event.rate_hz) + 1, total);
     for (; w.sent < due; ++w.sent) {
-      can::CanFrame f;
-      f.id = w.event.can_id;
-      f.len = 8;
-      for (int i = 0; i < 8; ++i) f.data[i] = static_cast<uint8_t>(w.sent >> (8 * i));
-      out->push_back(f);
+      out->push_back(FloodFrame(w.event, w.sent));
       ++counters.flood_frames;
     }
   }

@@ -174,6 +174,9 @@ Schema<PlantEvent> EventSchema(PlantEventType type, const TeamConfig& team) {
   if (type == PlantEventType::kCanFlood) {
     s.Custom("can_id", ForeignCanId(team), "integer", "0..2047, no controller's", "2047",
              "the flood's 11-bit id");
+    s.Integer("error_every", &E::error_every, bounds::kFloodErrorEvery,
+              "every Nth flood frame is a CAN error frame (controller problem: TX error\n"
+              "warning, as a saturated bus raises); 0: none");
   }
   return s;
 }

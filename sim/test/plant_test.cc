@@ -392,6 +392,24 @@ TEST(PlantCan, AFloodSendsForeignFramesAtItsRate) {
   EXPECT_EQ(d.plant_.counters().flood_frames, flood);
 }
 
+TEST(PlantCan, AFloodWithErrorEverySendsThatShareAsErrorFrames) {
+  PlantDriver d(
+      "events: [{time_s: 0.2, type: can_flood, rate_hz: 2000, duration_s: 0.5, error_every: 100}]\n");
+  d.RunTo(1000 * kMs);
+  size_t foreign = 0, errors = 0;
+  for (const can::CanFrame& f : d.frames_) {
+    foreign += !f.error && f.id == 0x7FF;
+    if (f.error) {
+      ++errors;
+      EXPECT_EQ(f.id, 0x004u);      // CAN_ERR_CRTL
+      EXPECT_EQ(f.data[1], 0x08);   // CAN_ERR_CRTL_TX_WARNING
+    }
+  }
+  EXPECT_EQ(errors, 10u);  // every 100th of 1000
+  EXPECT_EQ(foreign, 990u);
+  EXPECT_TRUE(d.LogHas("error_every=100"));
+}
+
 TEST(PlantCan, ADropWindowLosesThatFractionOfFramesBothWays) {
   PlantDriver d("events: [{time_s: 0, type: can_drop, fraction: 0.1, duration_s: 5}]\n");
   d.RunTo(5000 * kMs, [&](int64_t t) {

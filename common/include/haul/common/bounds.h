@@ -80,6 +80,7 @@ inline constexpr Bound kLoopTickS{1e-4, 3600.0, "s"};
 inline constexpr Bound kSolverBudgetS{1e-6, 3600.0, "s"};
 inline constexpr Bound kRecordedTimeS{-9e9, 9e9, "s"};  // time stamps in a recording (ns fit int64)
 inline constexpr Bound kFloodRateHz{0.1, 100000.0, "Hz"};
+inline constexpr Bound kFloodErrorEvery{0.0, 1000000.0, ""};
 inline constexpr Bound kCommandRateHz{0.1, 10000.0, "Hz"};  // a command writer's rate
 inline constexpr Bound kStuckHandshakeS{0.0, 60.0, "s"};  // 0: off (dds.security)
 

@@ -63,6 +63,9 @@ struct AgentCounters {
   uint64_t send_back_pressure = 0;  // frames dropped by a full CAN queue
   uint64_t send_errors = 0;
   uint64_t bus_error_frames = 0;
+  uint64_t frames_heard = 0;    // data frames the bus delivered
+  uint64_t foreign_frames = 0;  // of those, frames outside ReceiveFilters (none reach us when
+                                // the bus filters, as SocketCAN's can-raw filters do)
   uint64_t deadline_missed = 0;
   uint64_t planner_lost = 0;      // liveliness losses of the command writer
   uint64_t unsafe_setpoints = 0;  // non-finite or over-limit wheel setpoints refused (a fault)

@@ -47,6 +47,7 @@ struct PlantEvent {
   double duration_s = 0.0;
   double rate_hz = 0.0;     // can_flood: frames per second
   uint32_t can_id = 0x7FF;  // can_flood: 11-bit id, of no controller of the team
+  uint32_t error_every = 0; // can_flood: every Nth frame is an error frame instead (0: none)
   double fraction = 0.0;    // can_drop: 0..1
 };
 
