@@ -1,6 +1,6 @@
 # What `cmake --install` puts on a planner host or a robot (deploy/README.md):
 #   PREFIX/bin                     haul-agent, haul-planner, haul-mocap-bridge, haul-sim,
-#                                  haul-launch, haul-bench, haul-security
+#                                  haul-launch, haul-bench, haul-security, haul-can-up
 #   PREFIX/lib/systemd/system      the units of deploy/systemd/, their paths made this install's
 #   PREFIX/lib/sysusers.d/haul.conf  the static user `haul`
 #   CONFDIR/config/team.yaml, CONFDIR/dds/haul_profiles.xml, CONFDIR/can.env, CONFDIR/security/
@@ -19,7 +19,7 @@ set(HAUL_INSTALL_UNITDIR "" CACHE PATH
 install(TARGETS haul_agent haul_planner_main haul_mocap_bridge_main haul_sim_main
                 haul_launch_cli haul_bench_cli
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(PROGRAMS security/haul-security DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS security/haul-security systemd/haul-can-up DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR}/deploy)
 install(FILES security/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR}/deploy/security)
 install(FILES config/team.yaml config/can.env dds/haul_profiles.xml

@@ -1,4 +1,12 @@
-# Tests that cross processes: real processes over real DDS (and, later, (v)CAN).
+# Tests that cross processes: real processes over real DDS and (v)CAN.
+#
+# Scheduling (ctest -j2 on 2 cores): the host's real-time runs take RESOURCE_LOCK host_realtime
+# (one at a time; a light test or a QEMU guest may run beside them, as any load may on a robot);
+# the QEMU guests take RESOURCE_LOCK qemu_guest (one at a time, about one host core; their time
+# is virtual) and a high COST, so they start first and run beside the host's tests; only the
+# load test (it makes its own load) and the ASan build (both cores) run alone (RUN_SERIAL).
+# HAUL_VCAN_ENV: where run_in_vcan.sh keeps the QEMU kit (kernel, initramfs) in the build tree.
+set(HAUL_VCAN_ENV "HAUL_QEMU_KIT=${CMAKE_BINARY_DIR}/vcan-qemu")
 
 add_executable(haul_dds_smoke dds_smoke/main.cc)
 set_target_properties(haul_dds_smoke PROPERTIES OUTPUT_NAME haul-dds-smoke)
@@ -70,6 +78,15 @@ if(HAUL_BUILD_TESTS)
   add_test(NAME deploy_install_test
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/deploy_install_test.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(deploy_install_test PROPERTIES TIMEOUT 60 LABELS "deploy;systemd")
+
+  # The robot side under a real systemd (PID 1 in a QEMU guest), installed as deploy/README.md
+  # says: READY only in closed loop, the watchdog, ExecStopPost=, the start limit, the hardening;
+  # judged from vcan0's frames and `systemctl show` (tests/deploy/systemd_guest_test.sh).
+  add_test(NAME systemd_guest_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/systemd_guest_test.sh ${CMAKE_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/deploy/systemd-guest)
+  set_tests_properties(systemd_guest_test PROPERTIES TIMEOUT 900 RESOURCE_LOCK qemu_guest
+    COST 800 ENVIRONMENT "${HAUL_VCAN_ENV}" LABELS "integration;deploy;systemd;vcan;qemu")
 endif()
 add_subdirectory(drills)
 add_subdirectory(load)

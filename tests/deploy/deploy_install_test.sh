@@ -16,8 +16,9 @@ cmake --install "$build" --prefix "$prefix" >"$prefix/install.log" ||
 units=$prefix/lib/systemd/system
 conf=$prefix/etc/haul
 for f in bin/haul-agent bin/haul-planner bin/haul-mocap-bridge bin/haul-sim bin/haul-launch \
-         bin/haul-bench bin/haul-security lib/sysusers.d/haul.conf \
+         bin/haul-bench bin/haul-security bin/haul-can-up lib/sysusers.d/haul.conf \
          lib/systemd/system/haul-agent@.service lib/systemd/system/haul-can@.service \
+         lib/systemd/system/haul-agent@.service.d/can.conf \
          lib/systemd/system/haul-planner.service lib/systemd/system/haul-mocap-bridge.service \
          lib/systemd/system/haul-discovery-server.service etc/haul/config/team.yaml \
          etc/haul/dds/haul_profiles.xml etc/haul/can.env share/haul/team.yaml \
