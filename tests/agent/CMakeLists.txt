@@ -22,11 +22,13 @@ if(HAUL_BUILD_TESTS)
   add_test(NAME agent_unixbus_test COMMAND bash ${HAUL_AGENT_BEHAVIOUR_ARGS} unixbus)
   set_tests_properties(agent_unixbus_test PROPERTIES TIMEOUT 90 LABELS "integration;agent")
 
-  # SocketCAN on vcan0: directly when the host has vcan, else inside user-mode Linux.
+  # SocketCAN on vcan0: the host's, else a QEMU guest's (tests/vcan/README.md; one guest at a
+  # time, beside the host's tests), else user-mode Linux.
   add_test(NAME agent_vcan_test
     COMMAND bash ${PROJECT_SOURCE_DIR}/tests/vcan/run_in_vcan.sh
             bash ${HAUL_AGENT_BEHAVIOUR_ARGS} socketcan:vcan0)
-  set_tests_properties(agent_vcan_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 150 LABELS "integration;agent;vcan")
+  set_tests_properties(agent_vcan_test PROPERTIES RESOURCE_LOCK qemu_guest TIMEOUT 150
+    ENVIRONMENT "${HAUL_VCAN_ENV}" LABELS "integration;agent;vcan")
 
   # What the systemd unit relies on (deploy/systemd/haul-agent@.service): READY=1 and WATCHDOG=1
   # at the rate WATCHDOG_USEC asks for, none while the process is stopped (real time: alone);
@@ -35,7 +37,7 @@ if(HAUL_BUILD_TESTS)
     $<TARGET_FILE:haul_security_probe> ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml)
   add_test(NAME agent_watchdog_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/agent_systemd_test.sh
     watchdog ${HAUL_AGENT_SYSTEMD_ARGS})
-  set_tests_properties(agent_watchdog_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 60
+  set_tests_properties(agent_watchdog_test PROPERTIES RESOURCE_LOCK host_realtime TIMEOUT 60
     LABELS "integration;agent;systemd")
   add_test(NAME agent_stop_motors_test
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/agent_systemd_test.sh stop-after-crash
@@ -54,8 +56,8 @@ if(HAUL_BUILD_TESTS)
   add_test(NAME can_bus_vcan_test
     COMMAND env HAUL_REQUIRE_VCAN=1 bash ${PROJECT_SOURCE_DIR}/tests/vcan/run_in_vcan.sh
             $<TARGET_FILE:can_bus_test>)
-  set_tests_properties(can_bus_vcan_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120
-    LABELS "integration;agent;vcan")
+  set_tests_properties(can_bus_vcan_test PROPERTIES RESOURCE_LOCK qemu_guest TIMEOUT 120
+    ENVIRONMENT "${HAUL_VCAN_ENV}" LABELS "integration;agent;vcan")
 
   # The dry run's output, byte for byte (golden: 0.1 m/s straight on robot 1).
   add_test(NAME agent_dry_run_test
@@ -75,9 +77,15 @@ endif()
 if(HAUL_BUILD_TESTS)
   # The runner fails, never skips, when it finds no way to a vcan0.
   add_test(NAME vcan_runner_fails_without_vcan_test
-    COMMAND env HAUL_VCAN_MODE=uml HAUL_UML=/nonexistent/linux.uml
+    COMMAND env HAUL_VCAN_WAYS=qemu,uml HAUL_QEMU=/nonexistent/qemu HAUL_UML=/nonexistent/linux.uml
             bash -c "bash \"$0\" true 2>&1; test $? -eq 1"
             ${PROJECT_SOURCE_DIR}/tests/vcan/run_in_vcan.sh)
   set_tests_properties(vcan_runner_fails_without_vcan_test PROPERTIES TIMEOUT 20 LABELS "vcan"
-    PASS_REGULAR_EXPRESSION "FAILED: neither the host nor user-mode Linux gives a vcan0")
+    PASS_REGULAR_EXPRESSION "FAILED: no way to a vcan0 here \\(tried qemu,uml\\)")
+  # A way it does not know is refused with its name, exit 2.
+  add_test(NAME vcan_runner_bad_way_test
+    COMMAND env HAUL_VCAN_WAYS=host,kvm bash -c "bash \"$0\" true 2>&1; test $? -eq 2"
+            ${PROJECT_SOURCE_DIR}/tests/vcan/run_in_vcan.sh)
+  set_tests_properties(vcan_runner_bad_way_test PROPERTIES TIMEOUT 20 LABELS "vcan"
+    PASS_REGULAR_EXPRESSION "expected host, netns, qemu or uml, got 'kvm'")
 endif()

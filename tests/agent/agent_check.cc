@@ -420,11 +420,16 @@ class Check {
                                           : ", no zero-then-idle on the right axis"));
   }
 
-  // Scheduling slack on timing bounds: 30 ms on a (loaded) host; inside user-mode Linux
-  // (run_in_vcan.sh sets HAUL_VCAN_GUEST) one virtual CPU traps every system call and a loaded
-  // host starves it for 100s of ms, so there the bounds get 250 ms and the host run holds the
-  // tight ones.
-  const double slack_s_ = std::getenv("HAUL_VCAN_GUEST") != nullptr ? 0.25 : 0.03;
+  // Scheduling slack on timing bounds: 30 ms on a (loaded) host and in a QEMU guest (its clock
+  // is virtual: the host's load does not reach it); inside user-mode Linux (run_in_vcan.sh sets
+  // HAUL_VCAN_GUEST=uml) one virtual CPU traps every system call and a loaded host starves it
+  // for 100s of ms, so there the bounds get 250 ms and the host run holds the tight ones.
+  const double slack_s_ = IsUmlGuest() ? 0.25 : 0.03;
+
+  static bool IsUmlGuest() {
+    const char* guest = std::getenv("HAUL_VCAN_GUEST");
+    return guest != nullptr && std::string(guest) == "uml";
+  }
 
   const Args& args_;
   const haul::TeamConfig& team_;

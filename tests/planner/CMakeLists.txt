@@ -11,7 +11,7 @@ if(HAUL_BUILD_TESTS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/planner_mission_test.sh
             $<TARGET_FILE:haul_planner_main> $<TARGET_FILE:haul_fake_team>
             ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml)
-  set_tests_properties(planner_mission_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 200 LABELS "integration;dds")
+  set_tests_properties(planner_mission_test PROPERTIES RESOURCE_LOCK host_realtime TIMEOUT 200 LABELS "integration;dds")
 endif()
 
 if(HAUL_BUILD_TESTS)
@@ -31,7 +31,7 @@ if(HAUL_BUILD_TESTS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/monitor_tmux_test.sh
             $<TARGET_FILE:haul_planner_main> $<TARGET_FILE:haul_fake_team>
             $<TARGET_FILE:haul_monitor> ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml)
-  set_tests_properties(monitor_tmux_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 90
+  set_tests_properties(monitor_tmux_test PROPERTIES RESOURCE_LOCK host_realtime TIMEOUT 90
                        LABELS "integration;dds;monitor")
 endif()
 
@@ -44,6 +44,6 @@ if(HAUL_BUILD_TESTS)
             $<TARGET_FILE:haul_odrive_peer> $<TARGET_FILE:haul_monitor>
             ${PROJECT_SOURCE_DIR}/deploy/security/haul-security
             ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml)
-  set_tests_properties(monitor_secure_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 90
+  set_tests_properties(monitor_secure_test PROPERTIES RESOURCE_LOCK host_realtime TIMEOUT 90
                        LABELS "integration;dds;monitor;security")
 endif()

@@ -15,5 +15,5 @@ if(HAUL_BUILD_TESTS)
             $<TARGET_FILE:haul_planner_main> $<TARGET_FILE:haul_cyclone_peer>
             ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml)
   set_tests_properties(ros2_cyclone_interop_test PROPERTIES
-    RUN_SERIAL TRUE TIMEOUT 150 LABELS "integration;dds;ros2")
+    RESOURCE_LOCK host_realtime TIMEOUT 150 LABELS "integration;dds;ros2")
 endif()

@@ -21,7 +21,7 @@ if(HAUL_BUILD_TESTS)
             $<TARGET_FILE:haul_odrive_peer> $<TARGET_FILE:haul_security_probe>
             ${PROJECT_SOURCE_DIR}/deploy/security/haul-security
             ${PROJECT_SOURCE_DIR}/deploy/dds/haul_profiles.xml)
-  set_tests_properties(security_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120
+  set_tests_properties(security_test PROPERTIES RESOURCE_LOCK host_realtime TIMEOUT 120
     LABELS "integration;security")
 
   # Secure team starts in a row (the simulated team's eight participants at once, each its own
