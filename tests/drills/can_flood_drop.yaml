@@ -7,7 +7,7 @@
 # complete, or an agent may call a controller silent (three heartbeats lost in a row) and the
 # team stop safely; either way nothing crashes.
 drill: can_flood_drop
-description: a flood of foreign frames on the bus and 10 % of our frames dropped; the mission completes or stops safely, nothing crashes
+description: a flood of foreign frames (every 100th an error frame) on the bus and 10 % of our frames dropped; the mission completes or stops safely, nothing crashes
 team: ../../sim/scenarios/exp3_team.yaml
 scenario: ../../sim/scenarios/exp3_demo.yaml
 timeout_s: 120
