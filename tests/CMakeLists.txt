@@ -4,7 +4,7 @@
 # (one at a time; a light test or a QEMU guest may run beside them, as any load may on a robot);
 # the QEMU guests take RESOURCE_LOCK qemu_guest (one at a time, about one host core; their time
 # is virtual) and a high COST, so they start first and run beside the host's tests; only the
-# load test (it makes its own load) and the ASan build (both cores) run alone (RUN_SERIAL).
+# load test (it makes its own load) runs alone (RUN_SERIAL).
 # HAUL_VCAN_ENV: where run_in_vcan.sh keeps the QEMU kit (kernel, initramfs) in the build tree.
 set(HAUL_VCAN_ENV "HAUL_QEMU_KIT=${CMAKE_BINARY_DIR}/vcan-qemu")
 
@@ -92,10 +92,11 @@ add_subdirectory(drills)
 add_subdirectory(load)
 
 if(HAUL_BUILD_TESTS)
-  # The unit tests again, built with ASan + UBSan (preset asan, build/asan) and run there; run
-  # alone, since its build takes both cores (tests/asan/asan_unit_test.sh).
+  # The unit tests again, built with ASan + UBSan (preset asan, build/asan) and run there. Its
+  # build takes both cores: not beside a host real-time run (RESOURCE_LOCK host_realtime), but
+  # a QEMU guest, whose time is virtual, may run beside it (tests/asan/asan_unit_test.sh).
   add_test(NAME asan_unit_tests
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/asan/asan_unit_test.sh ${PROJECT_SOURCE_DIR} 2)
-  set_tests_properties(asan_unit_tests PROPERTIES TIMEOUT 3000 RUN_SERIAL TRUE
+  set_tests_properties(asan_unit_tests PROPERTIES TIMEOUT 3000 RESOURCE_LOCK host_realtime
     LABELS "asan;sanitizer")
 endif()

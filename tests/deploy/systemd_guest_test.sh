@@ -35,6 +35,12 @@ prepare() {
   printf '[Unit]\nWants=haul-can@vcan0.service\nAfter=haul-can@vcan0.service\n' \
     >/etc/systemd/system/haul-agent@.service.d/can.conf
   systemctl enable haul-can@vcan0.service haul-agent@1.service haul-agent@2.service
+  # The guest boots this host's own root: its /tmp holds the test's tree (a CI clone lives in
+  # /tmp), which systemd-tmpfiles' "D /tmp" would empty at boot, so that goes; so do the
+  # host's timers and services that have nothing to do with a robot and only cost boot time.
+  systemctl mask systemd-tmpfiles-setup.service systemd-tmpfiles-clean.timer \
+    apt-daily.timer apt-daily-upgrade.timer dpkg-db-backup.timer e2scrub_all.timer fstrim.timer \
+    man-db.timer systemd-timesyncd.service systemd-pstore.service >/dev/null 2>&1 || true
   cat >/etc/systemd/system/haul-hil.target <<EOF
 [Unit]
 Description=haul hardware-in-the-loop check (systemd_guest_test.sh)
@@ -193,7 +199,7 @@ mkdir -p "$report"
 report=$(cd "$report" && pwd)
 HAUL_VCAN_WAYS=qemu HAUL_QEMU_SYSTEMD=1 HAUL_VCAN_SHARE=$report \
   HAUL_QEMU_APPEND="systemd.unit=haul-hil.target ${HAUL_SYSTEMD_APPEND:-systemd.show_status=0}" \
-  HAUL_VCAN_TIMEOUT_S=${HAUL_VCAN_TIMEOUT_S:-400} \
+  HAUL_VCAN_TIMEOUT_S=${HAUL_VCAN_TIMEOUT_S:-800} \
   bash "$here/../vcan/run_in_vcan.sh" bash "$0" prepare "$build" "$src" "$report" ||
   fail "the guest run failed (status $?); records in $report"
 python3 "$here/systemd_guest_judge.py" "$report" "$src/deploy/systemd/haul-agent@.service"

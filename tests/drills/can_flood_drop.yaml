@@ -2,7 +2,7 @@
 # ~1300 frames/s, ~90 % of a 1 Mbit/s bus), and meanwhile 10 % of the simulator's frames lost
 # both ways (commands not heard, heartbeats and encoder estimates not sent). Every 100th flood
 # frame is an error frame (controller problem: TX error warning, as a saturated bus raises),
-# which the agents hear and count. On a real vcan0 (run_drills_vcan.sh: 1 Mbit/s, a 10-frame
+# which the agents hear and count. On a real vcan0 (run_drills_vcan.sh: 500 kbit/s, a 128-frame
 # queue) the flood also fills the transmit queue (ENOBUFS). The mission may
 # complete, or an agent may call a controller silent (three heartbeats lost in a row) and the
 # team stop safely; either way nothing crashes.
