@@ -61,6 +61,19 @@ netns_body() {
   "$@"
 }
 
+# The head of every guest script: bash, PATH, HOME, HAUL_VCAN_GUEST=$1 (for timing checks: they
+# run on one virtual CPU) and the caller's HAUL_* settings.
+write_env_header() {
+  echo '#!/bin/bash'
+  echo 'export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin'
+  echo "export HOME=$(printf '%q' "${HOME:-/root}")"
+  echo "export HAUL_VCAN_GUEST=$1"
+  while IFS='=' read -r name _; do
+    [[ "$name" == HAUL_* && "$name" != HAUL_VCAN_GUEST ]] &&
+      echo "export $name=$(printf '%q' "${!name}")"
+  done < <(env)
+}
+
 # The guest's script: the caller's environment, a tmpfs on /dev/shm, vcan0 and lo up, then CMD
 # with its output and status in DIR. $1: uml or qemu.
 write_guest_script() {
@@ -69,15 +82,7 @@ write_guest_script() {
   local cmd
   cmd=$(printf '%q ' "$@")
   {
-    echo '#!/bin/bash'
-    echo 'export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin'
-    echo "export HOME=$(printf '%q' "${HOME:-/root}")"
-    echo "export HAUL_VCAN_GUEST=$guest  # for timing checks: they run on one virtual CPU"
-    # The caller's HAUL_* settings.
-    while IFS='=' read -r name _; do
-      [[ "$name" == HAUL_* && "$name" != HAUL_VCAN_GUEST ]] &&
-        echo "export $name=$(printf '%q' "${!name}")"
-    done < <(env)
+    write_env_header "$guest"
     echo "out=$dir/output.txt"
     echo "guest=$guest"
     cat <<'GUEST'
@@ -118,13 +123,8 @@ write_prepare_script() {
   local dir=$1
   shift
   {
-    echo '#!/bin/bash'
-    echo 'export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin'
-    echo "export HOME=$(printf '%q' "${HOME:-/root}") HAUL_VCAN_GUEST=qemu HAUL_VCAN_IO=$dir"
-    while IFS='=' read -r name _; do
-      [[ "$name" == HAUL_* && "$name" != HAUL_VCAN_GUEST ]] &&
-        echo "export $name=$(printf '%q' "${!name}")"
-    done < <(env)
+    write_env_header qemu
+    echo "export HAUL_VCAN_IO=$dir"
     echo "cd $(printf '%q' "$PWD")"
     echo "$(printf '%q ' "$@") >>$dir/output.txt 2>&1 && exit 0"
     echo "echo \$? >$dir/status; sync; echo o >/proc/sysrq-trigger; sleep 10"
