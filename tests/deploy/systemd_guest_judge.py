@@ -50,6 +50,11 @@ def event_time(events, prefix):
     return next((t for t, what in events if what.startswith(prefix)), None)
 
 
+def event_pid(events, t):
+    """The pid named by the event at time t ("SIGKILL haul-agent@1 pid 612")."""
+    return re.search(r"pid (\d+)", next(w for te, w in events if te == t)).group(1)
+
+
 def read_show(path):
     return dict(line.rstrip("\n").split("=", 1) for line in open(path) if "=" in line)
 
@@ -132,7 +137,7 @@ class Judge:
         (DEFAULT_ACCURACY_USEC: it may fire that much late, to coalesce wake-ups), on any
         machine; that is the slack."""
         t_stop = event_time(self.events, "SIGSTOP haul-agent@1")
-        pid = re.search(r"pid (\d+)", next(w for t, w in self.events if t == t_stop)).group(1)
+        pid = event_pid(self.events, t_stop)
         # Its last ping, as systemd saw it while the agent was stopped (or just before).
         before = [p for t, p in self.polls.get("haul-agent@1", [])
                   if p["MainPID"] == pid and p["Result"] != "watchdog"]
@@ -161,7 +166,7 @@ class Judge:
 
     def stop_post(self):
         t_kill = event_time(self.events, "SIGKILL haul-agent@1")
-        pid = re.search(r"pid (\d+)", next(w for t, w in self.events if t == t_kill)).group(1)
+        pid = event_pid(self.events, t_kill)
         t_new, _ = self.first("haul-agent@1", t_kill, lambda p: p["MainPID"] not in ("0", pid))
         end = t_new if t_new is not None else float("inf")
         after = [(t, n, c, d) for t, n, c, d in self.frames if t_kill < t < end]
